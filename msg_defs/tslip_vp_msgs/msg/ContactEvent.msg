@@ -24,10 +24,10 @@ uint8 reason
 uint32 step                 # step index after the event (an APEX starts this step)
 uint64 tick                 # tick k whose interval (k-1, k] contains the event
 float64 time                # exact event time [s]
-State state                 # the plant state at the event instant (its tick field = tick above)
+State state                 # the plant state at the event instant (its tick field = tick above);
+                            #   at an APEX, state.ground_height is already the ground of the new step
 
 # Filled for APEX events (what the apex laws need about the step just finished):
 float64 mean_theta_step     # mean trunk pitch from the previous apex to this one [rad]
 float64 mean_theta_stance   # mean trunk pitch over the last stance [rad]
 float64 theta_dot_takeoff   # trunk pitch rate at the last take-off [rad/s]
-float64 ground_height_next  # ground height of the step that starts at this apex [m]
