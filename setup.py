@@ -1,0 +1,32 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'tslip_vp'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
+    ],
+    install_requires=['numpy', 'numba', 'pyyaml'],
+    zip_safe=False,
+    maintainer='tslip_vp maintainers',
+    maintainer_email='tslip_vp@example.com',
+    description='Running biped simulation: TSLIP model with virtual point control, as ROS 2 nodes.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'plant = tslip_vp.ros.plant_node:main',
+            'controller = tslip_vp.ros.controller_node:main',
+            'recorder = tslip_vp.ros.recorder_node:main',
+            'player = tslip_vp.ros.player_node:main',
+            'bringup = tslip_vp.bringup:main',
+            'tslip-vp = tslip_vp.cli:main',
+        ],
+    },
+)
