@@ -1,0 +1,1 @@
+"""ROS-free TSLIP + VP physics and control core. Conventions: CONVENTIONS.md."""

@@ -1,0 +1,91 @@
+"""Apex-to-apex control laws: leg angle (eq. 3), VP radius (4a) and angle (4b).
+
+At apex i the laws turn what was measured over step i-1 into the command for
+step i. Pure Python, deterministic; the controller node and the in-process
+engine both use this class. Readings of the paper: CONVENTIONS.md.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .params import ControllerParams
+
+
+@dataclass(frozen=True)
+class ApexInfo:
+    """What the laws need at apex i (ContactEvent APEX)."""
+    step: int                   # i: the step that starts at this apex
+    y: float                    # CoM height (world) [m]
+    x_dot: float                # [m/s]
+    theta: float                # trunk pitch [rad]
+    theta_dot: float            # [rad/s]
+    ground: float               # ground of step i, under the robot after the apex [m]
+    mean_theta_step: float      # mean pitch over step i-1 (apex to apex) [rad]
+    mean_theta_stance: float    # mean pitch over the stance of step i-1 [rad]
+    theta_dot_takeoff: float    # pitch rate at the take-off of step i-1 [rad/s]
+
+
+@dataclass(frozen=True)
+class Command:
+    """TouchdownCommand: what the plant uses for step `step`."""
+    step: int
+    theta_td: float
+    r_vp: float
+    theta_vp: float
+    vp_frame: int
+
+
+class ApexLaws:
+    def __init__(self, cp: ControllerParams, apex0: ApexInfo):
+        """apex0: the initial apex (t = 0); its pitch rate is the reference of eq. 4a."""
+        self.cp = cp
+        self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame)
+        self._prev = apex0
+        self._ground_before_prev = apex0.ground
+        self._theta_dot0 = apex0.theta_dot
+
+    def _height_change(self, a: ApexInfo) -> float:
+        p = self._prev
+        ref = self.cp.ky_reference
+        if ref == "world":
+            return a.y - p.y
+        if ref == "ground_last":     # height above the ground the robot last stood on
+            return (a.y - p.ground) - (p.y - self._ground_before_prev)
+        return (a.y - a.ground) - (p.y - p.ground)   # above the ground of the coming step
+
+    def on_apex(self, a: ApexInfo) -> Command:
+        cp, c = self.cp, self.command
+        mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
+        theta_td = (c.theta_td
+                    + cp.k_y * self._height_change(a)
+                    + cp.k_xdot0 * (cp.xdot_des - a.x_dot)
+                    + cp.k_xdot * (a.x_dot - self._prev.x_dot)
+                    + cp.k_theta * abs(cp.theta_des - a.theta)
+                    + cp.k_theta_bar * (cp.theta_des - mean_bar))
+
+        d_rate = abs(a.theta_dot_takeoff - self._theta_dot0)
+        if cp.r_vp_law == "magnitude":
+            # max(0, .) acts on the radius magnitude; the side (above/below) is kept
+            sign = math.copysign(1.0, cp.r_vp)
+            if a.step == cp.i_sd:
+                mag = abs(c.r_vp) + cp.r_vp_offset
+            else:
+                mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - cp.k_r * d_rate))
+            r_vp = sign * mag
+        else:
+            if a.step == cp.i_sd:
+                r_vp = c.r_vp + cp.r_vp_offset
+            else:
+                r_vp = 0.5 * (c.r_vp + max(0.0, cp.r_vp - cp.k_r * d_rate))
+
+        mean_vp = a.mean_theta_stance if cp.theta_vp_window == "stance" else a.mean_theta_step
+        if a.step == cp.i_sd:
+            theta_vp = c.theta_vp + cp.theta_vp_offset
+        else:
+            theta_vp = cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
+
+        self._ground_before_prev = self._prev.ground
+        self._prev = a
+        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame)
+        return self.command

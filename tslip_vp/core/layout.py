@@ -1,0 +1,81 @@
+"""Index layout of the flat float64 arrays the numba kernel works on.
+
+The kernel keeps its whole state in plain arrays so that one compiled code path
+serves the in-process engine, the plant node and the benchmarks. Names here are
+the only place the indices are written down; everything else imports them.
+"""
+
+# --- kernel state S -------------------------------------------------------
+T, X, Y, TH, XD, YD, THD = 0, 1, 2, 3, 4, 5, 6
+PHASE = 7            # 0 flight, 1 stance
+FOOT_X, FOOT_Y = 8, 9
+GROUND = 10          # ground height of the current step
+GROUND_NEXT = 11     # ground height that becomes current at the next apex
+STEP = 12            # step index i (step i: apex i -> apex i+1)
+TAU = 13             # held hip torque (sampled mode) [N m]
+THTD = 14            # commanded touch-down leg angle [rad]
+RVP = 15             # VP radius in force [m] (signed)
+THVP = 16            # VP angle in force [rad]
+VPFRAME = 17         # 0 body frame (VP_A), 1 world frame (VP_B)
+MID = 18             # 1 once the CoM rose (ydot > 0) in the current stance
+AWAIT = 19           # 1 from an apex until the touch-down command is applied
+DONE = 20            # 1 after a terminal event
+DESC = 21            # 1 once the apex of the current flight has passed
+T_APEX = 22          # time of the apex that started the current step
+T_TD = 23            # touch-down time in the current step (-1 if none yet)
+T_TO = 24            # take-off time in the current step (-1 if none yet)
+THD_TO = 25          # trunk pitch rate at the last take-off
+TO_REASON = 26       # reason code of the last take-off
+# accumulators over the current step (reset at each apex); integrated with
+# the stance ODE, so their order matches Z_ACC0.. below
+ACC0 = 27
+I_TH_STANCE = 27     # integral of theta over stance
+IMP_Y = 28           # integral of GRF_y
+IMP_XNEG = 29        # integral of min(GRF_x, 0)
+IMP_XPOS = 30        # integral of max(GRF_x, 0)
+W_SP_POS = 31
+W_SP_NEG = 32
+W_DP = 33
+W_HIP_POS = 34
+W_HIP_NEG = 35
+N_ACC = 9
+I_TH_FLIGHT = 36     # integral of theta over the flight parts of the step
+PEAK_FY = 37
+PEAK_FX = 38
+MIN_FX = 39
+N_S = 40
+
+# --- model/simulation parameters P -----------------------------------------
+P_M, P_J, P_L0, P_K, P_C, P_DH, P_G = 0, 1, 2, 3, 4, 5, 6
+P_HMAX = 7           # largest integrator substep [s]
+P_YMIN, P_YMAX = 8, 9          # safe CoM height above ground [m]
+P_THMIN, P_THMAX = 10, 11      # safe trunk pitch [rad]
+P_TSTEPMAX = 12      # longest allowed step [s]
+P_CONT = 13          # 1: hip law evaluated inside the integrator (continuous mode)
+P_TAUMAX = 14        # hip torque limit [N m]: a larger command is refused, never integrated
+N_P = 15
+
+# --- observation (what State.msg carries) ----------------------------------
+O_T, O_PHASE, O_STEP = 0, 1, 2
+O_X, O_Y, O_XD, O_YD, O_TH, O_THD = 3, 4, 5, 6, 7, 8
+O_FX, O_FY, O_L, O_LD, O_LA, O_FAX, O_GX, O_GY, O_TAU, O_GROUND = (
+    9, 10, 11, 12, 13, 14, 15, 16, 17, 18)
+N_O = 19
+
+# --- event rows E[j] = [type, reason, observation...] ----------------------
+E_TYPE, E_REASON, E_OBS = 0, 1, 2
+N_E = 2 + N_O
+MAX_EVENTS = 8
+
+# event types and reasons (mirrors ContactEvent.msg)
+EV_TOUCHDOWN, EV_TAKEOFF, EV_APEX, EV_FALL, EV_DAMPING = 0, 1, 2, 3, 4
+R_NONE, R_LEG_LENGTH, R_GRF_ZERO, R_DAMPING = 0, 1, 2, 3
+R_COM_LOW, R_COM_HIGH, R_PITCH, R_TRIP, R_TIME = 4, 5, 6, 7, 8
+
+EVENT_NAMES = {EV_TOUCHDOWN: "touchdown", EV_TAKEOFF: "takeoff", EV_APEX: "apex",
+               EV_FALL: "fall", EV_DAMPING: "damping_limit"}
+REASON_NAMES = {R_NONE: "", R_LEG_LENGTH: "leg_length", R_GRF_ZERO: "grf_zero",
+                R_DAMPING: "damping_limit", R_COM_LOW: "com_low", R_COM_HIGH: "com_high",
+                R_PITCH: "pitch", R_TRIP: "trip", R_TIME: "step_time"}
+
+FRAME_BODY, FRAME_WORLD = 0, 1
