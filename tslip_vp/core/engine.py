@@ -61,7 +61,9 @@ class Plant:
     """The TSLIP plant, one control tick at a time (or one step in continuous mode)."""
 
     def __init__(self, model: ModelParams, sim: SimParams, terrain: Terrain, initial: ApexState,
-                 command: Command):
+                 command: Optional[Command] = None):
+        """Without a command the plant starts awaiting the touch-down command for step 0
+        (what the plant node does: the controller sends it in answer to tick 0)."""
         self.model, self.sim, self.terrain = model, sim, terrain
         self.P = pack_params(model, sim)
         self.S = np.zeros(L.N_S)
@@ -75,7 +77,10 @@ class Plant:
         S[L.DESC] = 1.0          # the run starts at apex 0
         S[L.T_TD] = S[L.T_TO] = -1.0
         S[L.TO_REASON] = L.R_NONE
-        self._set_command(command)
+        if command is not None:
+            self._set_command(command)
+        else:
+            S[L.AWAIT] = 1.0
         self.k = 0               # tick index: S[T] == k * period in sampled mode
         self.status = "running"  # 'running' | 'fall' | 'damping_limit' | 'error'
         self.reason = ""
@@ -202,6 +207,7 @@ class Controller:
 
     @property
     def command(self) -> Command:
+        """The command in force: for step 0 the configured initial one, later the apex laws'."""
         return self.laws.command
 
     def hip_torque(self, obs: np.ndarray) -> float:
@@ -243,10 +249,9 @@ class Engine:
         """on_event is called with every event; on_ticks with blocks of tick observations
         (sampled mode, blocks of at most record_ticks rows)."""
         self.scenario = sc = scenario
-        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial,
-                           Command(0, sc.controller.theta_td, sc.controller.r_vp,
-                                   sc.controller.theta_vp, sc.controller.frame))
+        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
         self.controller = Controller(sc.controller, sc.model.d_hip, self.plant.observation())
+        self.plant.apply_command(self.controller.command)
         self.summary: Optional[RunSummary] = None
         self.on_event, self.on_ticks = on_event, on_ticks
         self._rec = np.zeros((record_ticks, L.N_O)) if on_ticks is not None else None

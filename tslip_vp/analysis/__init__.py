@@ -1,0 +1,1 @@
+"""Tables and figures from per-step results (in-process runs or bags)."""

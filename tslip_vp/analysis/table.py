@@ -1,0 +1,67 @@
+"""The per-step table: printed to a terminal, written as CSV or Markdown."""
+from __future__ import annotations
+
+import csv
+import math
+from typing import Iterable, List, TextIO
+
+from ..core.layout import REASON_NAMES
+from ..core.metrics import FIELDS, StepResult
+
+# (header, field, format) of the terminal table; angles shown in degrees
+COLUMNS = [
+    ("step", "step", "{:>4d}"),
+    ("apex y[m]", "apex_height", "{:>9.4f}"),
+    ("xdot[m/s]", "apex_x_dot", "{:>9.4f}"),
+    ("theta[deg]", "apex_theta", "deg"),
+    ("theta_td[deg]", "theta_td", "deg"),
+    ("r_vp[m]", "r_vp", "{:>7.3f}"),
+    ("th_vp[deg]", "theta_vp", "deg"),
+    ("duty", "duty_factor", "{:>6.3f}"),
+    ("GRFy[BW]", "peak_grf_y_bw", "{:>8.3f}"),
+    ("W_dp[J]", "work_damper", "{:>8.1f}"),
+    ("W_hip[J]", "_w_hip", "{:>8.1f}"),
+    ("E[J]", "energy", "{:>9.1f}"),
+    ("take-off", "takeoff_reason", "reason"),
+]
+
+
+def _cell(r: StepResult, field: str, fmt: str, width: int) -> str:
+    if field == "_w_hip":
+        v = r.work_hip_pos + r.work_hip_neg
+    else:
+        v = getattr(r, field)
+    if fmt == "deg":
+        return f"{math.degrees(v):>{width}.2f}"
+    if fmt == "reason":
+        txt = REASON_NAMES.get(int(v), str(v)) if r.valid else "INVALID"
+        return f"{txt:>{width}s}"
+    return fmt.format(v).rjust(width)
+
+
+def header() -> str:
+    return "  ".join(h.rjust(max(len(h), 6)) for h, _, _ in COLUMNS)
+
+
+def row(r: StepResult) -> str:
+    return "  ".join(_cell(r, f, fmt, max(len(h), 6)) for h, f, fmt in COLUMNS)
+
+
+def print_table(results: Iterable[StepResult], out: TextIO, every: int = 1) -> List[StepResult]:
+    """Print rows as results stream in (every n-th row, and always invalid ones)."""
+    kept = []
+    out.write(header() + "\n")
+    for r in results:
+        kept.append(r)
+        if r.step % every == 0 or not r.valid:
+            out.write(row(r) + "\n")
+            out.flush()
+    return kept
+
+
+def write_csv(results: Iterable[StepResult], path) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w.writeheader()
+        for r in results:
+            w.writerow(r.as_dict())

@@ -1,0 +1,1 @@
+"""Gaits: fixed points of the apex return map, their stability, tuning and sweeps."""
