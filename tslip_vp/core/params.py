@@ -26,10 +26,10 @@ def _check(name, value, *, positive=False, nonneg=False, lo=None, hi=None, choic
         return
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ParameterError(f"parameter '{name}' = {value!r} is not a number")
-    if integer and int(value) != value:
-        raise ParameterError(f"parameter '{name}' = {value!r} is not an integer")
     if not math.isfinite(value):
         raise ParameterError(f"parameter '{name}' = {value!r} is not finite")
+    if integer and int(value) != value:
+        raise ParameterError(f"parameter '{name}' = {value!r} is not an integer")
     if positive and not value > 0:
         raise ParameterError(f"parameter '{name}' = {value!r} must be > 0")
     if nonneg and not value >= 0:
