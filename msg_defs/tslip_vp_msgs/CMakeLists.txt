@@ -12,6 +12,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/HipTorqueCommand.msg"
   "msg/TouchdownCommand.msg"
   "msg/StepSummary.msg"
+  "msg/EpisodeStatus.msg"
+  "msg/CommandRefusal.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

@@ -28,3 +28,5 @@ float64 grf_x               # ground reaction force on the robot [N]; 0 in fligh
 float64 grf_y
 float64 hip_torque          # torque of the trunk on the leg [N m], counter-clockwise positive, acting at this tick
 float64 ground_height       # height of the ground under the robot (the ground of the current step) [m]
+float64 time                # simulation time of this state [s], exact: tick * period at a tick, the
+                            #   event instant inside a ContactEvent (header.stamp is rounded to ns)
