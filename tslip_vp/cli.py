@@ -38,6 +38,12 @@ def _cmd_simulate(args) -> int:
     return 0 if s.status == "completed" else 1
 
 
+def _cmd_run(args) -> int:
+    """DDS bringup of a scenario (default config/default.yaml): tslip_vp.bringup."""
+    from .bringup import run_args
+    return run_args(args)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tslip-vp",
                                      description="TSLIP + virtual point running biped simulation.")
@@ -52,14 +58,11 @@ def main(argv=None) -> int:
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
     p.set_defaults(func=_cmd_simulate)
 
-    # until the node suite lands, `run` is the in-process run of the default scenario
-    p = sub.add_parser("run", help="the main job: run the default scenario, print the per-step table")
-    p.add_argument("scenario", nargs="?", default=str(DEFAULT_SCENARIO))
-    p.add_argument("--steps", type=int)
-    p.add_argument("--mode", choices=["sampled", "continuous"])
-    p.add_argument("--every", type=int, default=1)
-    p.add_argument("--csv")
-    p.set_defaults(func=_cmd_simulate)
+    p = sub.add_parser("run", help="the main job: run a scenario over DDS (plant and controller "
+                       "nodes as separate processes), print the per-step table")
+    from .bringup import add_arguments
+    add_arguments(p)
+    p.set_defaults(func=_cmd_run)
 
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

@@ -1,0 +1,230 @@
+"""Bringup (`ros2 run tslip_vp bringup`, `./tslip-vp run`): one simulation over DDS.
+
+Starts the plant and the controller as separate processes for a scenario file,
+waits for DDS discovery, prints the per-step table as the plant's
+StepSummary messages arrive (this process subscribes to step_summary and
+episode_status), and stops everything at the end, also on Ctrl-C/SIGTERM
+(children run in their own process groups and are stopped by their PIDs).
+
+Order: plant and controller start together; the plant waits (transport.wait_for)
+until this process and the controller subscribe before tick 0, so no step
+summary is missed.
+
+ROS_DOMAIN_ID: if it is not set, bringup uses a private one derived from its
+PID (1..101) with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so two bringups on
+one machine never cross-talk; it prints the id. Set ROS_DOMAIN_ID to attach
+other tools (a recorder, `ros2 topic echo`) to the run.
+
+Exit status: the plant's: 0 completed, 1 fall or damping limit, 2 error.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import List, Optional, Sequence
+
+DEFAULT_SCENARIO = Path(__file__).resolve().parent.parent / "config" / "default.yaml"
+
+
+def _default_scenario() -> Path:
+    if DEFAULT_SCENARIO.is_file():
+        return DEFAULT_SCENARIO
+    try:   # installed without the source tree: share/tslip_vp/config
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory("tslip_vp")) / "config" / "default.yaml"
+    except Exception:
+        return DEFAULT_SCENARIO
+
+
+# Hook for a recorder process: (argv, extra transport.wait_for entries of the plant).
+# The recorder node (tslip_vp/ros/recorder_node.py) is another helper's; bringup starts it
+# before the plant's tick 0 when --record is given and the module exists.
+RECORDER_TOPICS = ("state", "contact", "step_summary")
+
+
+def recorder_command(bag_path, namespace: str, domain_env: dict) -> Optional[List[str]]:
+    import importlib.util
+    from .ros.launch import executable, ros_args
+    if importlib.util.find_spec("tslip_vp.ros.recorder_node") is None:
+        return None
+    return executable("recorder") + ros_args(namespace=namespace, params={"output": str(bag_path)})
+
+
+def setup_environment(env: dict, domain_id: Optional[int] = None) -> dict:
+    """ROS_DOMAIN_ID (private one if unset), localhost discovery for a private domain."""
+    from .ros.launch import private_domain_id
+    env = dict(env)
+    if domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(domain_id)
+    if not env.get("ROS_DOMAIN_ID"):
+        env["ROS_DOMAIN_ID"] = str(private_domain_id())
+        env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    return env
+
+
+def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = None,
+            steps: Optional[int] = None, domain_id: Optional[int] = None, every: int = 1,
+            csv: Optional[str] = None, record: Optional[str] = None,
+            timeout: Optional[float] = None, out=None, plant_params: Optional[dict] = None,
+            quiet: bool = False) -> int:
+    out = out or sys.stdout
+    scenario = Path(scenario) if scenario else _default_scenario()
+    from .config import ConfigError, load_scenario
+    try:
+        sc = load_scenario(scenario)
+    except ConfigError as e:
+        print(f"bringup: {e}", file=sys.stderr)
+        return 2
+    n_steps = steps or sc.n_steps
+
+    env = setup_environment(os.environ, domain_id)
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
+                       if k in env})
+    import rclpy
+    from .analysis.table import header, row, write_csv
+    from .ros import topics as T
+    from .ros.common import StopFlag, init_rclpy, shutdown_rclpy
+    from .ros.convert import summary_to_result
+    from .ros.launch import NodeProcess, executable, normalize_namespace, params_file_for, ros_args, stop_all
+    from .ros.monitor import EpisodeMonitor
+    from rclpy.executors import SingleThreadedExecutor
+
+    ns = normalize_namespace(namespace)
+    stop = StopFlag()
+    results = []
+
+    def on_summary(msg):
+        r = summary_to_result(msg)
+        results.append(r)
+        if r.step % every == 0 or not r.valid:
+            out.write(row(r) + "\n")
+            out.flush()
+
+    procs: List[NodeProcess] = []
+    child_out = open(os.devnull, "w") if quiet else None
+    tmp = tempfile.TemporaryDirectory(prefix="tslip_vp_bringup_")
+    init_rclpy([])
+    monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary)
+    executor = SingleThreadedExecutor()
+    executor.add_node(monitor)
+    code = 2
+    try:
+        pp = dict(plant_params or {})
+        wait_for = [T.STATE, T.CONTACT, T.STEP_SUMMARY]
+        if steps:
+            pp["n_steps"] = int(steps)
+        if transport_mode:
+            pp["transport.mode"] = transport_mode
+        print(f"bringup: {scenario} ({n_steps} steps, {transport_mode or 'lockstep'}"
+              f"{', namespace ' + ns if ns else ''}) on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}",
+              file=out, flush=True)
+        if record:
+            cmd = recorder_command(record, ns, env)
+            if cmd is None:
+                print("bringup: --record: the recorder node is not available", file=sys.stderr)
+                return 2
+            procs.append(NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out))
+            wait_for = [f"{t}:2" for t in RECORDER_TOPICS]
+        pp["transport.wait_for"] = wait_for
+        params_file = params_file_for(scenario, tmp.name, ns, plant=pp)
+        plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
+                            env=env, stdout=child_out, stderr=child_out)
+        procs.append(plant)
+        ctrl = NodeProcess("controller", executable("controller")
+                           + ros_args(params_file, ns, clock_remap=True),
+                           env=env, stdout=child_out, stderr=child_out)
+        procs.append(ctrl)
+        # the plant waits (transport.wait_for) for this process and the controller
+        out.write(header() + "\n")
+        out.flush()
+        t_run = time.monotonic()
+        while True:
+            executor.spin_once(timeout_sec=0.05)
+            if stop:
+                print(f"bringup: {stop.name}: stopping the nodes", file=sys.stderr)
+                break
+            if monitor.final is not None or plant.poll() is not None:
+                break
+            if not monitor.plant_matched() and time.monotonic() - t_run > 60:
+                print("bringup: the plant was not discovered in 60 s", file=sys.stderr)
+                break
+            if ctrl.poll() is not None and ctrl.returncode != 0:
+                print(f"bringup: the controller exited with status {ctrl.returncode}",
+                      file=sys.stderr)
+                # the plant notices (command timeout) and ends the episode itself
+                ctrl = None
+                procs = [p for p in procs if p.name != "controller"]
+            if timeout is not None and time.monotonic() - t_run > timeout:
+                print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
+                break
+        # let the plant finish on its own, collect the last summaries and the final status
+        deadline = time.monotonic() + (10.0 if not stop else 0.0)
+        while plant.poll() is None and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        stop_all(procs)
+        for _ in range(10):
+            executor.spin_once(timeout_sec=0.01)
+        final = monitor.final
+        rc = plant.returncode
+        code = rc if rc in (0, 1, 2) else 2
+        if final is not None:
+            print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
+                  f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
+                  f"{final.wall_time:.2f} s ({final.mode}); commands: {final.commands_late} late, "
+                  f"{final.commands_missing} missing, {final.commands_refused} refused",
+                  file=out, flush=True)
+        else:
+            print(f"\nbringup: the plant exited with status {rc} without a final status",
+                  file=out, flush=True)
+        if csv:
+            write_csv(results, csv)
+            print(f"per-step table written to {csv}", file=out)
+        return code
+    finally:
+        stop_all(procs, grace=3.0)
+        if child_out is not None:
+            child_out.close()
+        executor.shutdown()
+        monitor.destroy_node()
+        shutdown_rclpy()
+        tmp.cleanup()
+
+
+def add_arguments(p: argparse.ArgumentParser):
+    p.add_argument("scenario", nargs="?", default=None,
+                   help="scenario parameter file (default: config/default.yaml)")
+    p.add_argument("--steps", type=int, help="override n_steps")
+    p.add_argument("--transport", choices=["lockstep", "realtime"],
+                   help="transport.mode of the plant (default: lockstep)")
+    p.add_argument("--namespace", default="", help="run the simulation under this namespace")
+    p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: $ROS_DOMAIN_ID, "
+                   "else a private one derived from the PID)")
+    p.add_argument("--every", type=int, default=1, help="print every n-th step")
+    p.add_argument("--csv", help="also write the per-step table to this CSV file")
+    p.add_argument("--record", metavar="BAG", help="also record the run (recorder node)")
+    p.add_argument("--timeout", type=float, help="stop after this many seconds of wall time")
+    p.add_argument("--quiet", action="store_true", help="hide the nodes' log output")
+
+
+def run_args(args) -> int:
+    return bringup(args.scenario, namespace=args.namespace, transport_mode=args.transport,
+                   steps=args.steps, domain_id=args.domain_id, every=args.every, csv=args.csv,
+                   record=args.record, timeout=args.timeout, quiet=args.quiet)
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    p = argparse.ArgumentParser(prog="bringup", description=__doc__.splitlines()[0])
+    add_arguments(p)
+    # ignore --ros-args ... as `ros2 run` may pass them
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--ros-args" in argv:
+        argv = argv[:argv.index("--ros-args")]
+    return run_args(p.parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

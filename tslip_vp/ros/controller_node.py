@@ -1,0 +1,196 @@
+"""The controller node (`ros2 run tslip_vp controller`): VP control over DDS.
+
+Wraps tslip_vp.core.engine.Controller. It answers every State k with a
+HipTorqueCommand(tick=k) (the sampled VP law; 0 in flight). At tick 0 it builds
+the controller from that state (the initial apex) and also sends the configured
+touch-down command for step 0; at an apex tick (a state whose step index
+increased) it first applies the apex laws to the APEX ContactEvent of that step
+and sends the TouchdownCommand, then the hip torque with the new VP. State and
+contact topics arrive in any order: states are queued and answered in tick
+order, each apex state once its APEX event is there. It exits when the plant's
+final EpisodeStatus arrives (or on Ctrl-C / SIGTERM).
+
+Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
+(every ControllerParams field) sections of a scenario file; use_sim_time
+(default true: it follows the plant's clock); transport.executor (events | single).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from collections import deque
+from typing import Dict
+
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from tslip_vp_msgs.msg import ContactEvent, EpisodeStatus, HipTorqueCommand, State, TouchdownCommand
+
+from ..config import scenario_from_sections, unflatten
+from ..core import layout as L
+from ..core.apex import ApexInfo
+from ..core.engine import Controller
+from ..core.params import ParameterError
+from . import topics as T
+from .common import (StopFlag, controller_defaults, declare, describe_error, init_rclpy,
+                     locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
+from .convert import command_to_touchdown, contact_to_apex, state_to_obs
+
+TRANSPORT_DEFAULTS = {"transport.executor": "events"}
+RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
+
+
+class ControllerNode(Node):
+    def __init__(self):
+        super().__init__("controller")
+        if "use_sim_time" not in overridden_names(self):
+            self.set_parameters([Parameter("use_sim_time", value=True)])
+        self._shared, self._ctrl = shared_defaults(), controller_defaults()
+        declare(self, self._shared)
+        declare(self, self._ctrl)
+        declare(self, TRANSPORT_DEFAULTS)
+        known = set(self._shared) | set(self._ctrl) | set(TRANSPORT_DEFAULTS) | RCLPY_PARAMETERS
+        unknown = sorted(n for n in overridden_names(self)
+                         if n not in known and not n.startswith("qos_overrides."))
+        if unknown:
+            raise ParameterError(f"unknown controller parameter{'s' if len(unknown) > 1 else ''} "
+                                 f"{', '.join(repr(u) for u in unknown)}")
+        self.cp, self.d_hip = self._build()
+        self.executor_kind = self.get_parameter("transport.executor").value
+        if self.executor_kind not in ("events", "single"):
+            raise ParameterError(f"parameter 'transport.executor' = {self.executor_kind!r} "
+                                 "is not one of ['events', 'single']")
+
+        self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
+        self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
+        self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
+        self.create_subscription(ContactEvent, T.CONTACT, self._on_contact, T.STREAM_QOS)
+        self.create_subscription(EpisodeStatus, T.EPISODE_STATUS, self._on_status, T.STATUS_QOS)
+        self.ctrl = None
+        self.last_step = -1
+        self.queue = deque()                     # (tick, obs, stamp) in arrival (= tick) order
+        self.apex: Dict[int, ApexInfo] = {}      # step -> APEX event not yet used
+        self.outbox = []                         # answers held until the plant is matched
+        self.matched = False
+        self.finished = False
+        self.final = None
+        self._hip_msg = HipTorqueCommand()
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _build(self, changes=None):
+        shared = unflatten(param_values(self, self._shared, changes))
+        ctrl = param_values(self, self._ctrl, changes)
+        try:
+            sc = scenario_from_sections(shared, {}, ctrl)
+        except (ParameterError, TypeError) as e:
+            group = locate_parameter_error(shared, {}, {})
+            raise ParameterError(describe_error(e, group)) from None
+        return sc.controller, sc.model.d_hip
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        changes = {p.name: p.value for p in params}
+        try:
+            cp, d_hip = self._build(changes)
+        except ParameterError as e:
+            return SetParametersResult(successful=False, reason=str(e))
+        fixed = sorted(set(changes) - RCLPY_PARAMETERS)
+        if fixed and self.ctrl is not None:
+            return SetParametersResult(successful=False, reason=(
+                f"the episode is running: {', '.join(repr(n) for n in fixed)} "
+                f"{'is' if len(fixed) == 1 else 'are'} fixed for the episode"))
+        self.cp, self.d_hip = cp, d_hip
+        return SetParametersResult(successful=True)
+
+    # -- answers ------------------------------------------------------------------
+    def _send(self, pub, msg):
+        if self.matched:
+            pub.publish(msg)
+            return
+        self.outbox.append((pub, msg))
+        self.flush_outbox()
+
+    def flush_outbox(self):
+        """Hold answers until both command publishers are matched with the plant."""
+        if not self.matched:
+            if self.pub_hip.get_subscription_count() < 1 or self.pub_td.get_subscription_count() < 1:
+                return
+            self.matched = True
+        for pub, msg in self.outbox:
+            pub.publish(msg)
+        self.outbox.clear()
+
+    def _on_state(self, msg: State):
+        if self.finished:
+            return
+        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp))
+        self._drain()
+
+    def _on_contact(self, msg: ContactEvent):
+        if msg.type == ContactEvent.APEX and not self.finished:
+            self.apex[msg.step] = contact_to_apex(msg)
+            self._drain()
+
+    def _drain(self):
+        q = self.queue
+        while q:
+            tick, obs, stamp = q[0]
+            step = int(obs[L.O_STEP])
+            if self.ctrl is None:
+                if tick != 0:
+                    self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
+                                              "not match the in-process engine")
+                self.ctrl = Controller(self.cp, self.d_hip, obs)
+                self.last_step = step
+                self._send(self.pub_td, command_to_touchdown(self.ctrl.command, tick, stamp))
+            elif step > self.last_step:
+                a = self.apex.pop(step, None)
+                if a is None:
+                    return                   # the APEX event of this step is not here yet
+                cmd = self.ctrl.on_apex(a)
+                self.last_step = step
+                self._send(self.pub_td, command_to_touchdown(cmd, tick, stamp))
+            m = self._hip_msg if self.matched else HipTorqueCommand()
+            m.header.stamp = stamp
+            m.tick = tick
+            m.torque = self.ctrl.hip_torque(obs)
+            self._send(self.pub_hip, m)
+            q.popleft()
+
+    def _on_status(self, msg: EpisodeStatus):
+        if msg.final and not self.finished:
+            self.finished = True
+            self.final = msg
+            self.get_logger().info(f"episode ended: {msg.status}"
+                                   f"{': ' + msg.reason if msg.reason else ''} "
+                                   f"({msg.steps} steps, {msg.ticks} ticks)")
+
+
+def main(args=None) -> int:
+    import rclpy
+    stop = StopFlag()
+    init_rclpy(args if args is not None else sys.argv)
+    node = executor = None
+    try:
+        try:
+            node = ControllerNode()
+            executor = make_executor(node.executor_kind)
+        except ParameterError as e:
+            rclpy.logging.get_logger("controller").fatal(str(e))
+            return 2
+        executor.add_node(node)
+        while not node.finished and not stop:
+            executor.spin_once(timeout_sec=0.05)
+            if node.outbox:
+                node.flush_outbox()
+        return 0
+    finally:
+        if executor is not None:
+            executor.shutdown()
+        if node is not None:
+            node.destroy_node()
+        shutdown_rclpy()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

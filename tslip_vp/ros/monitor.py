@@ -1,0 +1,126 @@
+"""A node that watches one simulation: step summaries and the episode status (bringup), and
+optionally every state, contact event and refusal (tests, benchmarks)."""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Callable, List, Optional
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from tslip_vp_msgs.msg import CommandRefusal, ContactEvent, EpisodeStatus, State, StepSummary
+
+from . import topics as T
+
+# reader side: keep everything the plant's writer delivers
+KEEP_ALL = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+KEEP_ALL_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class EpisodeMonitor(Node):
+    def __init__(self, name: str = "monitor", namespace: str = "", streams: bool = False,
+                 on_summary: Optional[Callable[[StepSummary], None]] = None, **kw):
+        super().__init__(name, namespace=namespace or None, **kw)
+        self.summaries: List[StepSummary] = []
+        self.statuses: List[EpisodeStatus] = []
+        self.states: List[State] = []
+        self.contacts: List[ContactEvent] = []
+        self.refusals: List[CommandRefusal] = []
+        self.final: Optional[EpisodeStatus] = None
+        self.on_summary = on_summary
+        self.cond = threading.Condition()
+        self.sub_summary = self.create_subscription(StepSummary, T.STEP_SUMMARY, self._on_summary,
+                                                    KEEP_ALL_LATCHED)
+        self.sub_status = self.create_subscription(EpisodeStatus, T.EPISODE_STATUS,
+                                                   self._on_status, T.STATUS_QOS)
+        self.sub_state = self.sub_contact = None
+        if streams:
+            self.sub_state = self.create_subscription(State, T.STATE, self._store(self.states),
+                                                      KEEP_ALL)
+            self.sub_contact = self.create_subscription(ContactEvent, T.CONTACT,
+                                                        self._store(self.contacts), KEEP_ALL)
+            self.create_subscription(CommandRefusal, T.COMMAND_REFUSALS,
+                                     self._store(self.refusals), KEEP_ALL)
+
+    def _store(self, into: list):
+        def cb(msg):
+            with self.cond:
+                into.append(msg)
+                self.cond.notify_all()
+        return cb
+
+    def _on_summary(self, msg: StepSummary):
+        with self.cond:
+            self.summaries.append(msg)
+            self.cond.notify_all()
+        if self.on_summary is not None:
+            self.on_summary(msg)
+
+    def _on_status(self, msg: EpisodeStatus):
+        with self.cond:
+            self.statuses.append(msg)
+            if msg.final:
+                self.final = msg
+            self.cond.notify_all()
+
+    def plant_matched(self) -> bool:
+        """The plant's step_summary and episode_status publishers are discovered."""
+        return (self.sub_summary.get_publisher_count() > 0
+                and self.sub_status.get_publisher_count() > 0)
+
+    def wait_for(self, pred: Callable[[], bool], timeout: float) -> bool:
+        """Wait (for a background executor to deliver) until pred() holds."""
+        deadline = time.monotonic() + timeout
+        with self.cond:
+            while not pred():
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self.cond.wait(min(left, 0.1))
+        return True
+
+
+class BackgroundSpin:
+    """Spin nodes of their own rclpy context in a thread (tests, benchmarks)."""
+
+    def __init__(self, domain_id: int):
+        import rclpy
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self._thread = None
+        self.nodes = []
+
+    def add(self, node):
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def start(self):
+        self._thread = threading.Thread(target=self._spin, daemon=True)
+        self._thread.start()
+        return self
+
+    def _spin(self):
+        from rclpy.executors import ExternalShutdownException
+        try:
+            while self.context.ok():
+                self.executor.spin_once(timeout_sec=0.05)
+        except (ExternalShutdownException, Exception):
+            pass
+
+    def close(self):
+        self.context.try_shutdown()
+        if self._thread is not None:
+            self._thread.join(5)
+        for n in self.nodes:
+            try:
+                n.destroy_node()
+            except Exception:
+                pass
+        self.executor.shutdown()

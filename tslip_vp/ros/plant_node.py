@@ -1,0 +1,487 @@
+"""The plant node (`ros2 run tslip_vp plant`): the TSLIP plant over DDS.
+
+Wraps tslip_vp.core.engine.Plant, built without a command: at tick 0 it
+awaits the controller's touch-down command for step 0. Per tick k it publishes
+the contact events of tick k, their step summaries, /clock and the state k,
+then integrates k -> k+1 once the commands due for tick k are there (lockstep)
+or when the wall clock says so (realtime). The protocol is written down in
+msg_defs/tslip_vp_msgs/CONTRACT.md.
+
+Parameters: the `/**` (model.*) and `plant` (n_steps, sim.*, terrain.*,
+initial.*) sections of a scenario file, plus transport.*:
+
+  transport.mode               lockstep (default) | realtime
+  transport.command_timeout    [s] lockstep: end with an error after waiting this long for a
+                               valid command; realtime: a held command older than this is
+                               replaced by zero hip torque (default 5.0)
+  transport.wait_log           [s] lockstep: log (and publish a WAITING status) after waiting
+                               this long for a command (default 1.0)
+  transport.discovery_timeout  [s] give up if the controller is not discovered (default 30.0)
+  transport.wait_for           topics of this node that must have subscribers before tick 0,
+                               "name" or "name:count" (default ["state", "contact"])
+  transport.executor           events (rclpy's EventsExecutor, default) | single
+
+Exit status: 0 completed, 1 fall or damping limit, 2 error (invalid parameter,
+command timeout, discovery timeout, interrupted).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from typing import Dict, List, Optional
+
+import rclpy
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.duration import Duration
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+from tslip_vp_msgs.msg import (CommandRefusal, ContactEvent, EpisodeStatus, HipTorqueCommand, State,
+                               StepSummary, TouchdownCommand)
+
+from ..config import PLANT_GROUPS, scenario_from_sections, unflatten
+from ..core import layout as L
+from ..core.apex import Command
+from ..core.engine import CommandRefused, Event, Plant, Scenario
+from ..core.params import ParameterError
+from . import topics as T
+from .common import (StopFlag, declare, describe_error, init_rclpy, locate_parameter_error,
+                     make_executor, overridden_names, param_values, plant_defaults, shared_defaults,
+                     shutdown_rclpy)
+from .convert import (event_to_contact, fill_state, result_to_summary, tick_stamp,
+                      touchdown_to_command)
+
+TRANSPORT_DEFAULTS = {
+    "transport.mode": "lockstep",
+    "transport.command_timeout": 5.0,
+    "transport.wait_log": 1.0,
+    "transport.discovery_timeout": 30.0,
+    "transport.wait_for": [T.STATE, T.CONTACT],
+    "transport.executor": "events",
+}
+# may change while an episode runs; everything else is fixed for the episode
+RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log"}
+# parameters rclpy declares itself
+RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
+
+
+def check_transport(t: Dict[str, object]) -> None:
+    """Validate the transport.* values (ParameterError names the parameter)."""
+    if t["transport.mode"] not in ("lockstep", "realtime"):
+        raise ParameterError(f"parameter 'transport.mode' = {t['transport.mode']!r} "
+                             "is not one of ['lockstep', 'realtime']")
+    for n in ("transport.command_timeout", "transport.wait_log", "transport.discovery_timeout"):
+        v = t[n]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or v != v \
+                or v == float("inf"):
+            raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
+    if t["transport.executor"] not in ("events", "single"):
+        raise ParameterError(f"parameter 'transport.executor' = {t['transport.executor']!r} "
+                             "is not one of ['events', 'single']")
+    parse_wait_for(t["transport.wait_for"])
+
+
+def _check_sampled(sc: Scenario):
+    if sc.sim.mode != "sampled":
+        raise ParameterError(f"parameter 'sim.mode' = {sc.sim.mode!r}: the plant node runs "
+                             "'sampled' only (the continuous mode is in-process: ./tslip-vp simulate)")
+
+
+def parse_wait_for(items) -> List[tuple]:
+    out = []
+    own = {T.STATE, T.CONTACT, T.STEP_SUMMARY, T.EPISODE_STATUS, T.COMMAND_REFUSALS, T.CLOCK}
+    for item in list(items or []):
+        name, _, count = str(item).partition(":")
+        try:
+            n = int(count) if count else 1
+        except ValueError:
+            n = -1
+        if name not in own or n < 1:
+            raise ParameterError(f"parameter 'transport.wait_for' entry {item!r} must be 'topic' or "
+                                 f"'topic:count' with a topic of the plant {sorted(own)} and count >= 1")
+        out.append((name, n))
+    return out
+
+
+class PlantNode(Node):
+    def __init__(self):
+        super().__init__("plant")
+        self._shared, self._plant = shared_defaults(), plant_defaults()
+        declare(self, self._shared)
+        declare(self, self._plant)
+        declare(self, TRANSPORT_DEFAULTS)
+        known = set(self._shared) | set(self._plant) | set(TRANSPORT_DEFAULTS) | RCLPY_PARAMETERS
+        unknown = sorted(n for n in overridden_names(self)
+                         if n not in known and not n.startswith("qos_overrides."))
+        if unknown:
+            raise ParameterError(f"unknown plant parameter{'s' if len(unknown) > 1 else ''} "
+                                 f"{', '.join(repr(u) for u in unknown)}")
+        self.scenario = self._build_scenario()
+        _check_sampled(self.scenario)
+        self.transport = self._transport()
+        check_transport(self.transport)
+        self.mode = self.transport["transport.mode"]
+        self.rate = self.scenario.sim.control_rate
+
+        self.pub_clock = self.create_publisher(Clock, T.CLOCK, T.CLOCK_QOS)
+        self.pub_state = self.create_publisher(State, T.STATE, T.STREAM_QOS)
+        self.pub_contact = self.create_publisher(ContactEvent, T.CONTACT, T.STREAM_QOS)
+        self.pub_summary = self.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
+        self.pub_status = self.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
+        self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, T.REFUSAL_QOS)
+        self.sub_hip = self.create_subscription(HipTorqueCommand, T.HIP_TORQUE, self._on_hip,
+                                                T.COMMAND_QOS)
+        self.sub_td = self.create_subscription(TouchdownCommand, T.TOUCHDOWN, self._on_touchdown,
+                                               T.COMMAND_QOS)
+        self._own_pubs = {T.STATE: self.pub_state, T.CONTACT: self.pub_contact,
+                          T.STEP_SUMMARY: self.pub_summary, T.EPISODE_STATUS: self.pub_status,
+                          T.COMMAND_REFUSALS: self.pub_refusal, T.CLOCK: self.pub_clock}
+        self._new_episode()
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self._publish_status("starting", "waiting for the controller")
+
+    # -- parameters ------------------------------------------------------------
+    def _sections(self, changes=None):
+        shared = unflatten(param_values(self, self._shared, changes))
+        plant = unflatten(param_values(self, self._plant, changes))
+        return shared, plant
+
+    def _build_scenario(self, changes=None) -> Scenario:
+        shared, plant = self._sections(changes)
+        try:
+            return scenario_from_sections(shared, plant, {})
+        except (ParameterError, TypeError) as e:
+            group = locate_parameter_error(shared, plant, PLANT_GROUPS)
+            raise ParameterError(describe_error(e, group)) from None
+
+    def _transport(self, changes=None) -> Dict[str, object]:
+        return param_values(self, TRANSPORT_DEFAULTS, changes)
+
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        changes = {p.name: p.value for p in params}
+        try:
+            if set(changes) - RCLPY_PARAMETERS - set(TRANSPORT_DEFAULTS):
+                sc = self._build_scenario(changes)
+                _check_sampled(sc)
+            else:
+                sc = None
+            check_transport(self._transport(changes))
+        except ParameterError as e:
+            self.get_logger().warning(f"parameter change refused: {e}")
+            return SetParametersResult(successful=False, reason=str(e))
+        fixed = sorted(set(changes) - RUNTIME_PARAMETERS - RCLPY_PARAMETERS)
+        if fixed and self.started:
+            reason = (f"the episode is running: {', '.join(repr(n) for n in fixed)} "
+                      f"{'is' if len(fixed) == 1 else 'are'} fixed for the episode (at run time "
+                      f"only {', '.join(sorted(RUNTIME_PARAMETERS))} may change)")
+            self.get_logger().warning(f"parameter change refused: {reason}")
+            return SetParametersResult(successful=False, reason=reason)
+        self.transport = self._transport(changes)
+        if not self.started:
+            self.mode = self.transport["transport.mode"]
+            if sc is not None:
+                self.scenario = sc
+                self.rate = sc.sim.control_rate
+                self._new_episode()
+        return SetParametersResult(successful=True)
+
+    # -- episode ------------------------------------------------------------------
+    def _new_episode(self):
+        sc = self.scenario
+        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        self.hip: Dict[int, float] = {}            # tick -> valid torque
+        self.td: Dict[int, Command] = {}           # tick -> touch-down command
+        self.steps_done = 0
+        self.started = False
+        self.finished = False
+        self.final_status, self.final_reason = "", ""
+        self.n_received = self.n_late = self.n_missing = self.n_refused = 0
+        self.t_start = None
+        self._tick_wall = 0.0          # wall time when state k was published
+        self._wait_logged = False
+        self._held_tau, self._held_tick, self._held_wall = 0.0, -1, 0.0
+        self._last_cmd: Optional[Command] = None
+        self._state_msg = State()
+        self._clock_msg = Clock()
+
+    def discovery_missing(self) -> List[str]:
+        """What is not matched yet: subscribers of the listed topics, the command publishers."""
+        missing = []
+        for name, n in parse_wait_for(self.transport["transport.wait_for"]):
+            if self._own_pubs[name].get_subscription_count() < n:
+                missing.append(f"{n} subscriber{'s' if n > 1 else ''} on '{name}'")
+        if self.sub_hip.get_publisher_count() < 1:
+            missing.append(f"a publisher on '{T.HIP_TORQUE}'")
+        if self.sub_td.get_publisher_count() < 1:
+            missing.append(f"a publisher on '{T.TOUCHDOWN}'")
+        return missing
+
+    def start(self):
+        """Tick 0: publish the initial state; the controller answers it."""
+        self.started = True
+        self.t_start = time.monotonic()
+        self._publish_status("running", "")
+        self._publish_tick([])
+
+    def _publish_tick(self, events: List[Event]):
+        p, rate = self.plant, self.rate
+        for ev in events:
+            self.pub_contact.publish(event_to_contact(ev, rate))
+            if ev.step_result is not None:
+                self.pub_summary.publish(result_to_summary(ev.step_result,
+                                                           tick_stamp(_stamp(), ev.tick, rate)))
+            if ev.type == L.EV_APEX:
+                self.steps_done += 1
+        tick_stamp(self._clock_msg.clock, p.k, rate)
+        self.pub_clock.publish(self._clock_msg)
+        self.pub_state.publish(fill_state(self._state_msg, p.observation(), p.k, rate))
+        self._tick_wall = time.monotonic()
+        self._wait_logged = False
+        if p.done:
+            self.finish(p.status, p.reason)
+        elif self.steps_done >= self.scenario.n_steps:
+            self.finish("completed", "")
+
+    # -- commands -------------------------------------------------------------------
+    def _refuse(self, command: int, tick: int, step: int, reason: str):
+        self.n_refused += 1
+        m = CommandRefusal()
+        tick_stamp(m.header.stamp, self.plant.k, self.rate)
+        m.command, m.tick, m.step, m.plant_tick, m.reason = command, tick, step, self.plant.k, reason
+        self.pub_refusal.publish(m)
+        self.get_logger().error(f"refused {'hip torque' if command == 0 else 'touch-down'} command "
+                                f"for tick {tick}: {reason}")
+
+    def _on_hip(self, msg: HipTorqueCommand):
+        if self.finished or not self.started:
+            return
+        self.n_received += 1
+        k, tick, tau = self.plant.k, msg.tick, msg.torque
+        try:
+            self.plant.validate_torque(tau)
+        except CommandRefused as e:
+            self._refuse(CommandRefusal.HIP_TORQUE, tick, self.plant.step, str(e))
+            return
+        if tick < k:
+            self.n_late += 1
+            if self.mode == "realtime" and tick > self._held_tick:
+                self._hold(tau, tick)
+            return
+        self.hip.setdefault(tick, tau)
+        if self.mode == "lockstep" and tick == k:
+            self._try_advance()
+
+    def _on_touchdown(self, msg: TouchdownCommand):
+        if self.finished or not self.started:
+            return
+        self.n_received += 1
+        p, tick = self.plant, msg.tick
+        c = touchdown_to_command(msg)
+        if tick < p.k:
+            self.n_late += 1
+            return
+        if tick == p.k:
+            try:
+                if not p.awaiting_command:
+                    raise CommandRefused(f"no touch-down command is due (step {p.step})")
+                p.validate_command(c)
+            except CommandRefused as e:
+                self._refuse(CommandRefusal.TOUCHDOWN, tick, c.step, str(e))
+                return
+        self.td.setdefault(tick, c)
+        if self.mode == "lockstep" and tick == p.k:
+            self._try_advance()
+
+    def _try_advance(self):
+        """Lockstep: integrate tick k once every command due for it is there."""
+        p = self.plant
+        k = p.k
+        if self.finished:
+            return
+        if p.awaiting_command:
+            c = self.td.get(k)
+            if c is None:
+                return
+            try:
+                p.apply_command(c)
+            except CommandRefused as e:
+                del self.td[k]
+                self._refuse(CommandRefusal.TOUCHDOWN, k, c.step, str(e))
+                return
+        tau = self.hip.get(k)
+        if tau is None:
+            return
+        events = p.tick(tau)
+        self.hip.pop(k, None)
+        self.td.pop(k, None)
+        self._publish_tick(events)
+
+    def _hold(self, tau: float, tick: int):
+        self._held_tau, self._held_tick, self._held_wall = tau, tick, time.monotonic()
+
+    def realtime_tick(self):
+        """Realtime: integrate tick k now, with what has arrived (the hold rule)."""
+        p = self.plant
+        k = p.k
+        now = time.monotonic()
+        if p.awaiting_command:
+            c = self.td.pop(k, None)
+            if c is not None:
+                p.apply_command(c)            # validated on receipt
+            elif self._last_cmd is not None:
+                # late or missing: hold the last command, re-issued for the new step
+                self.n_missing += 1
+                c = Command(p.step, self._last_cmd.theta_td, self._last_cmd.r_vp,
+                            self._last_cmd.theta_vp, self._last_cmd.vp_frame)
+                p.apply_command(c)
+            else:
+                return False                  # step 0: nothing to hold, wait for it
+            self._last_cmd = c
+        tau = self.hip.pop(k, None)
+        if tau is not None:
+            self._hold(tau, k)
+        else:
+            self.n_missing += 1
+            timeout = self.transport["transport.command_timeout"]
+            tau = self._held_tau if (self._held_tick >= 0
+                                     and now - self._held_wall <= timeout) else 0.0
+        for old in [t for t in self.hip if t < k]:
+            del self.hip[old]
+        for old in [t for t in self.td if t <= k]:
+            del self.td[old]
+        events = p.tick(tau)
+        self._publish_tick(events)
+        return True
+
+    # -- waiting and the end --------------------------------------------------------
+    def waiting_for(self) -> str:
+        p, k = self.plant, self.plant.k
+        what = []
+        if k not in self.hip:
+            what.append(f"the hip torque command for tick {k}")
+        if p.awaiting_command and k not in self.td:
+            what.append(f"the touch-down command for step {p.step} (tick {k})")
+        return " and ".join(what) or f"the commands for tick {k}"
+
+    def check_wait(self, now: float):
+        """Lockstep: log a long wait, end the episode after transport.command_timeout."""
+        if self.finished or not self.started:
+            return
+        waited = now - self._tick_wall
+        timeout = self.transport["transport.command_timeout"]
+        if waited > timeout:
+            self.finish("error", f"no valid command within transport.command_timeout = {timeout} s: "
+                                 f"waited for {self.waiting_for()}")
+        elif waited > self.transport["transport.wait_log"] and not self._wait_logged:
+            self._wait_logged = True
+            self.get_logger().warning(f"waiting for {self.waiting_for()} ({waited:.1f} s, "
+                                      f"timeout {timeout} s)")
+            self._publish_status("waiting", f"waiting for {self.waiting_for()}")
+
+    def finish(self, status: str, reason: str):
+        if self.finished:
+            return
+        self.finished = True
+        self.final_status, self.final_reason = status, reason
+        self._publish_status(status, reason, final=True)
+        p = self.plant
+        wall = time.monotonic() - self.t_start if self.t_start is not None else 0.0
+        text = (f"plant: {status}{': ' + reason if reason else ''} after {self.steps_done} steps, "
+                f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall ({self.mode}"
+                f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
+                f"{self.n_received} received, {self.n_late} late, {self.n_missing} missing, "
+                f"{self.n_refused} refused")
+        (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
+
+    def _publish_status(self, status: str, reason: str, final: bool = False):
+        m = EpisodeStatus()
+        tick_stamp(m.header.stamp, self.plant.k, self.rate)
+        m.code = T.STATUS_CODES[status]
+        m.status, m.reason, m.final, m.mode = status, reason, final, self.mode
+        m.steps, m.ticks, m.sim_time = self.steps_done, self.plant.k, float(self.plant.S[L.T])
+        m.wall_time = time.monotonic() - self.t_start if self.t_start is not None else 0.0
+        m.commands_received, m.commands_late = self.n_received, self.n_late
+        m.commands_missing, m.commands_refused = self.n_missing, self.n_refused
+        self.pub_status.publish(m)
+
+    def flush(self, timeout: float = 2.0):
+        """Wait until the last messages are acknowledged by every reader."""
+        for pub in (self.pub_status, self.pub_summary, self.pub_state, self.pub_contact):
+            try:
+                pub.wait_for_all_acked(Duration(seconds=timeout))
+            except Exception:
+                pass
+
+
+def _stamp():
+    from builtin_interfaces.msg import Time
+    return Time()
+
+
+def run(node: PlantNode, executor, stop: StopFlag) -> int:
+    log = node.get_logger()
+    t0 = time.monotonic()
+    dt = node.transport["transport.discovery_timeout"]
+    while not stop:
+        missing = node.discovery_missing()
+        if not missing:
+            break
+        if time.monotonic() - t0 > dt:
+            node.finish("error", f"discovery timeout after {dt} s: no {', no '.join(missing)}")
+            return 2
+        executor.spin_once(timeout_sec=0.05)
+    if stop:
+        node.finish("error", f"interrupted by {stop.name} before tick 0")
+        return 2
+    log.info(f"discovered the controller after {time.monotonic() - t0:.2f} s; "
+             f"running {node.scenario.n_steps} steps ({node.mode})")
+    node.start()
+    if node.mode == "lockstep":
+        while not node.finished and not stop:
+            executor.spin_once(timeout_sec=0.05)
+            node.check_wait(time.monotonic())
+    else:
+        period = 1.0 / node.rate
+        # step 0 needs its touch-down command before the first tick
+        while not node.finished and not stop and node.plant.awaiting_command \
+                and node.plant.k == 0 and 0 not in node.td:
+            executor.spin_once(timeout_sec=0.05)
+            node.check_wait(time.monotonic())
+        deadline = time.monotonic()
+        while not node.finished and not stop:
+            now = time.monotonic()
+            if now >= deadline:
+                node.realtime_tick()
+                deadline += period
+            else:
+                executor.spin_once(timeout_sec=deadline - now)
+    if stop and not node.finished:
+        node.finish("error", f"interrupted by {stop.name}")
+    return T.EXIT_CODES[node.final_status]
+
+
+def main(args=None) -> int:
+    stop = StopFlag()
+    init_rclpy(args if args is not None else sys.argv)
+    node = executor = None
+    try:
+        try:
+            node = PlantNode()
+            executor = make_executor(node.transport["transport.executor"])
+        except ParameterError as e:
+            rclpy.logging.get_logger("plant").fatal(str(e))
+            return 2
+        executor.add_node(node)
+        code = run(node, executor, stop)
+        node.flush()
+        return code
+    finally:
+        if executor is not None:
+            executor.shutdown()
+        if node is not None:
+            node.destroy_node()
+        shutdown_rclpy()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

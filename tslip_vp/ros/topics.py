@@ -1,0 +1,47 @@
+"""Topic names and QoS profiles of the node suite (msg_defs/tslip_vp_msgs/CONTRACT.md).
+
+All names are relative: a namespace (`-r __ns:=/sim1`) puts a whole simulation
+under /sim1/... . The plant publishes `clock` relative too; a controller with
+use_sim_time subscribes the absolute /clock, so in a namespace it is started
+with `-r /clock:=/sim1/clock` (bringup does this).
+"""
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+CLOCK = "clock"
+STATE = "state"
+CONTACT = "contact"
+STEP_SUMMARY = "step_summary"
+EPISODE_STATUS = "episode_status"
+COMMAND_REFUSALS = "command_refusals"
+HIP_TORQUE = "hip_torque"
+TOUCHDOWN = "touchdown"
+
+# Plant -> controller data and controller -> plant commands: RELIABLE, volatile,
+# deep enough that a reader lagging a few hundred ticks (a recorder, a test)
+# loses nothing.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+# /clock: RELIABLE writer (serves rclpy's BEST_EFFORT TimeSource reader too)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+# Latched: late joiners get the latest status.
+STATUS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# Step summaries are few; latched with a deep history so a late reader still
+# gets every step of the episode.
+SUMMARY_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+REFUSAL_QOS = COMMAND_QOS
+
+# EpisodeStatus codes <-> names, and the plant's exit status for each final code
+STATUS_NAMES = {0: "starting", 1: "running", 2: "waiting", 3: "completed", 4: "fall",
+                5: "damping_limit", 6: "error"}
+STATUS_CODES = {v: k for k, v in STATUS_NAMES.items()}
+EXIT_CODES = {"completed": 0, "fall": 1, "damping_limit": 1, "error": 2}
