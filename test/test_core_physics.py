@@ -138,7 +138,7 @@ def test_grf_passes_through_vp_in_continuous_mode():
         t = 0.0
         while S[L.STEP] < 1 and not S[L.DONE] > 0.5:
             t += 1.7e-3
-            K.advance(S, P, Q, E, t, True)
+            K.advance(S, P, Q, E, plant.W, t, True)
             K.observe(S, P, obs)
             if obs[L.O_PHASE] > 0.5 and obs[L.O_GY] > 1.0:
                 vx, vy = vp_position(obs[L.O_X], obs[L.O_Y], obs[L.O_TH], r, 0.05, frame)

@@ -69,6 +69,7 @@ class Plant:
         self.S = np.zeros(L.N_S)
         self.Q = np.zeros(L.N_S)
         self.E = np.zeros((L.MAX_EVENTS, L.N_E))
+        self.W = K.work_arrays()
         self._obs = np.zeros(L.N_O)
         S = self.S
         S[L.X], S[L.Y], S[L.TH] = initial.x, initial.y, initial.theta
@@ -88,9 +89,7 @@ class Plant:
 
     # -- commands ---------------------------------------------------------
     def _set_command(self, c: Command):
-        S = self.S
-        S[L.THTD], S[L.RVP], S[L.THVP], S[L.VPFRAME] = c.theta_td, c.r_vp, c.theta_vp, c.vp_frame
-        S[L.AWAIT] = 0.0
+        K.set_command(self.S, c.theta_td, c.r_vp, c.theta_vp, c.vp_frame)
 
     @property
     def awaiting_command(self) -> bool:
@@ -144,7 +143,7 @@ class Plant:
         if self.awaiting_command:
             raise CommandRefused(f"the touch-down command for step {self.step} has not been applied")
         self.validate_torque(tau)
-        n = K.tick(self.S, self.P, self.Q, self.E, (self.k + 1) * self.sim.period, tau)
+        n = K.tick(self.S, self.P, self.Q, self.E, self.W, (self.k + 1) * self.sim.period, tau)
         self.k += 1
         return self._events(n)
 
@@ -152,7 +151,7 @@ class Plant:
         """Compiled plant + sampled VP law until the next event; returns (events, n_rec)."""
         if rec is None:
             rec = _NO_REC
-        self.k, n, n_rec = K.run_sampled(self.S, self.P, self.Q, self.E, self.sim.period,
+        self.k, n, n_rec = K.run_sampled(self.S, self.P, self.Q, self.E, self.W, self.sim.period,
                                          self.k, max_ticks, self._obs, rec)
         if n < 0:
             tau = sampled_hip_torque(self._obs, self.S[L.RVP], self.S[L.THVP],
@@ -167,7 +166,7 @@ class Plant:
     def advance_continuous(self) -> List[Event]:
         """Continuous mode: integrate to the next apex (or the end of the episode)."""
         t_end = self.S[L.T] + self.sim.t_step_max + 1.0
-        n = K.advance(self.S, self.P, self.Q, self.E, t_end, True)
+        n = K.advance(self.S, self.P, self.Q, self.E, self.W, t_end, True)
         return self._events(n)
 
     def _events(self, n: int) -> List[Event]:

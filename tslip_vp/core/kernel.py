@@ -20,9 +20,9 @@ from numba import njit
 from .layout import (
     T, X, Y, TH, XD, YD, THD, PHASE, FOOT_X, FOOT_Y, GROUND, GROUND_NEXT, STEP, TAU,
     THTD, RVP, THVP, VPFRAME, MID, AWAIT, DONE, DESC, T_APEX, T_TD, T_TO, THD_TO,
-    TO_REASON, ACC0, N_ACC, I_TH_FLIGHT, PEAK_FY, PEAK_FX, MIN_FX,
+    TO_REASON, ACC0, N_ACC, I_TH_FLIGHT, PEAK_FY, PEAK_FX, MIN_FX, VP_C, VP_S,
     P_M, P_J, P_L0, P_K, P_C, P_DH, P_G, P_HMAX, P_YMIN, P_YMAX, P_THMIN, P_THMAX,
-    P_TSTEPMAX, P_CONT, P_TAUMAX,
+    P_TSTEPMAX, P_CONT, P_TAUMAX, P_HCONT,
     O_T, O_PHASE, O_STEP, O_X, O_Y, O_XD, O_YD, O_TH, O_THD, O_FX, O_FY, O_L, O_LD,
     O_LA, O_FAX, O_GX, O_GY, O_TAU, O_GROUND, N_O,
     E_TYPE, E_REASON, E_OBS, MAX_EVENTS,
@@ -30,9 +30,12 @@ from .layout import (
     R_NONE, R_LEG_LENGTH, R_GRF_ZERO, R_DAMPING, R_COM_LOW, R_COM_HIGH, R_PITCH,
     R_TRIP, R_TIME,
 )
-from .vp import sampled_hip_torque, vp_hip_torque
+from .vp import sampled_hip_torque, vp_direction, vp_torque_on_leg
 
 NZ = 6 + N_ACC          # stance ODE: 6 states + the step integrals
+# root-finding stops once |g| is below these (m, N, m/s, m, m, rad, rad): far
+# inside what the tests demand (|l - l0| <= 1e-9 m, |F_y| <= 1e-9 BW)
+_G_TOL = (1e-13, 1e-10, 1e-13, 1e-13, 1e-13, 1e-13, 1e-13)
 N_G_STANCE = 7          # stance event functions (see _stance_g)
 N_G_FLIGHT = 5          # flight event functions (see _flight_g)
 _ROOT_ITERS = 200
@@ -60,8 +63,8 @@ def _stance_forces(z, S, P):
     comp = P[P_L0] - l
     fax = comp * (P[P_K] - P[P_C] * ld)          # spring + bilinear damper, on the body along u
     if P[P_CONT] > 0.5:
-        tau = vp_hip_torque(x, y, th, S[FOOT_X], S[FOOT_Y], fax, S[RVP], S[THVP],
-                            S[VPFRAME], dh)
+        ex, ey = vp_direction(c_, s_, S[VP_C], S[VP_S], S[VPFRAME])
+        tau = vp_torque_on_leg(x, y, S[FOOT_X], S[FOOT_Y], ux, uy, l, fax, S[RVP], ex, ey)
     else:
         tau = S[TAU]
     ft = tau / l                                  # massless leg: tau = l * F_t
@@ -75,6 +78,7 @@ def _stance_forces(z, S, P):
 
 @njit(cache=True)
 def _deriv(z, S, P, dz):
+    """Stance ODE right-hand side; returns (l, fx, fy) for the event functions."""
     l, ld, fax, tau, fx, fy, p_sp, p_dp, p_hip, hx, hy = _stance_forces(z, S, P)
     m = P[P_M]
     dz[0] = z[3]
@@ -93,28 +97,83 @@ def _deriv(z, S, P, dz):
     dz[12] = p_dp
     dz[13] = max(p_hip, 0.0)
     dz[14] = min(p_hip, 0.0)
+    return l, fx, fy
 
 
 @njit(cache=True)
-def _rk4(za, h, S, P, out, k1, k2, k3, k4, tmp):
-    _deriv(za, S, P, k1)
-    for i in range(NZ):
+def _rk4(za, k1, h, S, P, out, k2, k3, k4, tmp):
+    """One classical RK4 step of length h from za, whose derivative k1 is given.
+
+    The step integrals (entries 6..) do not feed back into the dynamics, so the
+    intermediate stages carry only the 6 mechanical states.
+    """
+    for i in range(6):
         tmp[i] = za[i] + 0.5 * h * k1[i]
     _deriv(tmp, S, P, k2)
-    for i in range(NZ):
+    for i in range(6):
         tmp[i] = za[i] + 0.5 * h * k2[i]
     _deriv(tmp, S, P, k3)
-    for i in range(NZ):
+    for i in range(6):
         tmp[i] = za[i] + h * k3[i]
     _deriv(tmp, S, P, k4)
     for i in range(NZ):
         out[i] = za[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
+# Gragg-Bulirsch-Stoer: modified midpoint with these substep counts, then
+# polynomial (Aitken-Neville) extrapolation in h^2: order 8, 21 evaluations.
+_GBS_N = (2, 4, 6, 8)
+_W_GBS = 14                 # first work row of the extrapolation table (4 x 4 rows)
+
+
 @njit(cache=True)
-def _stance_g(z, S, P, g):
+def _midpoint(za, ka, H, n, S, P, out, zm, zn, kk):
+    h = H / n
+    for i in range(NZ):
+        zm[i] = za[i]
+        zn[i] = za[i] + h * ka[i]
+    for _ in range(1, n):
+        _deriv(zn, S, P, kk)
+        for i in range(NZ):
+            t = zm[i] + 2.0 * h * kk[i]
+            zm[i] = zn[i]
+            zn[i] = t
+    _deriv(zn, S, P, kk)
+    for i in range(NZ):
+        out[i] = 0.5 * (zn[i] + zm[i] + h * kk[i])
+
+
+@njit(cache=True)
+def _gbs(za, ka, H, S, P, out, w):
+    """One extrapolated step of length H from za (derivative ka given)."""
+    for j in range(4):
+        nj = _GBS_N[j]
+        _midpoint(za, ka, H, nj, S, P, w[_W_GBS + 4 * j], w[_W_GBS + 16], w[_W_GBS + 17],
+                  w[_W_GBS + 18])
+        for k in range(1, j + 1):
+            r = (nj / _GBS_N[j - k]) ** 2 - 1.0
+            cur = w[_W_GBS + 4 * j + k]
+            a = w[_W_GBS + 4 * j + k - 1]
+            b = w[_W_GBS + 4 * (j - 1) + k - 1]
+            for i in range(NZ):
+                cur[i] = a[i] + (a[i] - b[i]) / r
+    fin = w[_W_GBS + 15]
+    for i in range(NZ):
+        out[i] = fin[i]
+
+
+@njit(cache=True)
+def _step(za, ka, h, S, P, out, w):
+    """The stance stepper: RK4 (sampled mode) or order-8 extrapolation (continuous)."""
+    if P[P_CONT] > 0.5:
+        _gbs(za, ka, h, S, P, out, w)
+    else:
+        _rk4(za, ka, h, S, P, out, w[4], w[5], w[6], w[7])
+
+
+@njit(cache=True)
+def _stance_g(z, l, fy, S, P, g):
     """Stance event functions; each event is a sign change of one entry."""
-    l, ld, fax, tau, fx, fy, p_sp, p_dp, p_hip, hx, hy = _stance_forces(z, S, P)
     hgt = z[1] - S[GROUND]
     g[0] = l - P[P_L0]          # take-off: leg back at rest length (crosses to >= 0)
     g[1] = fy                   # take-off: vertical GRF zero (crosses to <= 0)
@@ -123,12 +182,12 @@ def _stance_g(z, S, P, g):
     g[4] = P[P_YMAX] - hgt
     g[5] = z[2] - P[P_THMIN]
     g[6] = P[P_THMAX] - z[2]
-    return fx, fy
 
 
 @njit(cache=True)
-def _stance_root(j, za, ga, gb, h, S, P, out, k1, k2, k3, k4, tmp, g):
+def _stance_root(j, za, ka, ga, gb, h, S, P, w):
     """Substep length s in (0, h] at which stance event function j is zero."""
+    out, kt, g = w[8], w[9], w[12]
     if gb == 0.0:
         return h
     lo, hi = 0.0, h
@@ -143,10 +202,13 @@ def _stance_root(j, za, ga, gb, h, S, P, out, k1, k2, k3, k4, tmp, g):
             s = (lo * fhi - hi * flo) / (fhi - flo)
         if not (lo < s < hi):
             s = 0.5 * (lo + hi)
-        _rk4(za, s, S, P, out, k1, k2, k3, k4, tmp)
-        _stance_g(out, S, P, g)
+        _step(za, ka, s, S, P, out, w)
+        l, fx, fy = _deriv(out, S, P, kt)
+        _stance_g(out, l, fy, S, P, g)
         f = g[j]
-        if f == 0.0 or hi - lo <= 1e-15:
+        if abs(f) <= _G_TOL[j]:
+            return s
+        if hi - lo <= 1e-15:
             break
         if (f > 0.0) == (fhi > 0.0):
             hi, fhi = s, f
@@ -161,8 +223,7 @@ def _stance_root(j, za, ga, gb, h, S, P, out, k1, k2, k3, k4, tmp, g):
         if hi - lo <= 1e-15:
             break
     # the bracket end `hi` keeps the sign of gb: the event condition holds there
-    # exactly (e.g. l >= l0 at take-off)
-    return s if f == 0.0 else hi
+    return hi
 
 
 @njit(cache=True)
@@ -171,10 +232,11 @@ def _stance_segment(S, P, t_end, w):
 
     Returns (event type, reason); -1 if none. S holds the state at the stop time.
     """
-    za, zb, k1, k2, k3, k4, tmp, zt = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
-    ga, gb, gt = w[8], w[9], w[10]
+    za, zb, ka, kb = w[0], w[1], w[2], w[3]
+    ga, gb = w[10], w[11]
     t0 = S[T]
-    n = int(ceil((t_end - t0) / P[P_HMAX] - 1e-9))
+    h_max = P[P_HCONT] if P[P_CONT] > 0.5 else P[P_HMAX]
+    n = int(ceil((t_end - t0) / h_max - 1e-9))
     if n < 1:
         n = 1
     h = (t_end - t0) / n
@@ -182,13 +244,15 @@ def _stance_segment(S, P, t_end, w):
         za[i] = S[X + i]
     for i in range(N_ACC):
         za[6 + i] = S[ACC0 + i]
-    _stance_g(za, S, P, ga)
+    l, fx, fy = _deriv(za, S, P, ka)
+    _stance_g(za, l, fy, S, P, ga)
     for i_sub in range(n):
         ta = t0 + i_sub * h
         tb = t_end if i_sub == n - 1 else t0 + (i_sub + 1) * h
         hs = tb - ta
-        _rk4(za, hs, S, P, zb, k1, k2, k3, k4, tmp)
-        fx, fy = _stance_g(zb, S, P, gb)
+        _step(za, ka, hs, S, P, zb, w)
+        l, fx, fy = _deriv(zb, S, P, kb)      # also the next substep's k1
+        _stance_g(zb, l, fy, S, P, gb)
         best_s = 2.0 * hs
         best_j = -1
         for j in range(N_G_STANCE):
@@ -202,7 +266,7 @@ def _stance_segment(S, P, t_end, w):
             else:
                 hit = gb[j] < 0.0 and ga[j] >= 0.0
             if hit:
-                s = _stance_root(j, za, ga[j], gb[j], hs, S, P, zt, k1, k2, k3, k4, tmp, gt)
+                s = _stance_root(j, za, ka, ga[j], gb[j], hs, S, P, w)
                 # GRF and leg force vanish together at l0 when tau = 0: a tie within
                 # roundoff is reported as the leg-length condition
                 if s < (best_s - 1e-12 if best_j == 0 else best_s):
@@ -213,7 +277,7 @@ def _stance_segment(S, P, t_end, w):
             best_j = 0
         if best_j >= 0:
             if best_s > 0.0:
-                _rk4(za, best_s, S, P, zb, k1, k2, k3, k4, tmp)
+                _step(za, ka, best_s, S, P, zb, w)
             else:
                 for i in range(NZ):
                     zb[i] = za[i]
@@ -240,6 +304,7 @@ def _stance_segment(S, P, t_end, w):
             S[MIN_FX] = fx
         for i in range(NZ):
             za[i] = zb[i]
+            ka[i] = kb[i]
         for j in range(N_G_STANCE):
             ga[j] = gb[j]
     _store_stance(S, za, t_end, P)
@@ -287,7 +352,7 @@ def _flight_move(S, P, s):
 
 
 @njit(cache=True)
-def _flight_segment(S, P, t_end):
+def _flight_segment(S, P, t_end, w):
     """Advance flight from S[T] to t_end or the first flight event."""
     t0 = S[T]
     span = t_end - t0
@@ -298,11 +363,13 @@ def _flight_segment(S, P, t_end):
     s_ap = 2.0 * span + 1.0
     if S[DESC] < 0.5:
         s_ap = max(S[YD], 0.0) / P[P_G]
-    n = int(ceil(span / P[P_HMAX] - 1e-9))
+    # substeps only bracket sign changes here (flight is closed form)
+    h_max = P[P_HCONT] if P[P_CONT] > 0.5 else P[P_HMAX]
+    n = int(ceil(span / h_max - 1e-9))
     if n < 1:
         n = 1
     h = span / n
-    ga = np.empty(N_G_FLIGHT)
+    ga = w[13]
     for j in range(N_G_FLIGHT):
         ga[j] = _flight_g(j, S, P, 0.0)
     for i_sub in range(n):
@@ -467,27 +534,41 @@ def _handle_event(S, P, Q, E, n_ev, etype, reason):
     return n_ev
 
 
-@njit(cache=True)
-def _work_arrays():
-    w = np.empty((11, NZ))
-    return w
+N_WORK = _W_GBS + 19
+
+
+def work_arrays():
+    """Scratch rows for `advance`: allocated once by each caller, not per tick."""
+    return np.zeros((N_WORK, NZ))
 
 
 @njit(cache=True)
-def advance(S, P, Q, E, t_end, stop_at_apex):
+def set_command(S, theta_td, r_vp, theta_vp, frame):
+    """Put a touch-down command in force (ends the wait that began at the apex)."""
+    S[THTD] = theta_td
+    S[RVP] = r_vp
+    S[THVP] = theta_vp
+    S[VPFRAME] = frame
+    S[VP_C] = cos(theta_vp)
+    S[VP_S] = sin(theta_vp)
+    S[AWAIT] = 0.0
+
+
+@njit(cache=True)
+def advance(S, P, Q, E, W, t_end, stop_at_apex):
     """Integrate from S[T] to t_end, or to the first apex when stop_at_apex.
 
     Events are written to E (at most MAX_EVENTS); returns their number.
+    W: scratch from work_arrays().
     """
     n_ev = 0
     if S[DONE] > 0.5:
         return 0
-    w = _work_arrays()
     while S[T] < t_end and S[DONE] < 0.5:
         if S[PHASE] < 0.5:
-            etype, reason = _flight_segment(S, P, t_end)
+            etype, reason = _flight_segment(S, P, t_end, W)
         else:
-            etype, reason = _stance_segment(S, P, t_end, w)
+            etype, reason = _stance_segment(S, P, t_end, W)
         if etype >= 0:
             n_ev = _handle_event(S, P, Q, E, n_ev, etype, reason)
             if etype == EV_APEX and stop_at_apex:
@@ -500,14 +581,14 @@ def advance(S, P, Q, E, t_end, stop_at_apex):
 
 
 @njit(cache=True)
-def tick(S, P, Q, E, t_end, tau):
+def tick(S, P, Q, E, W, t_end, tau):
     """One control tick in sampled mode: hold `tau` from S[T] to t_end."""
     S[TAU] = tau if S[PHASE] > 0.5 else 0.0
-    return advance(S, P, Q, E, t_end, False)
+    return advance(S, P, Q, E, W, t_end, False)
 
 
 @njit(cache=True)
-def run_sampled(S, P, Q, E, period, k, max_ticks, obs, rec):
+def run_sampled(S, P, Q, E, W, period, k, max_ticks, obs, rec):
     """Plant + sampled VP hip law, tick by tick, until an event or max_ticks.
 
     The same `observe` -> `sampled_hip_torque` -> `tick` sequence the plant and
@@ -523,7 +604,7 @@ def run_sampled(S, P, Q, E, period, k, max_ticks, obs, rec):
         tau = sampled_hip_torque(obs, S[RVP], S[THVP], S[VPFRAME], P[P_DH])
         if not abs(tau) <= P[P_TAUMAX]:
             return k, -1, n_rec
-        n = tick(S, P, Q, E, (k + 1) * period, tau)
+        n = tick(S, P, Q, E, W, (k + 1) * period, tau)
         k += 1
         if n > 0 or S[DONE] > 0.5 or (rec.shape[0] > 0 and n_rec == rec.shape[0]):
             return k, n, n_rec

@@ -43,7 +43,9 @@ I_TH_FLIGHT = 36     # integral of theta over the flight parts of the step
 PEAK_FY = 37
 PEAK_FX = 38
 MIN_FX = 39
-N_S = 40
+VP_C = 40            # cos(theta_vp), sin(theta_vp): set with the command
+VP_S = 41
+N_S = 42
 
 # --- model/simulation parameters P -----------------------------------------
 P_M, P_J, P_L0, P_K, P_C, P_DH, P_G = 0, 1, 2, 3, 4, 5, 6
@@ -53,7 +55,8 @@ P_THMIN, P_THMAX = 10, 11      # safe trunk pitch [rad]
 P_TSTEPMAX = 12      # longest allowed step [s]
 P_CONT = 13          # 1: hip law evaluated inside the integrator (continuous mode)
 P_TAUMAX = 14        # hip torque limit [N m]: a larger command is refused, never integrated
-N_P = 15
+P_HCONT = 15         # continuous mode: extrapolation (Gragg-Bulirsch-Stoer) step [s]
+N_P = 16
 
 # --- observation (what State.msg carries) ----------------------------------
 O_T, O_PHASE, O_STEP = 0, 1, 2

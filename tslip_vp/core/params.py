@@ -65,7 +65,8 @@ class SimParams:
     """How the plant is integrated and when an episode ends."""
     mode: str = "sampled"            # 'sampled' (hip torque held per tick) | 'continuous'
     control_rate: float = 1000.0     # controller rate [Hz] (sampled mode)
-    h_max: float = 2.5e-4            # largest RK4 substep [s]
+    h_max: float = 1e-3              # sampled mode: largest RK4 substep [s] (one per 1 kHz tick)
+    h_cont: float = 1e-2             # continuous mode: step of the order-8 extrapolation integrator [s]
     y_min: float = 0.5               # fall: CoM height above ground below this [m]
     y_max: float = 5.0               # fall: CoM height above ground above this [m]
     theta_min: float = math.radians(30.0)    # fall: trunk pitch below this [rad]
@@ -75,7 +76,7 @@ class SimParams:
 
     def __post_init__(self):
         _check("mode", self.mode, choices={"sampled", "continuous"})
-        for n in ("control_rate", "h_max", "y_max", "t_step_max", "tau_max"):
+        for n in ("control_rate", "h_max", "h_cont", "y_max", "t_step_max", "tau_max"):
             _check(n, getattr(self, n), positive=True)
         _check("y_min", self.y_min, nonneg=True)
         _check("theta_min", self.theta_min, lo=0.0, hi=math.pi)
@@ -167,6 +168,7 @@ def pack_params(model: ModelParams, sim: SimParams) -> np.ndarray:
     P[L.P_TSTEPMAX] = sim.t_step_max
     P[L.P_CONT] = 1.0 if sim.mode == "continuous" else 0.0
     P[L.P_TAUMAX] = sim.tau_max
+    P[L.P_HCONT] = sim.h_cont
     return P
 
 

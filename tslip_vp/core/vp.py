@@ -14,31 +14,39 @@ from .layout import FRAME_BODY, O_PHASE, O_X, O_Y, O_TH, O_FX, O_FY, O_FAX
 
 
 @njit(cache=True)
+def vp_direction(c_th, s_th, c_vp, s_vp, frame):
+    """Unit vector CoM -> VP for r_vp > 0, from cos/sin of the pitch and of theta_vp."""
+    if frame == FRAME_BODY:          # VP_A: the trunk axis rotated by theta_vp
+        return c_th * c_vp - s_th * s_vp, s_th * c_vp + c_th * s_vp
+    return -s_vp, c_vp               # VP_B: the world vertical rotated by theta_vp
+
+
+@njit(cache=True)
 def vp_position(x, y, th, r_vp, theta_vp, frame):
     """World position of the VP for CoM (x, y) and trunk pitch th."""
-    if frame == FRAME_BODY:
-        ang = th + theta_vp          # VP_A: along the trunk axis, rotated by theta_vp
-    else:
-        ang = 0.5 * pi + theta_vp    # VP_B: along the world vertical, rotated by theta_vp
-    return x + r_vp * cos(ang), y + r_vp * sin(ang)
+    ex, ey = vp_direction(cos(th), sin(th), cos(theta_vp), sin(theta_vp), frame)
+    return x + r_vp * ex, y + r_vp * ey
+
+
+@njit(cache=True)
+def vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey):
+    """tau = l F_a b / a for the leg (unit u foot->hip, length l) and VP direction e."""
+    wx = x + r_vp * ex - foot_x      # r_FV
+    wy = y + r_vp * ey - foot_y
+    a = wx * ux + wy * uy            # component along the leg
+    b = -wx * uy + wy * ux           # component along n
+    return l * f_axial * b / a
 
 
 @njit(cache=True)
 def vp_hip_torque(x, y, th, foot_x, foot_y, f_axial, r_vp, theta_vp, frame, d_hip):
     """Hip torque [N m] (trunk on leg, CCW positive) that aims the GRF at the VP."""
-    hx = x - d_hip * cos(th)
-    hy = y - d_hip * sin(th)
-    dx = hx - foot_x
-    dy = hy - foot_y
+    c_th, s_th = cos(th), sin(th)
+    dx = x - d_hip * c_th - foot_x
+    dy = y - d_hip * s_th - foot_y
     l = sqrt(dx * dx + dy * dy)
-    ux = dx / l
-    uy = dy / l
-    vx, vy = vp_position(x, y, th, r_vp, theta_vp, frame)
-    wx = vx - foot_x
-    wy = vy - foot_y
-    a = wx * ux + wy * uy            # component of r_FV along the leg
-    b = -wx * uy + wy * ux           # component along n
-    return l * f_axial * b / a
+    ex, ey = vp_direction(c_th, s_th, cos(theta_vp), sin(theta_vp), frame)
+    return vp_torque_on_leg(x, y, foot_x, foot_y, dx / l, dy / l, l, f_axial, r_vp, ex, ey)
 
 
 @njit(cache=True)
