@@ -31,11 +31,12 @@ from typing import Any, Dict
 import yaml
 
 from .core.engine import Scenario
-from .core.params import (ApexState, ControllerParams, ModelParams, ParameterError, SimParams,
-                          from_mapping)
+from .core.params import (ApexState, ControllerParams, DampingSchedule, ModelParams,
+                          ParameterError, SimParams, from_mapping)
 from .core.terrain import Terrain
 
-PLANT_GROUPS = {"sim": SimParams, "terrain": Terrain, "initial": ApexState}
+PLANT_GROUPS = {"sim": SimParams, "terrain": Terrain, "initial": ApexState,
+                "damping": DampingSchedule}
 # node-only settings (transport, timeouts) that the physics ignores
 TRANSPORT_KEYS = {"transport", "use_sim_time"}
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
@@ -57,8 +58,9 @@ def scenario_from_sections(shared: dict, plant: dict, controller: dict) -> Scena
     groups = {}
     for key, cls in PLANT_GROUPS.items():
         data = dict(plant.get(key, {}) or {})
-        if cls is Terrain and "heights" in data:
-            data["heights"] = tuple(data["heights"])
+        for key_list in ("heights", "steps", "values"):
+            if key_list in data:
+                data[key_list] = tuple(data[key_list])
         groups[key] = from_mapping(cls, data, key)
     unknown = sorted(set(plant) - set(PLANT_GROUPS) - {"n_steps"} - TRANSPORT_KEYS)
     if unknown:
@@ -102,7 +104,9 @@ def scenario_to_doc(sc: Scenario, extra_plant: Dict[str, Any] = None,
         return out
     plant = {"n_steps": sc.n_steps}
     for key in PLANT_GROUPS:
-        plant[key] = clean(dataclasses.asdict(getattr(sc, key)))
+        group = clean(dataclasses.asdict(getattr(sc, key)))
+        if group:                     # an all-default empty group is left out
+            plant[key] = group
     plant.update(extra_plant or {})
     ctrl = clean(dataclasses.asdict(sc.controller))
     ctrl.update(extra_controller or {})

@@ -19,7 +19,8 @@ from . import kernel as K
 from . import layout as L
 from .apex import ApexInfo, ApexLaws, Command
 from .metrics import StepResult, step_means, step_result
-from .params import ApexState, ControllerParams, ModelParams, ParameterError, SimParams, pack_params
+from .params import (ApexState, ControllerParams, DampingSchedule, ModelParams, ParameterError,
+                     SimParams, pack_params)
 from .terrain import Terrain
 from .vp import sampled_hip_torque
 
@@ -61,11 +62,12 @@ class Plant:
     """The TSLIP plant, one control tick at a time (or one step in continuous mode)."""
 
     def __init__(self, model: ModelParams, sim: SimParams, terrain: Terrain, initial: ApexState,
-                 command: Optional[Command] = None):
+                 command: Optional[Command] = None, damping: DampingSchedule = DampingSchedule()):
         """Without a command the plant starts awaiting the touch-down command for step 0
         (what the plant node does: the controller sends it in answer to tick 0)."""
-        self.model, self.sim, self.terrain = model, sim, terrain
+        self.model, self.sim, self.terrain, self.damping = model, sim, terrain, damping
         self.P = pack_params(model, sim)
+        self.P[L.P_C] = damping.c(0, model.c)
         self.S = np.zeros(L.N_S)
         self.Q = np.zeros(L.N_S)
         self.E = np.zeros((L.MAX_EVENTS, L.N_E))
@@ -181,8 +183,10 @@ class Plant:
                 apex = apex_info_from_obs(obs, mean_step, mean_stance, float(self.Q[L.THD_TO]))
                 res = step_result(self.Q, obs, self._apex_obs, self.model, valid=True)
                 self._apex_obs = obs
-                # the ground that becomes current at the apex after this one
+                # the ground that becomes current at the apex after this one, and
+                # the damping of the step that begins here (stance has not begun)
                 self.S[L.GROUND_NEXT] = self.terrain.ground(int(obs[L.O_STEP]) + 1)
+                self.P[L.P_C] = self.damping.c(int(obs[L.O_STEP]), self.model.c)
             elif etype in (L.EV_FALL, L.EV_DAMPING):
                 self.Q[:] = self.S
                 res = step_result(self.Q, obs, self._apex_obs, self.model, valid=False)
@@ -225,6 +229,7 @@ class Scenario:
     initial: ApexState = ApexState()
     controller: ControllerParams = ControllerParams()
     n_steps: int = 20
+    damping: DampingSchedule = DampingSchedule()
 
     def __post_init__(self):
         if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int) or self.n_steps < 1:
@@ -248,7 +253,7 @@ class Engine:
         """on_event is called with every event; on_ticks with blocks of tick observations
         (sampled mode, blocks of at most record_ticks rows)."""
         self.scenario = sc = scenario
-        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial, damping=sc.damping)
         self.controller = Controller(sc.controller, sc.model.d_hip, self.plant.observation())
         self.plant.apply_command(self.controller.command)
         self.summary: Optional[RunSummary] = None

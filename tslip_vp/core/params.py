@@ -157,6 +157,36 @@ class ControllerParams:
         return L.FRAME_BODY if self.vp_type == "vp_a" else L.FRAME_WORLD
 
 
+@dataclass(frozen=True)
+class DampingSchedule:
+    """Leg damping per step: linear between (steps[j], values[j]), held outside.
+
+    Empty: the model's c on every step. Used for the downhill transition (c ramped
+    up over a few steps) and for a damping boost after a step-down. The value for
+    step i applies from apex i (damping acts in stance only).
+    """
+    steps: Tuple[int, ...] = ()
+    values: Tuple[float, ...] = ()
+
+    def __post_init__(self):
+        object.__setattr__(self, "steps", tuple(self.steps))
+        object.__setattr__(self, "values", tuple(float(v) for v in self.values))
+        if len(self.steps) != len(self.values):
+            raise ParameterError(f"parameter 'damping.steps' has {len(self.steps)} entries but "
+                                 f"'damping.values' has {len(self.values)}")
+        for j, (i, v) in enumerate(zip(self.steps, self.values)):
+            _check(f"damping.steps[{j}]", i, integer=True, lo=0)
+            _check(f"damping.values[{j}]", v, nonneg=True)
+            if j and not i > self.steps[j - 1]:
+                raise ParameterError(f"parameter 'damping.steps[{j}]' = {i!r} must be larger "
+                                     f"than the step before it")
+
+    def c(self, i: int, c0: float) -> float:
+        if not self.steps:
+            return c0
+        return float(np.interp(i, self.steps, self.values))
+
+
 def pack_params(model: ModelParams, sim: SimParams) -> np.ndarray:
     """The kernel's parameter array P."""
     P = np.zeros(L.N_P)
@@ -183,4 +213,5 @@ def from_mapping(cls, data: dict, where: str = ""):
 
 
 __all__ = ["ParameterError", "ModelParams", "SimParams", "ApexState", "ControllerParams",
+           "DampingSchedule",
            "pack_params", "from_mapping", "asdict", "replace"]
