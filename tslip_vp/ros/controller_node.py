@@ -62,6 +62,7 @@ class ControllerNode(Node):
             raise ParameterError(f"parameter 'transport.executor' = {self.executor_kind!r} "
                                  "is not one of ['events', 'single']")
 
+        self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
         self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
@@ -77,6 +78,16 @@ class ControllerNode(Node):
         self.final = None
         self._hip_msg = HipTorqueCommand()
         self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _warm_up(self):
+        """Load the compiled hip law now, not while answering the first state (in realtime
+        mode that first answer would be ~0.5 s late)."""
+        import numpy as np
+        obs = np.zeros(L.N_O)
+        obs[L.O_Y], obs[L.O_TH] = 1.0, 1.5
+        c = Controller(self.cp, self.d_hip, obs)
+        obs[L.O_PHASE], obs[L.O_FX], obs[L.O_FY], obs[L.O_FAX] = 1.0, 0.1, 0.0, 100.0
+        c.hip_torque(obs)
 
     def _build(self, changes=None):
         shared = unflatten(param_values(self, self._shared, changes))

@@ -66,10 +66,24 @@ def params_file_for(scenario, out_dir, namespace: str = "", plant: Optional[dict
             continue
         sec = out.setdefault(f"/**/{key}", {}).setdefault("ros__parameters", {})
         _merge(sec, unflatten(dict(extra)))
+    out = _prune(out)
     tag = normalize_namespace(namespace).strip("/").replace("/", "_") or "root"
     path = Path(out_dir) / f"{scenario.stem}.{tag}.{os.getpid()}.yaml"
     path.write_text(yaml.safe_dump(out, sort_keys=False))
     return path
+
+
+def _prune(d):
+    """Drop empty maps: rcl's parameter-file parser refuses `key: {}`."""
+    if not isinstance(d, dict):
+        return d
+    out = {}
+    for k, v in d.items():
+        v = _prune(v)
+        if isinstance(v, dict) and not v:
+            continue
+        out[k] = v
+    return out
 
 
 def _merge(into: dict, extra: dict):

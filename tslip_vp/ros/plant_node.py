@@ -136,6 +136,7 @@ class PlantNode(Node):
         self._own_pubs = {T.STATE: self.pub_state, T.CONTACT: self.pub_contact,
                           T.STEP_SUMMARY: self.pub_summary, T.EPISODE_STATUS: self.pub_status,
                           T.COMMAND_REFUSALS: self.pub_refusal, T.CLOCK: self.pub_clock}
+        self._warm_up()
         self._new_episode()
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self._publish_status("starting", "waiting for the controller")
@@ -186,6 +187,15 @@ class PlantNode(Node):
         return SetParametersResult(successful=True)
 
     # -- episode ------------------------------------------------------------------
+    def _warm_up(self):
+        """Load the compiled kernel now (a throwaway plant, one tick), not at the first tick."""
+        from ..core.engine import Controller
+        sc = self.scenario
+        p = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        p.apply_command(Controller(sc.controller, sc.model.d_hip, p.observation()).command)
+        p.tick(0.0)
+        p.observation()
+
     def _new_episode(self):
         sc = self.scenario
         self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
@@ -203,6 +213,8 @@ class PlantNode(Node):
         self._last_cmd: Optional[Command] = None
         self._state_msg = State()
         self._clock_msg = Clock()
+        self._pub_wall: Dict[int, float] = {}     # realtime: tick -> wall time state k was sent
+        self.latencies: List[float] = []          # realtime: state k sent -> hip torque k received
 
     def discovery_missing(self) -> List[str]:
         """What is not matched yet: subscribers of the listed topics, the command publishers."""
@@ -237,6 +249,9 @@ class PlantNode(Node):
         self.pub_state.publish(fill_state(self._state_msg, p.observation(), p.k, rate))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
+        if self.mode == "realtime":
+            self._pub_wall[p.k] = self._tick_wall
+            self._pub_wall.pop(p.k - 1000, None)
         if p.done:
             self.finish(p.status, p.reason)
         elif self.steps_done >= self.scenario.n_steps:
@@ -257,6 +272,8 @@ class PlantNode(Node):
             return
         self.n_received += 1
         k, tick, tau = self.plant.k, msg.tick, msg.torque
+        if self.mode == "realtime" and tick in self._pub_wall:
+            self.latencies.append(time.monotonic() - self._pub_wall[tick])
         try:
             self.plant.validate_torque(tau)
         except CommandRefused as e:
@@ -390,8 +407,16 @@ class PlantNode(Node):
                 f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
                 f"{self.n_received} received, {self.n_late} late, {self.n_missing} missing, "
-                f"{self.n_refused} refused")
+                f"{self.n_refused} refused{self._latency_text()}")
         (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
+
+    def _latency_text(self) -> str:
+        if not self.latencies:
+            return ""
+        lat = sorted(self.latencies)
+        q = lambda f: 1e3 * lat[min(len(lat) - 1, int(f * len(lat)))]
+        return (f"; state -> hip torque latency p50 {q(0.5):.2f} ms, p95 {q(0.95):.2f} ms, "
+                f"max {1e3 * lat[-1]:.2f} ms (period {1e3 / self.rate:.2f} ms)")
 
     def _publish_status(self, status: str, reason: str, final: bool = False):
         m = EpisodeStatus()
@@ -442,9 +467,9 @@ def run(node: PlantNode, executor, stop: StopFlag) -> int:
             node.check_wait(time.monotonic())
     else:
         period = 1.0 / node.rate
-        # step 0 needs its touch-down command before the first tick
-        while not node.finished and not stop and node.plant.awaiting_command \
-                and node.plant.k == 0 and 0 not in node.td:
+        # the wall clock starts once the controller has answered tick 0 (touch-down command
+        # for step 0 and hip torque): its start-up is not counted as late commands
+        while not node.finished and not stop and not (0 in node.td and 0 in node.hip):
             executor.spin_once(timeout_sec=0.05)
             node.check_wait(time.monotonic())
         deadline = time.monotonic()
