@@ -44,6 +44,57 @@ def _cmd_run(args) -> int:
     return run_args(args)
 
 
+def _add_bag_commands(sub):
+    """`report`, `bag info`, `bag repair` (tslip_vp/analysis/report.py)."""
+    from .analysis.report import add_commands
+    add_commands(sub)
+
+
+def _select_cases(names):
+    from .gait.cases import all_cases, case_by_name, downhill_cases, step_down_cases
+    groups = {"all": all_cases, "step_down": step_down_cases, "downhill": downhill_cases}
+    out = []
+    for n in names or ["all"]:
+        out += groups[n]() if n in groups else [case_by_name(n)]
+    return out
+
+
+def _cmd_gaits(args) -> int:
+    """Solve the gait library (level and downhill fixed points) into config/gaits.yaml."""
+    from .gait.library import GAITS_FILE, compute_library, save_library
+    lib = compute_library(progress=lambda m: print(m, flush=True))
+    save_library(lib, args.out or GAITS_FILE, header=(
+        "# Gaits the paper's cases start from (tslip_vp.gait.library; ./tslip-vp gaits rewrites it).\n"
+        "# Level: duty factor on the paper's level line, damper dissipating 10 % of the spring energy.\n"
+        "# Downhill (VP_B): the level gait's mean trunk pitch, duty factor as close below the target\n"
+        "# as a periodic gait with stance ending by 98 % of the step allows.\n"))
+    print(f"written {args.out or GAITS_FILE}")
+    return 0
+
+
+def _cmd_tune(args) -> int:
+    """Tune the gains of the paper's cases with CMA-ES; writes config/cases/<case>.yaml."""
+    import time
+    from .gait.tuner import tune
+    try:
+        cases = _select_cases(args.cases)
+    except KeyError as e:
+        print(f"tslip-vp tune: {e.args[0]}", file=sys.stderr)
+        return 2
+    t0 = time.time()
+    print(f"tuning {len(cases)} cases (seed {args.seed}, at most {args.generations} generations "
+          f"of {args.popsize}); checkpoints in runs/tune/", flush=True)
+    results = tune(cases, seed=args.seed, generations=args.generations, popsize=args.popsize,
+                   workers=args.workers, scheduler=args.scheduler)
+    ok = sum(r["recovered"] for r in results)
+    print(f"\n{ok}/{len(results)} cases recovered; tuner wall time {time.time() - t0:.0f} s")
+    for r in results:
+        print(f"  {r['case']:24s} {'recovered' if r['recovered'] else 'NOT recovered':14s} "
+              f"steps {r['steps_to_recover']:4d}  cost {r['cost']:9.3f}  rho {r['rho']:.3f}  "
+              f"{r['wall_s']:6.0f} s")
+    return 0 if ok == len(results) else 1
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tslip-vp",
                                      description="TSLIP + virtual point running biped simulation.")
@@ -63,6 +114,21 @@ def main(argv=None) -> int:
     from .bringup import add_arguments
     add_arguments(p)
     p.set_defaults(func=_cmd_run)
+
+    _add_bag_commands(sub)
+
+    p = sub.add_parser("gaits", help="solve the gait library into config/gaits.yaml")
+    p.add_argument("--out", help="write here instead of config/gaits.yaml")
+    p.set_defaults(func=_cmd_gaits)
+
+    p = sub.add_parser("tune", help="tune the cases' gains (CMA-ES), write config/cases/")
+    p.add_argument("cases", nargs="*", help="case names, or all | step_down | downhill (default all)")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--generations", type=int, default=40)
+    p.add_argument("--popsize", type=int, default=12)
+    p.add_argument("--workers", type=int, help="local processes (default: one per core)")
+    p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
+    p.set_defaults(func=_cmd_tune)
 
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

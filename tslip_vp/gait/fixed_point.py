@@ -147,14 +147,33 @@ def find_gait(model: ModelParams, sim: SimParams, speed: float, vp_type: str, r_
     return Gait(vp_type, speed, drop, apex, cmd, m, residual, res)
 
 
-def polished(gait: Gait, sim: SimParams, **conditions) -> Gait:
-    """Re-solve a gait (found in continuous mode, where the map is smooth) for the
-    sampled hip law; the sampled map has kinks where events cross ticks, so its
-    residual floor is larger (about 1e-5)."""
+def polished(gait: Gait, sim: SimParams, tol: float = 1e-3, **conditions) -> Gait:
+    """The gait (solved with the smooth continuous law) re-solved for the sampled hip law.
+
+    The sampled map has kinks where events cross ticks, so its residual floor is
+    about 1e-5; if the solver cannot improve on the continuous solution (or
+    diverges), the continuous solution is kept, with its sampled residual.
+    """
     guess = [gait.apex.y, gait.apex.theta, gait.apex.theta_dot, gait.command.theta_td]
     if conditions.get("duty_factor") is not None:
         guess.append(gait.model.c / 1000.0)
     if gait.vp_type == "vp_a":
         guess.append(gait.command.theta_vp)
-    return find_gait(gait.model, sim, gait.speed, gait.vp_type, gait.command.r_vp,
-                     drop=gait.drop, guess=guess, **conditions)
+    base_res = periodicity_residual(gait, sim)
+    try:
+        g = find_gait(gait.model, sim, gait.speed, gait.vp_type, gait.command.r_vp,
+                      drop=gait.drop, guess=guess, tol=tol, **conditions)
+        if g.residual < base_res:
+            return g
+    except NoGait:
+        pass
+    if base_res > tol:
+        raise NoGait(f"{gait.vp_type} {gait.speed} m/s gait: sampled residual {base_res:.1e}")
+    _, res = apex_map(gait.model, sim, gait.apex, gait.command, gait.drop)
+    return dataclasses.replace(gait, residual=base_res, step=res)
+
+
+def periodicity_residual(gait: Gait, sim: SimParams) -> float:
+    nxt, _ = apex_map(gait.model, sim, gait.apex, gait.command, gait.drop)
+    a = gait.apex
+    return float(np.max(np.abs(nxt - np.array([a.y, a.x_dot, a.theta, a.theta_dot]))))

@@ -17,11 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.apex import Command
-from ..core.engine import Plant
-from ..core import layout as L
 from ..core.params import ApexState, ControllerParams, ModelParams, SimParams
-from ..core.terrain import Terrain
-from .fixed_point import Gait
+from .fixed_point import Gait, apex_map
 
 N_Z = 7
 # plant outputs: next apex (y, x_dot, theta, theta_dot), mean pitch over the step
@@ -29,20 +26,11 @@ N_Z = 7
 N_W = 6
 
 
-def step_outputs(model: ModelParams, sim: SimParams, z) -> np.ndarray:
+def step_outputs(model: ModelParams, sim: SimParams, z, drop: float = 0.0) -> np.ndarray:
     y, xd, th, thd, ttd, rmag, tvp, sign, frame = z
-    plant = Plant(model, sim, Terrain(), ApexState(y=y, x_dot=xd, theta=th, theta_dot=thd),
-                  Command(0, ttd, sign * rmag, tvp, frame))
-    ticks = int(sim.t_step_max * sim.control_rate) + 2
-    while True:
-        events = plant.run_sampled(ticks)[0] if sim.mode == "sampled" else plant.advance_continuous()
-        for ev in events:
-            if ev.type == L.EV_APEX:
-                o, a = ev.obs, ev.apex
-                return np.array([o[L.O_Y], o[L.O_XD], o[L.O_TH], o[L.O_THD],
-                                 a.mean_theta_step, a.mean_theta_stance])
-        if plant.done:
-            raise RuntimeError(f"step ended: {plant.status} ({plant.reason})")
+    nxt, res = apex_map(model, sim, ApexState(y=y, x_dot=xd, theta=th, theta_dot=thd),
+                        Command(0, ttd, sign * rmag, tvp, frame), drop)
+    return np.r_[nxt, res.mean_theta_step, res.mean_theta_stance]
 
 
 @dataclass(frozen=True)
@@ -58,7 +46,7 @@ def linearise(gait: Gait, sim: SimParams, rel_step: float = 1e-6) -> PlantLinear
     sign = 1.0 if c.r_vp > 0 else -1.0
     z0 = np.array([gait.apex.y, gait.apex.x_dot, gait.apex.theta, gait.apex.theta_dot,
                    c.theta_td, abs(c.r_vp), c.theta_vp])
-    f = lambda z: step_outputs(gait.model, sim, list(z) + [sign, c.vp_frame])
+    f = lambda z: step_outputs(gait.model, sim, list(z) + [sign, c.vp_frame], gait.drop)
     w0 = f(z0)
     A = np.zeros((N_W, N_Z))
     for j in range(N_Z):

@@ -1,0 +1,194 @@
+"""The paper's cases: 32 single step-downs and 16 downhill runs, as scenarios.
+
+A case starts on its level gait (config/gaits.yaml). Step-down: the ground
+drops by h at step I_SD (the controller's offsets act at that apex). Downhill:
+from step I_SD on the ground drops by h at every apex and the leg damping
+ramps from the level value to the downhill gait's over RAMP_STEPS steps.
+
+Recovered (the issue's criterion): from step I_SD + 50 on, for 500 steps, the
+apex speed is within 1 % and the mean trunk pitch within 1 deg of the initial
+(pre-perturbation) equilibrium; downhill, of the downhill gait.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Dict, Iterable, List, Optional
+
+import numpy as np
+
+from ..core.engine import Engine, Scenario
+from ..core.metrics import StepResult
+from ..core.params import (ApexState, ControllerParams, DampingSchedule, ModelParams,
+                           SimParams)
+from ..core.terrain import Terrain
+from .library import DROPS, R_VP, SPEEDS, gait_key
+
+I_SD = 3                    # the perturbed step
+RECOVER_WITHIN = 50         # steps after I_SD
+HOLD_FOR = 500              # ... and still recovered this many steps later
+RAMP_STEPS = 5              # downhill: damping ramp length
+SPEED_TOL = 0.01            # relative
+PITCH_TOL = math.radians(1.0)
+
+STEP_DOWN_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp",
+                   "r_vp_offset", "theta_vp_offset")
+DOWNHILL_GAINS = STEP_DOWN_GAINS[:7]
+
+
+@dataclass(frozen=True)
+class Case:
+    kind: str               # 'step_down' | 'downhill'
+    vp_type: str
+    speed: float            # m/s
+    height: float           # drop in m (> 0): the step height, or the drop per step
+
+    @property
+    def name(self) -> str:
+        k = "sd" if self.kind == "step_down" else "dh"
+        return f"{k}_{self.vp_type}_{self.speed:.0f}ms_{self.height * 100:.0f}cm"
+
+    @property
+    def gains(self):
+        return STEP_DOWN_GAINS if self.kind == "step_down" else DOWNHILL_GAINS
+
+    @property
+    def n_steps(self) -> int:
+        return I_SD + RECOVER_WITHIN + HOLD_FOR
+
+
+def step_down_cases() -> List[Case]:
+    return [Case("step_down", vp, v, abs(h)) for vp in ("vp_a", "vp_b") for v in SPEEDS
+            for h in DROPS]
+
+
+def downhill_cases() -> List[Case]:
+    return [Case("downhill", "vp_b", v, abs(h)) for v in SPEEDS for h in DROPS]
+
+
+def all_cases() -> List[Case]:
+    return step_down_cases() + downhill_cases()
+
+
+def case_by_name(name: str) -> Case:
+    for c in all_cases():
+        if c.name == name:
+            return c
+    raise KeyError(f"no case named {name!r}; cases look like {all_cases()[0].name!r}")
+
+
+def level_record(case: Case, lib: dict) -> dict:
+    return lib[gait_key(case.vp_type, case.speed)]
+
+
+def target_record(case: Case, lib: dict) -> dict:
+    """The gait a recovered run settles on: the level one, or the downhill gait."""
+    if case.kind == "step_down":
+        return level_record(case, lib)
+    rec = lib[gait_key("vp_b", case.speed, -case.height)]
+    if "error" in rec:
+        raise KeyError(rec["error"])
+    return rec
+
+
+def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> ControllerParams:
+    lv = level_record(case, lib)
+    theta_des = lv["mean_theta_step"]
+    k_tvp = gains.get("k_theta_vp", 0.0)
+    # the VP-angle law holds theta_vp at the gait's value when the stance mean is the gait's
+    theta_vp_des = lv["theta_vp"] - k_tvp * (theta_des - lv["mean_theta_stance"])
+    return ControllerParams(
+        vp_type=case.vp_type, r_vp=R_VP[case.vp_type], theta_vp=theta_vp_des,
+        theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des,
+        i_sd=I_SD if case.kind == "step_down" else -1,
+        **{k: float(v) for k, v in gains.items()})
+
+
+def scenario_for(case: Case, lib: dict, gains: Dict[str, float],
+                 sim: SimParams = SimParams(), n_steps: Optional[int] = None) -> Scenario:
+    lv = level_record(case, lib)
+    model = ModelParams(c=lv["c"])
+    damping = DampingSchedule()
+    if case.kind == "step_down":
+        terrain = Terrain(kind="step_down", step_height=-case.height, i_sd=I_SD)
+    else:
+        terrain = Terrain(kind="downhill", drop_per_step=-case.height, i_start=I_SD)
+        c_dh = target_record(case, lib)["c"]
+        damping = DampingSchedule(steps=(I_SD - 1, I_SD - 1 + RAMP_STEPS), values=(lv["c"], c_dh))
+    return Scenario(model=model, sim=sim, terrain=terrain, initial=ApexState(**lv["initial"]),
+                    controller=controller_for(case, lib, gains), damping=damping,
+                    n_steps=n_steps or case.n_steps)
+
+
+@dataclass
+class Outcome:
+    """How one run of a case went."""
+    cost: float
+    recovered: bool
+    steps_to_recover: int       # steps after I_SD until it stays within bounds (-1: never)
+    steps_run: int
+    status: str
+    worst_late: float           # largest normalised error from I_SD + 50 on (1 = at the bound)
+
+
+def errors(results: Iterable[StepResult], target: dict, speed: float):
+    """Normalised error per step: 1 = at the 1 % speed or 1 deg pitch bound."""
+    out = []
+    for r in results:
+        out.append(max(abs(r.apex_x_dot - speed) / (SPEED_TOL * speed),
+                       abs(r.mean_theta_step - target["mean_theta_step"]) / PITCH_TOL))
+    return np.array(out)
+
+
+def evaluate(case: Case, lib: dict, gains: Dict[str, float], rho: float = 0.0,
+             sim: SimParams = SimParams(), full: bool = False, keep=None) -> Outcome:
+    """Run the case with these gains and score it (lower is better).
+
+    Unless `full`, a run that has not recovered 60 steps after the perturbation is
+    stopped there: it cannot pass, and the tuner needs no more of it.
+    """
+    return score(case, scenario_for(case, lib, gains, sim), target_record(case, lib), rho,
+                 full, keep)
+
+
+def score(case: Case, sc: Scenario, target: dict, rho: float = 0.0, full: bool = False,
+          keep=None) -> Outcome:
+    """Run a case's scenario (e.g. loaded from its shipped file) and score it."""
+    eng = Engine(sc)
+    res: List[StepResult] = []
+    fell = False
+    for r in eng.steps():
+        if keep is not None:
+            keep(r)
+        if not r.valid:
+            fell = True
+            break
+        res.append(r)
+        i = r.step - I_SD
+        if not full and i == RECOVER_WITHIN + 10:
+            e = errors(res[I_SD + RECOVER_WITHIN:], target, case.speed)
+            if e.max() > 1.0:
+                break
+    n_after = case.n_steps - I_SD
+    post = res[I_SD:]
+    e = errors(post, target, case.speed)
+    track = float(np.mean(np.minimum(e[:RECOVER_WITHIN], 100.0) ** 2)) if len(e) else 1e4
+    late = e[RECOVER_WITHIN:]
+    worst_late = float(late.max()) if len(late) else float("inf")
+    complete = len(res) >= case.n_steps
+    recovered = bool(complete and worst_late <= 1.0)
+    inside = e <= 1.0
+    steps_to = -1
+    if recovered:
+        bad = np.nonzero(~inside)[0]
+        steps_to = int(bad[-1] + 1) if len(bad) else 0
+    if fell:
+        cost = 1e4 + 1e4 * (1.0 - len(post) / n_after)
+    else:
+        cost = track / 100.0 + (0.0 if recovered else 100.0 + min(worst_late, 1e3))
+        if recovered:
+            cost += steps_to / RECOVER_WITHIN
+    cost += 1e3 * max(0.0, rho - 0.99)
+    status = eng.plant.status if fell else ("completed" if complete else "stopped")
+    return Outcome(cost, recovered, steps_to, len(res), status, worst_late)

@@ -1,0 +1,235 @@
+"""Gain tuning on the nonlinear closed loop: CMA-ES per case, seeded and resumable.
+
+For each case the search runs over the case's gains (eq. 3's five, k_r, k_theta_vp
+and, for step-downs, the offsets r'_vp, theta'_vp), in scaled units, starting
+from a linear design (small gains minimising the linearised closed-loop spectral
+radius). The objective (cases.evaluate) simulates the case in-process with the
+sampled hip law at the controller rate and adds a penalty when the linearised
+spectral radius reaches 1. Cases of one (VP, speed) are tuned in order of
+height, each starting from the previous result; these chains run in parallel
+on a local process pool, or on a Dask cluster (`scheduler=` its address).
+
+The result of a case is a ROS parameter file config/cases/<case>.yaml that the
+nodes load as it is, with its provenance (seed, objective, versions, git revision).
+A checkpoint after every generation (runs/tune/<case>.pkl) lets a run resume.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import pickle
+import platform
+import subprocess
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+from .. import __version__
+from ..core.params import SimParams
+from .cases import Case, Outcome, evaluate, scenario_for
+from .library import GAITS_FILE, gait_key, load_library
+
+ROOT = Path(__file__).resolve().parents[2]
+CASES_DIR = ROOT / "config" / "cases"
+RUNS_DIR = ROOT / "runs" / "tune"
+# search scale of each gain (one CMA-ES unit)
+SCALE = {"k_y": 0.1, "k_xdot0": 0.03, "k_xdot": 0.08, "k_theta": 0.02, "k_theta_bar": 0.03,
+         "k_r": 0.03, "k_theta_vp": 0.03, "r_vp_offset": 0.03, "theta_vp_offset": 0.03}
+OBJECTIVE = ("cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived); else "
+             "mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered: 100 + "
+             "worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1 %, "
+             "|dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)")
+
+
+def gait_of(rec: dict):
+    """A fixed_point.Gait from a library record (for the linearisation)."""
+    from ..core.apex import Command
+    from ..core.params import ApexState, ModelParams
+    from ..core import layout as L
+    from .fixed_point import Gait
+    frame = L.FRAME_BODY if rec["vp_type"] == "vp_a" else L.FRAME_WORLD
+    return Gait(rec["vp_type"], rec["speed"], rec["drop"], ApexState(**rec["initial"]),
+                Command(0, rec["theta_td"], rec["r_vp"], rec["theta_vp"], frame),
+                ModelParams(c=rec["c"]), rec["residual"], None)
+
+
+class CaseTuner:
+    """CMA-ES on one case. `run()` tunes, checkpointing every generation."""
+
+    def __init__(self, case: Case, lib: dict, seed: int, sim: SimParams = SimParams(),
+                 generations: int = 40, popsize: int = 12, x0: Optional[Dict[str, float]] = None,
+                 log=print):
+        from .linear import linearise
+        from .cases import target_record
+        self.case, self.lib, self.sim = case, lib, sim
+        self.seed = seed
+        self.generations, self.popsize = generations, popsize
+        self.names = list(case.gains)
+        self.scale = np.array([SCALE[n] for n in self.names])
+        self.log = log
+        self.lin = linearise(gait_of(target_record(case, lib)), sim)
+        self.x0 = np.array([(x0 or {}).get(n, 0.0) for n in self.names]) / self.scale
+
+    def gains(self, u) -> Dict[str, float]:
+        g = {n: float(v) for n, v in zip(self.names, np.asarray(u) * self.scale)}
+        g["k_r"] = abs(g.get("k_r", 0.0))        # eq. 4a: k_r >= 0
+        return g
+
+    def rho(self, gains: Dict[str, float]) -> float:
+        from .cases import controller_for
+        from .linear import spectral_radius
+        return spectral_radius(self.lin, controller_for(self.case, self.lib, gains))
+
+    def objective(self, u) -> float:
+        g = self.gains(u)
+        return evaluate(self.case, self.lib, g, rho=self.rho(g), sim=self.sim).cost
+
+    def run(self, checkpoint: Optional[Path] = None) -> dict:
+        import cma
+        state = None
+        if checkpoint is not None and checkpoint.exists():
+            state = pickle.loads(checkpoint.read_bytes())
+            self.log(f"{self.case.name}: resuming at generation {state['gen']}")
+        if state is None:
+            es = cma.CMAEvolutionStrategy(self.x0, 0.3, {
+                "seed": self.seed, "popsize": self.popsize, "verbose": -9, "maxiter": self.generations})
+            state = {"es": es, "gen": 0, "best": (float("inf"), list(self.x0)), "history": []}
+        es = state["es"]
+        t0 = time.time()
+        while state["gen"] < self.generations and not es.stop():
+            pop = es.ask()
+            costs = [self.objective(u) for u in pop]
+            es.tell(pop, costs)
+            j = int(np.argmin(costs))
+            if costs[j] < state["best"][0]:
+                state["best"] = (float(costs[j]), [float(v) for v in pop[j]])
+            state["gen"] += 1
+            state["history"].append(float(min(costs)))
+            if checkpoint is not None:
+                checkpoint.parent.mkdir(parents=True, exist_ok=True)
+                tmp = checkpoint.with_suffix(".tmp")
+                tmp.write_bytes(pickle.dumps(state))
+                os.replace(tmp, checkpoint)       # never a half-written checkpoint
+            self.log(f"{self.case.name}: gen {state['gen']:3d}  best {state['best'][0]:10.3f}  "
+                     f"this gen {min(costs):10.3f}  ({time.time() - t0:6.1f} s)")
+            if state["best"][0] < 1.0 and len(state["history"]) >= 5 and \
+                    min(state["history"][-5:]) >= state["best"][0] - 1e-3:
+                break             # recovered and no longer improving
+        best_g = self.gains(state["best"][1])
+        out = evaluate(self.case, self.lib, best_g, rho=self.rho(best_g), sim=self.sim, full=True)
+        return {"case": self.case.name, "gains": best_g, "cost": out.cost,
+                "recovered": out.recovered, "steps_to_recover": out.steps_to_recover,
+                "status": out.status, "rho": self.rho(best_g), "generations": state["gen"],
+                "evaluations": state["gen"] * self.popsize, "seed": self.seed}
+
+
+def case_seed(seed: int, case: Case) -> int:
+    return int(hashlib.sha256(f"{seed}:{case.name}".encode()).hexdigest()[:8], 16)
+
+
+def git_revision() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def provenance(result: dict, generations: int, popsize: int) -> dict:
+    import cma
+    import numba
+    import scipy
+    return {"tool": "tslip_vp.gait.tuner (CMA-ES)", "objective": OBJECTIVE,
+            "seed": result["seed"], "generations": result["generations"],
+            "evaluations": result["evaluations"], "popsize": popsize,
+            "max_generations": generations, "cost": result["cost"],
+            "recovered": result["recovered"], "steps_to_recover": result["steps_to_recover"],
+            "rho_linear": result["rho"], "tslip_vp": __version__, "git_revision": git_revision(),
+            "python": platform.python_version(), "numpy": np.__version__,
+            "numba": numba.__version__, "scipy": scipy.__version__, "cma": cma.__version__,
+            "gaits": str(GAITS_FILE.relative_to(ROOT))}
+
+
+def write_case_config(case: Case, lib: dict, result: dict, generations: int, popsize: int,
+                      out_dir: Path = CASES_DIR) -> Path:
+    from ..config import write_scenario
+    sc = scenario_for(case, lib, result["gains"])
+    prov = provenance(result, generations, popsize)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    header = (f"# {case.name}: {case.kind.replace('_', '-')} of {case.height * 100:.0f} cm at "
+              f"{case.speed:.0f} m/s with {case.vp_type.upper()}; gains tuned by CMA-ES.\n"
+              f"# Rerun: ./tslip-vp simulate {os.path.relpath(out_dir / (case.name + '.yaml'), ROOT)}"
+              f"   (over DDS: ./tslip-vp run <this file>)\n"
+              "# The 'tuning' section is provenance: no node reads it.\n")
+    path = out_dir / f"{case.name}.yaml"
+    write_scenario(sc, path, header=header)
+    import yaml
+    with open(path, "a") as f:
+        f.write(yaml.safe_dump({"tuning": {"ros__parameters": prov}}, sort_keys=False))
+    return path
+
+
+def tune_chain(cases: Sequence[Case], seed: int, generations: int, popsize: int,
+               gaits_file: str = str(GAITS_FILE), out_dir: str = str(CASES_DIR),
+               runs_dir: str = str(RUNS_DIR)) -> List[dict]:
+    """Tune cases in order, each starting from the previous best (one worker)."""
+    lib = load_library(gaits_file)
+    results, x0 = [], None
+    for case in cases:
+        t0 = time.time()
+        log = lambda msg: print(msg, flush=True)
+        tuner = CaseTuner(case, lib, case_seed(seed, case), generations=generations,
+                          popsize=popsize, x0=x0, log=log)
+        if x0 is None:
+            tuner.x0 = linear_design(tuner)
+        res = tuner.run(Path(runs_dir) / f"{case.name}.pkl")
+        res["wall_s"] = time.time() - t0
+        write_case_config(case, lib, res, generations, popsize, Path(out_dir))
+        log(f"{case.name}: {'RECOVERED' if res['recovered'] else 'not recovered'} "
+            f"(cost {res['cost']:.3f}, {res['steps_to_recover']} steps, rho {res['rho']:.3f}, "
+            f"{res['wall_s']:.0f} s)")
+        results.append(res)
+        x0 = res["gains"]
+    return results
+
+
+def linear_design(tuner: CaseTuner, n_samples: int = 3000, n_try: int = 16) -> np.ndarray:
+    """A starting point: of random gain sets (seeded), the n_try with the smallest
+    linearised spectral radius are simulated, and the best of those is kept."""
+    rng = np.random.default_rng(tuner.seed)
+    cands = rng.normal(0.0, 2.0, (n_samples, len(tuner.names)))
+    rhos = np.array([tuner.rho(tuner.gains(u)) for u in cands])
+    order = np.argsort(rhos)[:n_try]
+    costs = [tuner.objective(cands[i]) for i in order]
+    j = int(np.argmin(costs))
+    tuner.log(f"{tuner.case.name}: start from rho {rhos[order[j]]:.3f}, cost {costs[j]:.3f}")
+    return cands[order[j]]
+
+
+def chains(cases: Sequence[Case]) -> List[List[Case]]:
+    by = {}
+    for c in cases:
+        by.setdefault((c.kind, c.vp_type, c.speed), []).append(c)
+    return [sorted(v, key=lambda c: c.height) for v in by.values()]
+
+
+def tune(cases: Sequence[Case], seed: int = 1, generations: int = 40, popsize: int = 12,
+         workers: Optional[int] = None, scheduler: Optional[str] = None) -> List[dict]:
+    """Tune every case: chains in parallel on a process pool or a Dask cluster."""
+    groups = chains(cases)
+    args = [(g, seed, generations, popsize) for g in groups]
+    if scheduler:
+        from distributed import Client
+        with Client(scheduler) as client:
+            futs = [client.submit(tune_chain, *a, pure=False) for a in args]
+            return [r for f in futs for r in f.result()]
+    workers = workers or os.cpu_count() or 1
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futs = [pool.submit(tune_chain, *a) for a in args]
+        return [r for f in futs for r in f.result()]
