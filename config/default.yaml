@@ -1,5 +1,6 @@
-# Default scenario: VP_B (-0.3 m, world frame), 5 m/s, a 20 cm step-down at step 10.
-# Gait: fixed point of the apex map (tslip_vp.gait.fixed_point); gains: untuned placeholders.
+# Default scenario (the main job): VP_B (r_vp = -0.3 m, world frame) at 5 m/s over a 20 cm
+# step-down at step 3; 60 steps. It is config/cases/sd_vp_b_5ms_20cm.yaml (gait from
+# config/gaits.yaml, gains tuned by ./tslip-vp tune) with fewer steps.
 /**:
   ros__parameters:
     model:
@@ -9,7 +10,7 @@
       k: 20000.0
       d_hip: 0.1
       g: 9.81
-      c: 600.0
+      c: 608.8975170504683
 plant:
   ros__parameters:
     n_steps: 60
@@ -27,33 +28,34 @@ plant:
     terrain:
       kind: step_down
       step_height: -0.2
-      i_sd: 10
+      i_sd: 3
       drop_per_step: 0.0
       i_start: 1
     initial:
       x: 0.0
-      y: 1.0534060902980793
+      y: 1.0540377216699421
       x_dot: 5.0
-      theta: 1.4333558311637133
-      theta_dot: 0.4170895131822155
+      theta: 1.4298387322060915
+      theta_dot: 0.4185252572343212
 controller:
   ros__parameters:
     vp_type: vp_b
     r_vp: -0.3
-    theta_vp: 0.0
-    theta_td: 1.1737910536322367
+    theta_vp: -6.4291523617131955e-06
+    theta_td: 1.1732091332433587
     xdot_des: 5.0
-    theta_des: 1.4333558311637133
-    k_y: 0.0
-    k_xdot0: 0.0
-    k_xdot: 0.0
-    k_theta: 0.0
-    k_theta_bar: 0.0
-    k_r: 0.0
-    k_theta_vp: 0.0
-    i_sd: 10
-    r_vp_offset: 0.0
-    theta_vp_offset: 0.0
+    theta_des: 1.4303408374929705
+    k_y: -0.11036158626339293
+    k_xdot0: 0.1283606410280337
+    k_xdot: -0.22981806487727302
+    k_theta: -0.024227746068578197
+    k_theta_bar: 0.06640385947823636
+    k_r: 0.06033383642601848
+    k_theta_vp: 0.023390140603430348
+    i_sd: 3
+    r_vp_offset: -0.061013634445542385
+    theta_vp_offset: 0.0037446614581164
+    theta_td_offset: 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

@@ -89,10 +89,35 @@ def _cmd_tune(args) -> int:
     ok = sum(r["recovered"] for r in results)
     print(f"\n{ok}/{len(results)} cases recovered; tuner wall time {time.time() - t0:.0f} s")
     for r in results:
+        if r.get("skipped"):
+            print(f"  {r['case']:24s} skipped: {r['skipped']}")
+            continue
         print(f"  {r['case']:24s} {'recovered' if r['recovered'] else 'NOT recovered':14s} "
               f"steps {r['steps_to_recover']:4d}  cost {r['cost']:9.3f}  rho {r['rho']:.3f}  "
               f"{r['wall_s']:6.0f} s")
     return 0 if ok == len(results) else 1
+
+
+def _cmd_reproduce(args) -> int:
+    """Run the 32 step-down and 16 downhill cases from config/cases, table + figures."""
+    import time
+    from .gait.sweep import reproduce
+    t0 = time.time()
+    try:
+        names = [c.name for c in _select_cases(args.cases)]
+    except KeyError as e:
+        print(f"tslip-vp reproduce: {e.args[0]}", file=sys.stderr)
+        return 2
+    rows = reproduce(Path(args.out), names, workers=args.workers, scheduler=args.scheduler,
+                     progress=lambda m: print(m, flush=True), figures=not args.no_figures)
+    ok = sum(bool(r.get("recovered")) for r in rows)
+    flagged = [r for r in rows if r.get("flags")]
+    print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "
+          f"against the paper's ranges; {time.time() - t0:.0f} s")
+    for r in flagged:
+        print(f"  {r['case']:24s} {r['flags']}")
+    print(f"table: {Path(args.out) / 'reproduction_table.md'} (and .csv); figures in {args.out}")
+    return 0 if ok == len(rows) else 1
 
 
 def main(argv=None) -> int:
@@ -129,6 +154,14 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, help="local processes (default: one per core)")
     p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     p.set_defaults(func=_cmd_tune)
+
+    p = sub.add_parser("reproduce", help="run the paper's sweeps from config/cases: table + figures")
+    p.add_argument("cases", nargs="*", help="case names, or all | step_down | downhill (default all)")
+    p.add_argument("--out", default="results", help="output folder (default results/)")
+    p.add_argument("--workers", type=int, help="local processes (default: one per core)")
+    p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
+    p.add_argument("--no-figures", action="store_true")
+    p.set_defaults(func=_cmd_reproduce)
 
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

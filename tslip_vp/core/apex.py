@@ -6,6 +6,7 @@ engine both use this class. Readings of the paper: CONVENTIONS.md.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -88,4 +89,8 @@ class ApexLaws:
         self._ground_before_prev = self._prev.ground
         self._prev = a
         self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame)
+        if a.step == cp.i_sd and cp.theta_td_offset:
+            # extension: the step-down step alone lands at an offset angle; the
+            # leg-angle law goes on from its own value
+            return dataclasses.replace(self.command, theta_td=theta_td + cp.theta_td_offset)
         return self.command

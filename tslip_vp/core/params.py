@@ -131,6 +131,8 @@ class ControllerParams:
     i_sd: int = -1                   # step index of the step-down step (-1: none)
     r_vp_offset: float = 0.0         # r'_vp added to |r_vp| at apex i_sd [m]
     theta_vp_offset: float = 0.0     # theta'_vp added to theta_vp at apex i_sd [rad]
+    # extension beyond the paper (off by default): theta_td offset for step i_sd only [rad]
+    theta_td_offset: float = 0.0
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
     ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
@@ -141,7 +143,7 @@ class ControllerParams:
         _check("vp_type", self.vp_type, choices={"vp_a", "vp_b"})
         for n in ("r_vp", "theta_vp", "theta_td", "xdot_des", "theta_des", "k_y", "k_xdot0",
                   "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp", "r_vp_offset",
-                  "theta_vp_offset"):
+                  "theta_vp_offset", "theta_td_offset"):
             _check(n, getattr(self, n))
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
         _check("i_sd", self.i_sd, integer=True, lo=-1)

@@ -35,6 +35,11 @@ PITCH_TOL = math.radians(1.0)
 STEP_DOWN_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp",
                    "r_vp_offset", "theta_vp_offset")
 DOWNHILL_GAINS = STEP_DOWN_GAINS[:7]
+# the smallest extension beyond the paper's structure, tried only where the paper's
+# fails: a touch-down-angle offset for the step-down step and a damping boost for
+# the step-down step and the BOOST_STEPS - 1 after it
+EXTENSION_GAINS = ("theta_td_offset", "c_boost")
+BOOST_STEPS = 3
 
 
 @dataclass(frozen=True)
@@ -102,7 +107,7 @@ def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> Controller
         vp_type=case.vp_type, r_vp=R_VP[case.vp_type], theta_vp=theta_vp_des,
         theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des,
         i_sd=I_SD if case.kind == "step_down" else -1,
-        **{k: float(v) for k, v in gains.items()})
+        **{k: float(v) for k, v in gains.items() if k != "c_boost"})
 
 
 def scenario_for(case: Case, lib: dict, gains: Dict[str, float],
@@ -112,6 +117,11 @@ def scenario_for(case: Case, lib: dict, gains: Dict[str, float],
     damping = DampingSchedule()
     if case.kind == "step_down":
         terrain = Terrain(kind="step_down", step_height=-case.height, i_sd=I_SD)
+        boost = abs(gains.get("c_boost", 0.0))
+        if boost:
+            c0 = lv["c"]
+            damping = DampingSchedule(steps=(I_SD - 1, I_SD, I_SD + BOOST_STEPS - 1, I_SD + BOOST_STEPS),
+                                      values=(c0, c0 + boost, c0 + boost, c0))
     else:
         terrain = Terrain(kind="downhill", drop_per_step=-case.height, i_start=I_SD)
         c_dh = target_record(case, lib)["c"]

@@ -32,7 +32,7 @@ import numpy as np
 
 from .. import __version__
 from ..core.params import SimParams
-from .cases import Case, Outcome, evaluate, scenario_for
+from .cases import EXTENSION_GAINS, Case, Outcome, evaluate, scenario_for
 from .library import GAITS_FILE, gait_key, load_library
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -40,7 +40,8 @@ CASES_DIR = ROOT / "config" / "cases"
 RUNS_DIR = ROOT / "runs" / "tune"
 # search scale of each gain (one CMA-ES unit)
 SCALE = {"k_y": 0.1, "k_xdot0": 0.03, "k_xdot": 0.08, "k_theta": 0.02, "k_theta_bar": 0.03,
-         "k_r": 0.03, "k_theta_vp": 0.03, "r_vp_offset": 0.03, "theta_vp_offset": 0.03}
+         "k_r": 0.03, "k_theta_vp": 0.03, "r_vp_offset": 0.03, "theta_vp_offset": 0.03,
+         "theta_td_offset": 0.02, "c_boost": 1000.0}
 OBJECTIVE = ("cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived); else "
              "mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered: 100 + "
              "worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1 %, "
@@ -64,13 +65,14 @@ class CaseTuner:
 
     def __init__(self, case: Case, lib: dict, seed: int, sim: SimParams = SimParams(),
                  generations: int = 40, popsize: int = 12, x0: Optional[Dict[str, float]] = None,
-                 log=print):
+                 log=print, extended: bool = False):
         from .linear import linearise
         from .cases import target_record
         self.case, self.lib, self.sim = case, lib, sim
         self.seed = seed
         self.generations, self.popsize = generations, popsize
-        self.names = list(case.gains)
+        self.names = list(case.gains) + (list(EXTENSION_GAINS) if extended else [])
+        self.extended = extended
         self.scale = np.array([SCALE[n] for n in self.names])
         self.log = log
         self.lin = linearise(gait_of(target_record(case, lib)), sim)
@@ -79,6 +81,8 @@ class CaseTuner:
     def gains(self, u) -> Dict[str, float]:
         g = {n: float(v) for n, v in zip(self.names, np.asarray(u) * self.scale)}
         g["k_r"] = abs(g.get("k_r", 0.0))        # eq. 4a: k_r >= 0
+        if "c_boost" in g:
+            g["c_boost"] = abs(g["c_boost"])      # damping only goes up
         return g
 
     def rho(self, gains: Dict[str, float]) -> float:
@@ -124,6 +128,7 @@ class CaseTuner:
         best_g = self.gains(state["best"][1])
         out = evaluate(self.case, self.lib, best_g, rho=self.rho(best_g), sim=self.sim, full=True)
         return {"case": self.case.name, "gains": best_g, "cost": out.cost,
+                "extended": self.extended,
                 "recovered": out.recovered, "steps_to_recover": out.steps_to_recover,
                 "status": out.status, "rho": self.rho(best_g), "generations": state["gen"],
                 "evaluations": state["gen"] * self.popsize, "seed": self.seed}
@@ -180,23 +185,53 @@ def tune_chain(cases: Sequence[Case], seed: int, generations: int, popsize: int,
                runs_dir: str = str(RUNS_DIR)) -> List[dict]:
     """Tune cases in order, each starting from the previous best (one worker)."""
     lib = load_library(gaits_file)
-    results, x0 = [], None
+    results, prev = [], None
+    log = lambda msg: print(msg, flush=True)
     for case in cases:
         t0 = time.time()
-        log = lambda msg: print(msg, flush=True)
-        tuner = CaseTuner(case, lib, case_seed(seed, case), generations=generations,
-                          popsize=popsize, x0=x0, log=log)
-        if x0 is None:
-            tuner.x0 = linear_design(tuner)
-        res = tuner.run(Path(runs_dir) / f"{case.name}.pkl")
+        res = None
+        try:
+            from .cases import target_record
+            target_record(case, lib)
+        except KeyError as e:
+            log(f"{case.name}: skipped, {e.args[0]}")
+            results.append({"case": case.name, "recovered": False, "skipped": e.args[0],
+                            "steps_to_recover": -1, "cost": float("inf"), "rho": float("nan"),
+                            "wall_s": 0.0, "extended": False})
+            continue
+        # the paper's structure first; the extension only where that fails
+        for extended in ((False, True) if case.kind == "step_down" else (False,)):
+            for attempt in range(3):
+                tuner = CaseTuner(case, lib, case_seed(seed + 1000 * attempt, case),
+                                  generations=generations, popsize=popsize, log=log,
+                                  extended=extended)
+                tuner.x0 = start_point(tuner, prev if attempt == 0 else None)
+                tag = f"{case.name}{'+ext' if extended else ''}{'.r%d' % attempt if attempt else ''}"
+                r = tuner.run(Path(runs_dir) / f"{tag}.pkl")
+                if res is None or r["cost"] < res["cost"]:
+                    res = r
+                if r["recovered"]:
+                    break
+            if res["recovered"]:
+                break
         res["wall_s"] = time.time() - t0
         write_case_config(case, lib, res, generations, popsize, Path(out_dir))
-        log(f"{case.name}: {'RECOVERED' if res['recovered'] else 'not recovered'} "
+        log(f"{case.name}: {'RECOVERED' if res['recovered'] else 'not recovered'}"
+            f"{' (with the extension)' if res['extended'] else ''} "
             f"(cost {res['cost']:.3f}, {res['steps_to_recover']} steps, rho {res['rho']:.3f}, "
             f"{res['wall_s']:.0f} s)")
         results.append(res)
-        x0 = res["gains"]
+        prev = res["gains"]
     return results
+
+
+def start_point(tuner: "CaseTuner", prev: Optional[Dict[str, float]]) -> np.ndarray:
+    """The better of the previous case's gains and a fresh linear design."""
+    cands = [linear_design(tuner)]
+    if prev is not None:
+        cands.append(np.array([prev.get(n, 0.0) for n in tuner.names]) / tuner.scale)
+    costs = [tuner.objective(u) for u in cands]
+    return cands[int(np.argmin(costs))]
 
 
 def linear_design(tuner: CaseTuner, n_samples: int = 3000, n_try: int = 16) -> np.ndarray:

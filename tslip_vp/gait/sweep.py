@@ -1,0 +1,155 @@
+"""Reproduction sweeps: every shipped case run in-process, tabulated, compared with the paper.
+
+Each case's parameter file (config/cases/<case>.yaml, what the nodes load) is
+simulated with the sampled hip law; runs go to a local process pool or, given a
+scheduler address, to a Dask cluster: the same function either way, so the
+table is the same. The table (Markdown + CSV) and figures go to `out`.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence
+
+import numpy as np
+
+from ..config import load_scenario
+from ..core.metrics import StepResult
+from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
+from .library import GAITS_FILE, load_library
+from .tuner import CASES_DIR
+
+# the paper's stated ranges (section IV-C, V)
+PAPER = {
+    "level_duty": {"vp_a": (0.40, 0.28), "vp_b": (0.35, 0.25)},   # at 2 and 5 m/s
+    "downhill_duty": (0.20, 0.32),
+    "level_peak_grf": (2.0, 2.7),                                   # BW, 2 -> 5 m/s
+    "downhill_peak_grf_max": 5.4,
+}
+DUTY_TOL = 0.02           # a duty factor within 2 points of the paper's line matches
+GRF_TOL = 0.1             # BW
+
+COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_recover",
+           "c", "duty_factor", "peak_grf_y_bw", "peak_brake_bw", "peak_prop_bw",
+           "net_leg_work_J", "net_hip_work_J", "delta_E_P_J", "flags"]
+
+
+def run_case(case_name: str, cases_dir: str = str(CASES_DIR),
+             gaits_file: str = str(GAITS_FILE)) -> dict:
+    """Simulate one shipped case file; returns its row and its per-step results."""
+    from .cases import case_by_name
+    case = case_by_name(case_name)
+    path = Path(cases_dir) / f"{case.name}.yaml"
+    if not path.exists():
+        return {"case": case.name, "missing": f"{path} does not exist (not tuned)"}
+    lib = load_library(gaits_file)
+    sc = load_scenario(path)
+    steps: List[StepResult] = []
+    out = score(case, sc, target_record(case, lib), full=True, keep=steps.append)
+    return {"case": case.name, "outcome": dataclasses.asdict(out),
+            "steps": [s.as_dict() for s in steps], "c_level": sc.model.c,
+            "c_final": (sc.damping.values[-1] if sc.damping.values else sc.model.c),
+            "m": sc.model.m, "g": sc.model.g}
+
+
+def run_all(case_names: Sequence[str], workers: Optional[int] = None,
+            scheduler: Optional[str] = None, progress=print, **kw) -> List[dict]:
+    t0 = time.time()
+    if scheduler:
+        from distributed import Client
+        with Client(scheduler) as client:
+            futs = client.map(run_case, list(case_names), **kw, pure=False)
+            out = client.gather(futs)
+    else:
+        with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+            futs = [pool.submit(run_case, n, **kw) for n in case_names]
+            out = []
+            for i, f in enumerate(futs):
+                out.append(f.result())
+                progress(f"[{i + 1}/{len(futs)}] {out[-1]['case']} ({time.time() - t0:.0f} s)")
+    return out
+
+
+def _interp(pair, speed):
+    a, b = pair
+    return a + (b - a) * (speed - 2.0) / 3.0
+
+
+def row_of(case: Case, run: dict) -> dict:
+    if "missing" in run:
+        return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
+                "height_cm": case.height * 100, "recovered": False, "flags": run["missing"]}
+    steps = [StepResult(**s) for s in run["steps"]]
+    o = run["outcome"]
+    flags = []
+    m, g = run["m"], run["g"]
+    dEp = m * g * case.height
+    if case.kind == "step_down":
+        ref, pert = steps[0], steps[min(I_SD, len(steps) - 1)]
+        duty = ref.duty_factor
+        line = _interp(PAPER["level_duty"][case.vp_type], case.speed)
+        if abs(duty - line) > DUTY_TOL:
+            flags.append(f"level duty {duty:.3f} vs paper {line:.3f}")
+        grf_line = _interp(PAPER["level_peak_grf"], case.speed)
+        if abs(ref.peak_grf_y_bw - grf_line) > GRF_TOL:
+            flags.append(f"level peak GRF {ref.peak_grf_y_bw:.2f} BW vs paper {grf_line:.2f}")
+        at = pert
+    else:
+        at = steps[-1]
+        duty = at.duty_factor
+        lo, hi = PAPER["downhill_duty"]
+        if not lo - 1e-9 <= duty <= hi + 1e-9:
+            flags.append(f"downhill duty {duty:.3f} outside paper {lo:.2f}-{hi:.2f}")
+        if at.peak_grf_y_bw > PAPER["downhill_peak_grf_max"] + GRF_TOL:
+            flags.append(f"downhill peak GRF {at.peak_grf_y_bw:.2f} BW above paper's 5.4")
+    if not o["recovered"]:
+        flags.append("NOT recovered" if case.kind == "step_down" else "NOT periodic")
+    leg = at.work_spring_pos + at.work_spring_neg + at.work_damper
+    hip = at.work_hip_pos + at.work_hip_neg
+    return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
+            "height_cm": round(case.height * 100), "recovered": bool(o["recovered"]),
+            "steps_to_recover": o["steps_to_recover"],
+            "c": run["c_final"] if case.kind == "downhill" else run["c_level"],
+            "duty_factor": duty, "peak_grf_y_bw": at.peak_grf_y_bw,
+            "peak_brake_bw": at.min_grf_x_bw, "peak_prop_bw": at.peak_grf_x_bw,
+            "net_leg_work_J": leg, "net_hip_work_J": hip, "delta_E_P_J": dEp,
+            "flags": "; ".join(flags)}
+
+
+def write_table(rows: List[dict], out: Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "reproduction.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    fmt = {"speed": "{:.0f}", "c": "{:.0f}", "duty_factor": "{:.3f}", "peak_grf_y_bw": "{:.2f}",
+           "peak_brake_bw": "{:.2f}", "peak_prop_bw": "{:.2f}", "net_leg_work_J": "{:.1f}",
+           "net_hip_work_J": "{:.1f}", "delta_E_P_J": "{:.1f}"}
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    for r in rows:
+        cells = []
+        for k in COLUMNS:
+            v = r.get(k, "")
+            cells.append(fmt[k].format(v) if k in fmt and isinstance(v, (int, float)) else str(v))
+        lines.append("| " + " | ".join(cells) + " |")
+    (out / "reproduction_table.md").write_text("\n".join(lines) + "\n")
+
+
+def reproduce(out: Path, case_names: Optional[Sequence[str]] = None, workers: Optional[int] = None,
+              scheduler: Optional[str] = None, progress=print, figures: bool = True) -> List[dict]:
+    """Run both sweeps, write the table (Markdown, CSV) and the figures; return the rows."""
+    from .cases import case_by_name
+    names = list(case_names or [c.name for c in all_cases()])
+    runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress)
+    rows = [row_of(case_by_name(r["case"]), r) for r in runs]
+    write_table(rows, Path(out))
+    if figures:
+        from ..analysis.paper_figures import all_figures
+        all_figures(rows, {r["case"]: r for r in runs}, Path(out), PAPER)
+    return rows
