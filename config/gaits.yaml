@@ -30,21 +30,21 @@ vp_b_2.0_dh10:
   drop: -0.1
   initial:
     x: 0.0
-    y: 1.058512391947196
+    y: 1.059321033195183
     x_dot: 2.0
-    theta: 1.3666536176581208
-    theta_dot: 0.35785737641916565
-  theta_td: 1.3722897669201921
+    theta: 1.3668583113717825
+    theta_dot: 0.3561580499938749
+  theta_td: 1.3721357131102534
   r_vp: -0.3
   theta_vp: 0.0
-  c: 9629.821963170669
-  duty_factor: 0.3224998482016328
-  mean_theta_step: 1.3813435399895697
-  mean_theta_stance: 1.3781746789666853
-  peak_grf_y_bw: 3.0666777651348465
-  residual: 3.086127204432465e-05
+  c: 9429.879236822293
+  duty_factor: 0.3200001944149414
+  mean_theta_step: 1.3813435584485205
+  mean_theta_stance: 1.3781724748697395
+  peak_grf_y_bw: 3.0752222407639622
+  residual: 3.204922185706671e-05
   conditions:
-    duty_factor: 0.3225000000000002
+    duty_factor: 0.3200000000000009
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh20:
   vp_type: vp_b
@@ -52,21 +52,21 @@ vp_b_2.0_dh20:
   drop: -0.2
   initial:
     x: 0.0
-    y: 1.0540011189783325
+    y: 1.0512399072379248
     x_dot: 2.0
-    theta: 1.3593330133136756
-    theta_dot: 0.34013747612306033
-  theta_td: 1.393041254960563
+    theta: 1.3584891064355704
+    theta_dot: 0.34523070276926926
+  theta_td: 1.3937721073929656
   r_vp: -0.3
   theta_vp: 0.0
-  c: 11148.44222150424
-  duty_factor: 0.278750164802957
-  mean_theta_step: 1.3813435317029874
-  mean_theta_stance: 1.3757034762125864
-  peak_grf_y_bw: 4.022296324482761
-  residual: 3.498983154082147e-05
+  c: 11786.1618118663
+  duty_factor: 0.2849996490570597
+  mean_theta_step: 1.3813435092167885
+  mean_theta_stance: 1.375678031278691
+  peak_grf_y_bw: 4.016169249663279
+  residual: 4.018139302330859e-05
   conditions:
-    duty_factor: 0.2787500000000016
+    duty_factor: 0.2850000000000009
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh30:
   vp_type: vp_b
@@ -74,21 +74,21 @@ vp_b_2.0_dh30:
   drop: -0.3
   initial:
     x: 0.0
-    y: 1.0474466341990423
+    y: 1.0494818950358393
     x_dot: 2.0
-    theta: 1.3527395201865322
-    theta_dot: 0.3344926300098542
-  theta_td: 1.4060649320130085
+    theta: 1.3534145638460109
+    theta_dot: 0.33102477956952403
+  theta_td: 1.405522947556032
   r_vp: -0.3
   theta_vp: 0.0
-  c: 12435.675627495168
-  duty_factor: 0.25874970013406
-  mean_theta_step: 1.3813434902894293
-  mean_theta_stance: 1.3735900117047353
-  peak_grf_y_bw: 4.859082270735476
-  residual: 4.7989678456206164e-05
+  c: 12011.186055928458
+  duty_factor: 0.2549991896128706
+  mean_theta_step: 1.3813435148725663
+  mean_theta_stance: 1.373628622444081
+  peak_grf_y_bw: 4.853057305604836
+  residual: 5.1383048679465304e-05
   conditions:
-    duty_factor: 0.2587499999999998
+    duty_factor: 0.2550000000000007
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh40:
   vp_type: vp_b
@@ -96,21 +96,21 @@ vp_b_2.0_dh40:
   drop: -0.39999999999999997
   initial:
     x: 0.0
-    y: 1.045495500510312
+    y: 1.048034975699274
     x_dot: 2.0
-    theta: 1.3486117184269357
-    theta_dot: 0.32337808934967116
-  theta_td: 1.4143213493342244
+    theta: 1.3494301765774406
+    theta_dot: 0.3196792920293691
+  theta_td: 1.4136836918895652
   r_vp: -0.3
   theta_vp: 0.0
-  c: 12539.256171709592
-  duty_factor: 0.23876582243034572
-  mean_theta_step: 1.381162814042735
-  mean_theta_stance: 1.3714131664115168
-  peak_grf_y_bw: 5.612726004158743
-  residual: 0.0008647788974827098
+  c: 12081.811043598089
+  duty_factor: 0.23499423405835226
+  mean_theta_step: 1.3811566880336166
+  mean_theta_stance: 1.3714674499730362
+  peak_grf_y_bw: 5.597865412652511
+  residual: 0.0008748624534460347
   conditions:
-    duty_factor: 0.23875000000000046
+    duty_factor: 0.23500000000000032
     theta_mean: 1.3813435360728565
 vp_b_3.0:
   vp_type: vp_b

@@ -75,9 +75,9 @@ def level_duty_factor(vp_type: str, speed: float) -> float:
 
 
 def downhill_duty_factor(speed: float, drop: float) -> float:
-    """Our target downhill duty factor: the level VP_B value lowered 5 % per 10 cm of drop
-    (the paper: 32-20 % over 2-5 m/s and 10-40 cm, decreasing with the grade)."""
-    return level_duty_factor("vp_b", speed) * (1.0 - 0.5 * abs(drop))
+    """Our target downhill duty factor: the level VP_B value lowered 5 % per 10 cm of drop,
+    at most the paper's 32 % (its downhill range: 32-20 % over 2-5 m/s and 10-40 cm)."""
+    return min(0.32, level_duty_factor("vp_b", speed) * (1.0 - 0.5 * abs(drop)))
 
 
 # the leg damper dissipates this fraction of the energy the spring stores in a

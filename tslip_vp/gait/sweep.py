@@ -32,6 +32,7 @@ PAPER = {
     "downhill_peak_grf_max": 5.4,
 }
 DUTY_TOL = 0.02           # a duty factor within 2 points of the paper's line matches
+ROUND_TOL = 0.005         # the paper quotes whole percent: 32.4 % is "32 %"
 GRF_TOL = 0.1             # BW
 
 COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_recover",
@@ -45,9 +46,14 @@ def run_case(case_name: str, cases_dir: str = str(CASES_DIR),
     from .cases import case_by_name
     case = case_by_name(case_name)
     path = Path(cases_dir) / f"{case.name}.yaml"
-    if not path.exists():
-        return {"case": case.name, "missing": f"{path} does not exist (not tuned)"}
     lib = load_library(gaits_file)
+    if not path.exists():
+        try:
+            target_record(case, lib)
+            why = f"{path.name} does not exist (not tuned)"
+        except KeyError as e:
+            why = f"no case file: {e.args[0]}"
+        return {"case": case.name, "missing": why}
     sc = load_scenario(path)
     steps: List[StepResult] = []
     out = score(case, sc, target_record(case, lib), full=True, keep=steps.append)
@@ -103,7 +109,7 @@ def row_of(case: Case, run: dict) -> dict:
         at = steps[-1]
         duty = at.duty_factor
         lo, hi = PAPER["downhill_duty"]
-        if not lo - 1e-9 <= duty <= hi + 1e-9:
+        if not lo - ROUND_TOL <= duty <= hi + ROUND_TOL:
             flags.append(f"downhill duty {duty:.3f} outside paper {lo:.2f}-{hi:.2f}")
         if at.peak_grf_y_bw > PAPER["downhill_peak_grf_max"] + GRF_TOL:
             flags.append(f"downhill peak GRF {at.peak_grf_y_bw:.2f} BW above paper's 5.4")

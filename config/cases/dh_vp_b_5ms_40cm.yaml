@@ -1,0 +1,92 @@
+# dh_vp_b_5ms_40cm: downhill of 40 cm at 5 m/s with VP_B; gains tuned by CMA-ES.
+# Rerun: ./tslip-vp simulate config/cases/dh_vp_b_5ms_40cm.yaml   (over DDS: ./tslip-vp run <this file>)
+# The 'tuning' section is provenance: no node reads it.
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 608.8975170504683
+plant:
+  ros__parameters:
+    n_steps: 553
+    sim:
+      mode: sampled
+      control_rate: 1000.0
+      h_max: 0.001
+      h_cont: 0.01
+      y_min: 0.5
+      y_max: 5.0
+      theta_min: 0.5235987755982988
+      theta_max: 2.6179938779914944
+      t_step_max: 5.0
+      tau_max: 5000.0
+    terrain:
+      kind: downhill
+      step_height: 0.0
+      i_sd: 5
+      drop_per_step: -0.4
+      i_start: 3
+    initial:
+      x: 0.0
+      y: 1.0540377216699421
+      x_dot: 5.0
+      theta: 1.4298387322060915
+      theta_dot: 0.4185252572343212
+    damping:
+      steps:
+      - 2.0
+      - 7.0
+      values:
+      - 608.8975170504683
+      - 5915.158639904539
+controller:
+  ros__parameters:
+    vp_type: vp_b
+    r_vp: -0.3
+    theta_vp: -3.0693170451567295e-05
+    theta_td: 1.1732091332433587
+    xdot_des: 5.0
+    theta_des: 1.4303408374929705
+    k_y: 0.025532351547718504
+    k_xdot0: 0.03787785009235723
+    k_xdot: -0.22301092411635673
+    k_theta: 0.003882807501179344
+    k_theta_bar: -0.0034723626293602272
+    k_r: 0.006788121198401339
+    k_theta_vp: 0.1116659758606043
+    i_sd: -1
+    r_vp_offset: 0.0
+    theta_vp_offset: 0.0
+    ky_reference: ground_next
+    r_vp_law: magnitude
+    theta_bar_window: step
+    theta_vp_window: stance
+tuning:
+  ros__parameters:
+    tool: tslip_vp.gait.tuner (CMA-ES)
+    objective: 'cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived);
+      else mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered:
+      100 + worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1
+      %, |dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)'
+    seed: 271985559
+    generations: 5
+    evaluations: 60
+    popsize: 12
+    max_generations: 40
+    cost: 0.4155635550038234
+    recovered: true
+    steps_to_recover: 13
+    rho_linear: 0.7360162304569107
+    tslip_vp: 0.1.0
+    git_revision: 2da109f87d244b960c7127846216959e2979cf26
+    python: 3.11.7
+    numpy: 2.4.6
+    numba: 0.68.1
+    scipy: 1.17.1
+    cma: 4.6.0
+    gaits: config/gaits.yaml

@@ -1,0 +1,85 @@
+# sd_vp_a_2ms_20cm: step-down of 20 cm at 2 m/s with VP_A; gains tuned by CMA-ES.
+# Rerun: ./tslip-vp simulate config/cases/sd_vp_a_2ms_20cm.yaml   (over DDS: ./tslip-vp run <this file>)
+# The 'tuning' section is provenance: no node reads it.
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 1504.9007434172659
+plant:
+  ros__parameters:
+    n_steps: 553
+    sim:
+      mode: sampled
+      control_rate: 1000.0
+      h_max: 0.001
+      h_cont: 0.01
+      y_min: 0.5
+      y_max: 5.0
+      theta_min: 0.5235987755982988
+      theta_max: 2.6179938779914944
+      t_step_max: 5.0
+      tau_max: 5000.0
+    terrain:
+      kind: step_down
+      step_height: -0.2
+      i_sd: 3
+      drop_per_step: 0.0
+      i_start: 1
+    initial:
+      x: 0.0
+      y: 1.0728712222236902
+      x_dot: 2.0
+      theta: 1.4521275735837975
+      theta_dot: -0.2362867589330947
+controller:
+  ros__parameters:
+    vp_type: vp_a
+    r_vp: 0.3
+    theta_vp: 0.11984916323413122
+    theta_td: 1.3149625979766872
+    xdot_des: 2.0
+    theta_des: 1.4515364900566095
+    k_y: 0.04730202256793001
+    k_xdot0: 0.02752245746915026
+    k_xdot: -0.32823417763650226
+    k_theta: -0.025229162538281457
+    k_theta_bar: 0.10045441576529049
+    k_r: 0.1567026759149142
+    k_theta_vp: 0.10786739644802464
+    i_sd: 3
+    r_vp_offset: -0.0418312376874922
+    theta_vp_offset: 0.05863465472106917
+    ky_reference: ground_next
+    r_vp_law: magnitude
+    theta_bar_window: step
+    theta_vp_window: stance
+tuning:
+  ros__parameters:
+    tool: tslip_vp.gait.tuner (CMA-ES)
+    objective: 'cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived);
+      else mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered:
+      100 + worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1
+      %, |dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)'
+    seed: 1878671176
+    generations: 16
+    evaluations: 192
+    popsize: 12
+    max_generations: 40
+    cost: 0.6524018860136195
+    recovered: true
+    steps_to_recover: 30
+    rho_linear: 0.9515330017005319
+    tslip_vp: 0.1.0
+    git_revision: 458d128358f709dfb3ba95e6e0a61a545f014485
+    python: 3.11.7
+    numpy: 2.4.6
+    numba: 0.68.1
+    scipy: 1.17.1
+    cma: 4.6.0
+    gaits: config/gaits.yaml

@@ -1,0 +1,85 @@
+# sd_vp_a_3ms_20cm: step-down of 20 cm at 3 m/s with VP_A; gains tuned by CMA-ES.
+# Rerun: ./tslip-vp simulate config/cases/sd_vp_a_3ms_20cm.yaml   (over DDS: ./tslip-vp run <this file>)
+# The 'tuning' section is provenance: no node reads it.
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 1129.086442520821
+plant:
+  ros__parameters:
+    n_steps: 553
+    sim:
+      mode: sampled
+      control_rate: 1000.0
+      h_max: 0.001
+      h_cont: 0.01
+      y_min: 0.5
+      y_max: 5.0
+      theta_min: 0.5235987755982988
+      theta_max: 2.6179938779914944
+      t_step_max: 5.0
+      tau_max: 5000.0
+    terrain:
+      kind: step_down
+      step_height: -0.2
+      i_sd: 3
+      drop_per_step: 0.0
+      i_start: 1
+    initial:
+      x: 0.0
+      y: 1.0604833619421787
+      x_dot: 3.0
+      theta: 1.4676987390865877
+      theta_dot: -0.2378834876947102
+controller:
+  ros__parameters:
+    vp_type: vp_a
+    r_vp: 0.3
+    theta_vp: 0.10409313527574474
+    theta_td: 1.2607800964171754
+    xdot_des: 3.0
+    theta_des: 1.4672458310065288
+    k_y: 0.21248985387065536
+    k_xdot0: 0.004865265458759163
+    k_xdot: -0.07321608756005624
+    k_theta: 0.03727880844632873
+    k_theta_bar: -0.00037906836107858607
+    k_r: 0.06552890889941221
+    k_theta_vp: 0.08632503327764966
+    i_sd: 3
+    r_vp_offset: 0.025179285582170145
+    theta_vp_offset: -0.030952556480118947
+    ky_reference: ground_next
+    r_vp_law: magnitude
+    theta_bar_window: step
+    theta_vp_window: stance
+tuning:
+  ros__parameters:
+    tool: tslip_vp.gait.tuner (CMA-ES)
+    objective: 'cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived);
+      else mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered:
+      100 + worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1
+      %, |dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)'
+    seed: 2150125495
+    generations: 5
+    evaluations: 60
+    popsize: 12
+    max_generations: 40
+    cost: 0.835684661761791
+    recovered: true
+    steps_to_recover: 37
+    rho_linear: 0.9418948434328306
+    tslip_vp: 0.1.0
+    git_revision: 458d128358f709dfb3ba95e6e0a61a545f014485
+    python: 3.11.7
+    numpy: 2.4.6
+    numba: 0.68.1
+    scipy: 1.17.1
+    cma: 4.6.0
+    gaits: config/gaits.yaml

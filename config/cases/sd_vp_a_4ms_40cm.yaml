@@ -1,0 +1,85 @@
+# sd_vp_a_4ms_40cm: step-down of 40 cm at 4 m/s with VP_A; gains tuned by CMA-ES.
+# Rerun: ./tslip-vp simulate config/cases/sd_vp_a_4ms_40cm.yaml   (over DDS: ./tslip-vp run <this file>)
+# The 'tuning' section is provenance: no node reads it.
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 857.205658887813
+plant:
+  ros__parameters:
+    n_steps: 553
+    sim:
+      mode: sampled
+      control_rate: 1000.0
+      h_max: 0.001
+      h_cont: 0.01
+      y_min: 0.5
+      y_max: 5.0
+      theta_min: 0.5235987755982988
+      theta_max: 2.6179938779914944
+      t_step_max: 5.0
+      tau_max: 5000.0
+    terrain:
+      kind: step_down
+      step_height: -0.4
+      i_sd: 3
+      drop_per_step: 0.0
+      i_start: 1
+    initial:
+      x: 0.0
+      y: 1.0510157399158608
+      x_dot: 4.0
+      theta: 1.47073311077025
+      theta_dot: -0.23049666027784838
+controller:
+  ros__parameters:
+    vp_type: vp_a
+    r_vp: 0.3
+    theta_vp: 0.10100785131248445
+    theta_td: 1.2199937377022148
+    xdot_des: 4.0
+    theta_des: 1.4703595172886377
+    k_y: -0.14739356574511678
+    k_xdot0: 0.11882242927554815
+    k_xdot: -0.15206350474713834
+    k_theta: -0.023708219476436768
+    k_theta_bar: -0.06116290033022462
+    k_r: 0.017018935764190057
+    k_theta_vp: 0.13729132181594642
+    i_sd: 3
+    r_vp_offset: 0.06354140082860153
+    theta_vp_offset: -0.01129911118487076
+    ky_reference: ground_next
+    r_vp_law: magnitude
+    theta_bar_window: step
+    theta_vp_window: stance
+tuning:
+  ros__parameters:
+    tool: tslip_vp.gait.tuner (CMA-ES)
+    objective: 'cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived);
+      else mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered:
+      100 + worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1
+      %, |dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)'
+    seed: 3857501577
+    generations: 14
+    evaluations: 168
+    popsize: 12
+    max_generations: 40
+    cost: 0.8561540791608733
+    recovered: true
+    steps_to_recover: 39
+    rho_linear: 0.9476734884168002
+    tslip_vp: 0.1.0
+    git_revision: 2da109f87d244b960c7127846216959e2979cf26
+    python: 3.11.7
+    numpy: 2.4.6
+    numba: 0.68.1
+    scipy: 1.17.1
+    cma: 4.6.0
+    gaits: config/gaits.yaml
