@@ -36,7 +36,7 @@ ROUND_TOL = 0.005         # the paper quotes whole percent: 32.4 % is "32 %"
 GRF_TOL = 0.1             # BW
 
 COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_recover",
-           "c", "duty_factor", "peak_grf_y_bw", "peak_brake_bw", "peak_prop_bw",
+           "c", "duty_factor", "stance_start_pct", "stance_end_pct", "peak_grf_y_bw", "peak_brake_bw", "peak_prop_bw",
            "net_leg_work_J", "net_hip_work_J", "delta_E_P_J", "flags"]
 
 
@@ -121,7 +121,9 @@ def row_of(case: Case, run: dict) -> dict:
             "height_cm": round(case.height * 100), "recovered": bool(o["recovered"]),
             "steps_to_recover": o["steps_to_recover"],
             "c": run["c_final"] if case.kind == "downhill" else run["c_level"],
-            "duty_factor": duty, "peak_grf_y_bw": at.peak_grf_y_bw,
+            "duty_factor": duty, "stance_start_pct": (ref if case.kind == "step_down" else at).stance_start_pct,
+            "stance_end_pct": (ref if case.kind == "step_down" else at).stance_end_pct,
+            "peak_grf_y_bw": at.peak_grf_y_bw,
             "peak_brake_bw": at.min_grf_x_bw, "peak_prop_bw": at.peak_grf_x_bw,
             "net_leg_work_J": leg, "net_hip_work_J": hip, "delta_E_P_J": dEp,
             "flags": "; ".join(flags)}
@@ -135,6 +137,7 @@ def write_table(rows: List[dict], out: Path) -> None:
         for r in rows:
             w.writerow({k: r.get(k, "") for k in COLUMNS})
     fmt = {"speed": "{:.0f}", "c": "{:.0f}", "duty_factor": "{:.3f}", "peak_grf_y_bw": "{:.2f}",
+           "stance_start_pct": "{:.0f}", "stance_end_pct": "{:.0f}",
            "peak_brake_bw": "{:.2f}", "peak_prop_bw": "{:.2f}", "net_leg_work_J": "{:.1f}",
            "net_hip_work_J": "{:.1f}", "delta_E_P_J": "{:.1f}"}
     lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
