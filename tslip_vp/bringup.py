@@ -43,15 +43,19 @@ def _default_scenario() -> Path:
 # Hook for a recorder process: (argv, extra transport.wait_for entries of the plant).
 # The recorder node (tslip_vp/ros/recorder_node.py) is another helper's; bringup starts it
 # before the plant's tick 0 when --record is given and the module exists.
-RECORDER_TOPICS = ("state", "contact", "step_summary")
+# With a recorder, the plant and the controller wait for these subscriber counts before
+# tick 0 (the controller, this process and the recorder).
+RECORDER_PLANT_WAIT = ("clock:2", "state:2", "contact:2", "step_summary:2", "command_refusals:1")
+RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:2")
 
 
-def recorder_command(bag_path, namespace: str, domain_env: dict) -> Optional[List[str]]:
+def recorder_command(bag_path, namespace: str, scenario) -> Optional[List[str]]:
     import importlib.util
     from .ros.launch import executable, ros_args
     if importlib.util.find_spec("tslip_vp.ros.recorder_node") is None:
         return None
-    return executable("recorder") + ros_args(namespace=namespace, params={"output": str(bag_path)})
+    return executable("recorder") + ros_args(namespace=namespace, params={
+        "output": str(bag_path), "config_file": str(scenario)})
 
 
 def setup_environment(env: dict, domain_id: Optional[int] = None) -> dict:
@@ -122,15 +126,17 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         print(f"bringup: {scenario} ({n_steps} steps, {transport_mode or 'lockstep'}"
               f"{', namespace ' + ns if ns else ''}) on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}",
               file=out, flush=True)
+        cp = {}
         if record:
-            cmd = recorder_command(record, ns, env)
+            cmd = recorder_command(record, ns, scenario)
             if cmd is None:
                 print("bringup: --record: the recorder node is not available", file=sys.stderr)
                 return 2
             procs.append(NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out))
-            wait_for = [f"{t}:2" for t in RECORDER_TOPICS]
+            wait_for = list(RECORDER_PLANT_WAIT)
+            cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
         pp["transport.wait_for"] = wait_for
-        params_file = params_file_for(scenario, tmp.name, ns, plant=pp)
+        params_file = params_file_for(scenario, tmp.name, ns, plant=pp, controller=cp)
         plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
                             env=env, stdout=child_out, stderr=child_out)
         procs.append(plant)
@@ -164,6 +170,10 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         # let the plant finish on its own, collect the last summaries and the final status
         deadline = time.monotonic() + (10.0 if not stop else 0.0)
         while plant.poll() is None and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        # a recorder closes its bag by itself at the end of the episode
+        rec = [p for p in procs if p.name == "recorder"]
+        while rec and rec[0].poll() is None and time.monotonic() < deadline + 10.0 and not stop:
             executor.spin_once(timeout_sec=0.05)
         stop_all(procs)
         for _ in range(10):

@@ -37,7 +37,10 @@ from .common import (StopFlag, controller_defaults, declare, describe_error, ini
                      locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
 from .convert import command_to_touchdown, contact_to_apex, state_to_obs
 
-TRANSPORT_DEFAULTS = {"transport.executor": "events"}
+TRANSPORT_DEFAULTS = {"transport.executor": "events",
+                      # command topics that must have this many subscribers before the
+                      # first answer is sent ("name" or "name:count"; a recorder adds one)
+                      "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN]}
 RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
 
@@ -65,6 +68,7 @@ class ControllerNode(Node):
         self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
+        self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
         self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
         self.create_subscription(ContactEvent, T.CONTACT, self._on_contact, T.STREAM_QOS)
         self.create_subscription(EpisodeStatus, T.EPISODE_STATUS, self._on_status, T.STATUS_QOS)
@@ -78,6 +82,18 @@ class ControllerNode(Node):
         self.final = None
         self._hip_msg = HipTorqueCommand()
         self.add_on_set_parameters_callback(self._on_set_parameters)
+
+    def _parse_wait_for(self, items):
+        pubs = {T.HIP_TORQUE: self.pub_hip, T.TOUCHDOWN: self.pub_td}
+        out = []
+        for item in list(items or []):
+            name, _, count = str(item).partition(":")
+            n = int(count) if count.isdigit() else (1 if not count else -1)
+            if name not in pubs or n < 1:
+                raise ParameterError(f"parameter 'transport.wait_for' entry {item!r} must be "
+                                     f"'topic' or 'topic:count' with a topic in {sorted(pubs)}")
+            out.append((pubs[name], n))
+        return out
 
     def _warm_up(self):
         """Load the compiled hip law now, not while answering the first state (in realtime
@@ -125,6 +141,8 @@ class ControllerNode(Node):
         """Hold answers until both command publishers are matched with the plant."""
         if not self.matched:
             if self.pub_hip.get_subscription_count() < 1 or self.pub_td.get_subscription_count() < 1:
+                return
+            if any(pub.get_subscription_count() < n for pub, n in self.wait_for):
                 return
             self.matched = True
         for pub, msg in self.outbox:

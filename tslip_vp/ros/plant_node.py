@@ -12,8 +12,11 @@ initial.*) sections of a scenario file, plus transport.*:
 
   transport.mode               lockstep (default) | realtime
   transport.command_timeout    [s] lockstep: end with an error after waiting this long for a
-                               valid command; realtime: a held command older than this is
-                               replaced by zero hip torque (default 5.0)
+                               valid command; realtime: log that the controller is silent
+                               (the hold rule has already gone to zero torque) (default 5.0)
+  transport.hold_timeout       [s] realtime: a missing hip torque is replaced by the newest
+                               valid one while that is at most this old (simulation time),
+                               by zero torque after that (default 0.005: 5 ticks at 1 kHz)
   transport.wait_log           [s] lockstep: log (and publish a WAITING status) after waiting
                                this long for a command (default 1.0)
   transport.discovery_timeout  [s] give up if the controller is not discovered (default 30.0)
@@ -55,12 +58,13 @@ TRANSPORT_DEFAULTS = {
     "transport.mode": "lockstep",
     "transport.command_timeout": 5.0,
     "transport.wait_log": 1.0,
+    "transport.hold_timeout": 0.005,
     "transport.discovery_timeout": 30.0,
     "transport.wait_for": [T.STATE, T.CONTACT],
     "transport.executor": "events",
 }
 # may change while an episode runs; everything else is fixed for the episode
-RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log"}
+RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log", "transport.hold_timeout"}
 # parameters rclpy declares itself
 RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
@@ -70,7 +74,8 @@ def check_transport(t: Dict[str, object]) -> None:
     if t["transport.mode"] not in ("lockstep", "realtime"):
         raise ParameterError(f"parameter 'transport.mode' = {t['transport.mode']!r} "
                              "is not one of ['lockstep', 'realtime']")
-    for n in ("transport.command_timeout", "transport.wait_log", "transport.discovery_timeout"):
+    for n in ("transport.command_timeout", "transport.wait_log", "transport.discovery_timeout",
+              "transport.hold_timeout"):
         v = t[n]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or v != v \
                 or v == float("inf"):
@@ -210,6 +215,7 @@ class PlantNode(Node):
         self._tick_wall = 0.0          # wall time when state k was published
         self._wait_logged = False
         self._held_tau, self._held_tick, self._held_wall = 0.0, -1, 0.0
+        self._silent_logged = False
         self._last_cmd: Optional[Command] = None
         self._state_msg = State()
         self._clock_msg = Clock()
@@ -335,6 +341,7 @@ class PlantNode(Node):
 
     def _hold(self, tau: float, tick: int):
         self._held_tau, self._held_tick, self._held_wall = tau, tick, time.monotonic()
+        self._silent_logged = False
 
     def realtime_tick(self):
         """Realtime: integrate tick k now, with what has arrived (the hold rule)."""
@@ -358,10 +365,18 @@ class PlantNode(Node):
         if tau is not None:
             self._hold(tau, k)
         else:
+            # the hold rule: the newest valid torque (by tick), while it is at most
+            # transport.hold_timeout old in simulation time; zero torque after that
             self.n_missing += 1
-            timeout = self.transport["transport.command_timeout"]
+            age = (k - self._held_tick) / self.rate
             tau = self._held_tau if (self._held_tick >= 0
-                                     and now - self._held_wall <= timeout) else 0.0
+                                     and age <= self.transport["transport.hold_timeout"]) else 0.0
+            silent = now - max(self._held_wall, self.t_start)
+            if silent > self.transport["transport.command_timeout"] and not self._silent_logged:
+                self._silent_logged = True
+                self.get_logger().warning(f"no hip torque command for {silent:.1f} s "
+                                          f"(transport.command_timeout): zero hip torque")
+                self._publish_status("waiting", "no hip torque command: zero hip torque")
         for old in [t for t in self.hip if t < k]:
             del self.hip[old]
         for old in [t for t in self.td if t <= k]:

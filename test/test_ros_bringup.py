@@ -1,0 +1,63 @@
+"""The bringup (./tslip-vp run): plant and controller processes, the per-step table, exit
+status, and a clean stop on Ctrl-C with no orphan processes."""
+import signal
+import subprocess
+import sys
+import time
+
+from ros_harness import LEVEL, alive, children_of, env, scenario
+
+
+def _bringup(args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "tslip_vp.cli", "run", *args], env=env(),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+
+
+def test_bringup_runs_a_scenario_and_prints_the_table(tmp_path):
+    path = scenario(tmp_path, "bring", n_steps=20, terrain=LEVEL)
+    p = _bringup([str(path), "--steps", "3", "--namespace", "bring_ok", "--quiet"])
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 0, out + err
+    lines = out.splitlines()
+    head = next(i for i, l in enumerate(lines) if l.strip().startswith("step"))
+    rows = lines[head + 1:head + 4]
+    assert [int(r.split()[0]) for r in rows] == [0, 1, 2]
+    assert "completed after 3 steps" in out
+    assert "ROS_DOMAIN_ID=" in out
+
+
+def test_bringup_returns_1_on_a_fall(tmp_path):
+    # a narrow pitch window: the trunk leaves it in the first step
+    path = scenario(tmp_path, "fall", n_steps=5, terrain=LEVEL,
+                    sim={"theta_min": 1.40, "theta_max": 1.47})
+    p = _bringup([str(path), "--namespace", "bring_fall", "--quiet"])
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 1, out + err
+    assert "INVALID" in out and "fall: pitch" in out
+
+
+def test_bringup_stops_cleanly_on_ctrl_c_without_orphans(tmp_path):
+    path = scenario(tmp_path, "long", n_steps=200, terrain=LEVEL)
+    p = _bringup([str(path), "--namespace", "bring_int"])
+    # wait for the first table row: both nodes run
+    deadline = time.monotonic() + 60
+    header_seen = False
+    while time.monotonic() < deadline:
+        line = p.stdout.readline()
+        if not line:
+            break
+        if line.strip().startswith("step"):
+            header_seen = True
+        elif header_seen and line.split() and line.split()[0].isdigit():
+            break
+    kids = children_of(p.pid)
+    assert len(kids) >= 2, kids            # plant and controller
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 2, (p.returncode, out, err)
+    assert "SIGINT" in err
+    deadline = time.monotonic() + 10
+    while any(alive(k) for k in kids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not any(alive(k) for k in kids), [k for k in kids if alive(k)]
+    assert "interrupted" in out            # the plant's final status says why
