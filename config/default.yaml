@@ -18,7 +18,7 @@ plant:
       mode: sampled
       control_rate: 1000.0
       h_max: 0.001
-      h_cont: 0.01
+      h_cont: 0.02
       y_min: 0.5
       y_max: 5.0
       theta_min: 0.5235987755982988

@@ -121,9 +121,10 @@ def _rk4(za, k1, h, S, P, out, k2, k3, k4, tmp):
 
 
 # Gragg-Bulirsch-Stoer: modified midpoint with these substep counts, then
-# polynomial (Aitken-Neville) extrapolation in h^2: order 8, 21 evaluations.
-_GBS_N = (2, 4, 6, 8)
-_W_GBS = 14                 # first work row of the extrapolation table (4 x 4 rows)
+# polynomial (Aitken-Neville) extrapolation in h^2: order 10, 31 evaluations.
+_GBS_N = (2, 4, 6, 8, 10)
+_GBS_K = 5
+_W_GBS = 14                 # first work row of the extrapolation table (K x K rows)
 
 
 @njit(cache=True)
@@ -146,18 +147,19 @@ def _midpoint(za, ka, H, n, S, P, out, zm, zn, kk):
 @njit(cache=True)
 def _gbs(za, ka, H, S, P, out, w):
     """One extrapolated step of length H from za (derivative ka given)."""
-    for j in range(4):
+    K2 = _GBS_K * _GBS_K
+    for j in range(_GBS_K):
         nj = _GBS_N[j]
-        _midpoint(za, ka, H, nj, S, P, w[_W_GBS + 4 * j], w[_W_GBS + 16], w[_W_GBS + 17],
-                  w[_W_GBS + 18])
+        _midpoint(za, ka, H, nj, S, P, w[_W_GBS + _GBS_K * j], w[_W_GBS + K2],
+                  w[_W_GBS + K2 + 1], w[_W_GBS + K2 + 2])
         for k in range(1, j + 1):
             r = (nj / _GBS_N[j - k]) ** 2 - 1.0
-            cur = w[_W_GBS + 4 * j + k]
-            a = w[_W_GBS + 4 * j + k - 1]
-            b = w[_W_GBS + 4 * (j - 1) + k - 1]
+            cur = w[_W_GBS + _GBS_K * j + k]
+            a = w[_W_GBS + _GBS_K * j + k - 1]
+            b = w[_W_GBS + _GBS_K * (j - 1) + k - 1]
             for i in range(NZ):
                 cur[i] = a[i] + (a[i] - b[i]) / r
-    fin = w[_W_GBS + 15]
+    fin = w[_W_GBS + K2 - 1]
     for i in range(NZ):
         out[i] = fin[i]
 
@@ -185,43 +187,76 @@ def _stance_g(z, l, fy, S, P, g):
 
 
 @njit(cache=True)
-def _stance_root(j, za, ka, ga, gb, h, S, P, w):
-    """Substep length s in (0, h] at which stance event function j is zero."""
-    out, kt, g = w[8], w[9], w[12]
+def _hermite_g(j, s, za, ka, zb, kb, h, S, P, zh, g):
+    """Event function j on the cubic Hermite interpolant of the substep (no integration)."""
+    t = s / h
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2.0 * t3 - 3.0 * t2 + 1.0
+    h10 = (t3 - 2.0 * t2 + t) * h
+    h01 = -2.0 * t3 + 3.0 * t2
+    h11 = (t3 - t2) * h
+    for i in range(6):
+        zh[i] = h00 * za[i] + h10 * ka[i] + h01 * zb[i] + h11 * kb[i]
+    l, ld, fax, tau, fx, fy, p_sp, p_dp, p_hip, hx, hy = _stance_forces(zh, S, P)
+    _stance_g(zh, l, fy, S, P, g)
+    return g[j]
+
+
+@njit(cache=True)
+def _stance_root(j, za, ka, zb, kb, ga, gb, h, S, P, w):
+    """Substep length s in (0, h] at which stance event function j is zero.
+
+    A first estimate comes from the cubic Hermite interpolant of the substep
+    (cheap); then secant steps on the integrator itself, kept inside the
+    bracket (Illinois when a secant step leaves it), converge in a few steps.
+    """
+    out, kt, g, zh = w[8], w[9], w[12], w[13]
     if gb == 0.0:
         return h
-    lo, hi = 0.0, h
-    flo, fhi = ga, gb
-    s = h
-    f = gb
+    # 1) the root of the interpolant, by Illinois on [0, h]
+    lo, hi, flo, fhi = 0.0, h, ga, gb
+    x = h
     side = 0
-    for _ in range(_ROOT_ITERS):
-        if fhi == flo:
-            s = 0.5 * (lo + hi)
-        else:
-            s = (lo * fhi - hi * flo) / (fhi - flo)
-        if not (lo < s < hi):
-            s = 0.5 * (lo + hi)
-        _step(za, ka, s, S, P, out, w)
-        l, fx, fy = _deriv(out, S, P, kt)
-        _stance_g(out, l, fy, S, P, g)
-        f = g[j]
-        if abs(f) <= _G_TOL[j]:
-            return s
-        if hi - lo <= 1e-15:
+    for _ in range(60):
+        x = (lo * fhi - hi * flo) / (fhi - flo) if fhi != flo else 0.5 * (lo + hi)
+        if not (lo < x < hi):
+            x = 0.5 * (lo + hi)
+        f = _hermite_g(j, x, za, ka, zb, kb, h, S, P, zh, g)
+        if f == 0.0 or hi - lo <= 1e-15 * h:
             break
         if (f > 0.0) == (fhi > 0.0):
-            hi, fhi = s, f
+            hi, fhi = x, f
             if side == 1:
                 flo *= 0.5
             side = 1
         else:
-            lo, flo = s, f
+            lo, flo = x, f
             if side == -1:
                 fhi *= 0.5
             side = -1
+    # 2) secant on the integrator, safeguarded by the true bracket
+    lo, hi, flo, fhi = 0.0, h, ga, gb
+    x_prev, f_prev = (lo, flo) if x < 0.5 * h else (hi, fhi)
+    for it in range(_ROOT_ITERS):
+        _step(za, ka, x, S, P, out, w)
+        l, fx, fy = _deriv(out, S, P, kt)
+        _stance_g(out, l, fy, S, P, g)
+        f = g[j]
+        if abs(f) <= _G_TOL[j]:
+            return x
+        if (f > 0.0) == (fhi > 0.0):
+            hi, fhi = x, f
+        else:
+            lo, flo = x, f
         if hi - lo <= 1e-15:
             break
+        x_new = x - f * (x - x_prev) / (f - f_prev) if f != f_prev else -1.0
+        if not (lo < x_new < hi) or it >= 12:
+            x_new = (lo * fhi - hi * flo) / (fhi - flo) if it < 40 else 0.5 * (lo + hi)
+            if not (lo < x_new < hi):
+                x_new = 0.5 * (lo + hi)
+        x_prev, f_prev, x = x, f, x_new
     # the bracket end `hi` keeps the sign of gb: the event condition holds there
     return hi
 
@@ -266,7 +301,7 @@ def _stance_segment(S, P, t_end, w):
             else:
                 hit = gb[j] < 0.0 and ga[j] >= 0.0
             if hit:
-                s = _stance_root(j, za, ka, ga[j], gb[j], hs, S, P, w)
+                s = _stance_root(j, za, ka, zb, kb, ga[j], gb[j], hs, S, P, w)
                 # GRF and leg force vanish together at l0 when tau = 0: a tie within
                 # roundoff is reported as the leg-length condition
                 if s < (best_s - 1e-12 if best_j == 0 else best_s):
@@ -534,7 +569,7 @@ def _handle_event(S, P, Q, E, n_ev, etype, reason):
     return n_ev
 
 
-N_WORK = _W_GBS + 19
+N_WORK = _W_GBS + _GBS_K * _GBS_K + 3
 
 
 def work_arrays():

@@ -66,7 +66,7 @@ class SimParams:
     mode: str = "sampled"            # 'sampled' (hip torque held per tick) | 'continuous'
     control_rate: float = 1000.0     # controller rate [Hz] (sampled mode)
     h_max: float = 1e-3              # sampled mode: largest RK4 substep [s] (one per 1 kHz tick)
-    h_cont: float = 1e-2             # continuous mode: step of the order-8 extrapolation integrator [s]
+    h_cont: float = 2e-2             # continuous mode: step of the order-10 extrapolation integrator [s]
     y_min: float = 0.5               # fall: CoM height above ground below this [m]
     y_max: float = 5.0               # fall: CoM height above ground above this [m]
     theta_min: float = math.radians(30.0)    # fall: trunk pitch below this [rad]
