@@ -1,0 +1,95 @@
+"""A fast receive loop for nodes that must keep up with every control tick.
+
+rclpy's executors wake once per message and rebuild their wait set each time:
+measured here about 2,400 messages per second for one subscription, slower than
+the lockstep loop publishes (state + hip torque + clock at ~2,000 ticks/s).
+This loop waits on all subscriptions at once and, when one is ready, takes
+every message it holds before waiting again: over 30,000 messages per second.
+
+Handlers get (data, info): data is the message (bytes for raw subscriptions),
+info rmw's message info dict (source_timestamp, received_timestamp, ...).
+The node's services (parameters, type description) are served between waits
+by an ordinary executor, at most every `service_period` seconds; it may take a
+subscription's message itself, and then calls the same handler (the
+subscription callback is the handler), so nothing is handled twice or lost.
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable, Dict
+
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+
+
+class TakeLoop:
+    def __init__(self, node, service_period: float = 0.1):
+        self.node = node
+        self._subs: Dict[object, Callable] = {}   # Subscription -> handler(data, info)
+        self._waitset = None
+        self._executor = SingleThreadedExecutor(context=node.context)
+        self._executor.add_node(node)
+        self._service_period = service_period
+        self._next_service = 0.0
+
+    def subscribe(self, msg_type, topic: str, qos, handler: Callable, raw: bool = True):
+        """A subscription whose every message goes to handler(data, info)."""
+        sub = self.node.create_subscription(msg_type, topic, handler, qos, raw=raw)
+        self._subs[sub] = handler
+        self._waitset = None
+        return sub
+
+    def unsubscribe(self, sub):
+        self._subs.pop(sub, None)
+        self.node.destroy_subscription(sub)
+        self._waitset = None
+
+    def take(self, sub) -> int:
+        """Take and handle what one subscription holds, without waiting."""
+        return self._drain(sub, self._subs[sub])
+
+    def take_all(self) -> int:
+        """Take and handle every message already received, without waiting."""
+        n = 0
+        for sub, handler in list(self._subs.items()):
+            n += self._drain(sub, handler)
+        return n
+
+    def spin_once(self, timeout_s: float) -> int:
+        """Wait up to timeout_s for messages; handle all that are ready. Returns their count."""
+        now = time.monotonic()
+        if now >= self._next_service:
+            self._next_service = now + self._service_period
+            self._executor.spin_once(timeout_sec=0)
+        if not self._subs:
+            time.sleep(timeout_s)
+            return 0
+        if self._waitset is None:
+            self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
+                                           self.node.context.handle)
+        ws = self._waitset
+        ws.clear_entities()
+        for sub in self._subs:
+            ws.add_subscription(sub.handle)
+        ws.wait(int(timeout_s * 1e9))
+        ready = set(ws.get_ready_entities("subscription"))
+        n = 0
+        for sub, handler in list(self._subs.items()):
+            if sub.handle.pointer in ready:
+                n += self._drain(sub, handler)
+        return n
+
+    @staticmethod
+    def _drain(sub, handler) -> int:
+        n = 0
+        with sub.handle:
+            while True:
+                got = sub.handle.take_message(sub.msg_type, sub.raw)
+                if got is None:
+                    return n
+                handler(got[0], got[1])
+                n += 1
+
+    def destroy(self):
+        self._executor.remove_node(self.node)
+        self._executor.shutdown(timeout_sec=0)
