@@ -13,7 +13,8 @@ setup(
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
     ],
-    install_requires=['numpy', 'numba', 'pyyaml'],
+    # the ROS-free core, gaits, tuner and sweeps (what a Dask worker needs; no colcon)
+    install_requires=['numpy', 'numba', 'scipy', 'pyyaml', 'cma'],
     zip_safe=False,
     maintainer='tslip_vp maintainers',
     maintainer_email='tslip_vp@example.com',
@@ -25,6 +26,7 @@ setup(
             'controller = tslip_vp.ros.controller_node:main',
             'recorder = tslip_vp.ros.recorder_node:main',
             'player = tslip_vp.ros.player_node:main',
+            'markers = tslip_vp.ros.markers_node:main',
             'bringup = tslip_vp.bringup:main',
             'tslip-vp = tslip_vp.cli:main',
         ],

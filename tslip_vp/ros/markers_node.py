@@ -1,0 +1,274 @@
+"""Markers node: the robot as visualization_msgs/MarkerArray, for RViz and Foxglove.
+
+    ros2 run tslip_vp markers --ros-args -r __ns:=/sim1 --params-file config/default.yaml
+
+Subscribes `state` and `touchdown` (the commands in force, for the virtual
+point) and publishes `markers` at `rate` Hz of simulation time (default 30),
+not every control tick: the state whose stamp first reaches each display
+instant k / rate is drawn, so the output depends only on the states, not on
+timing. Markers (frame `world`, the sagittal plane is the world x-y plane with
+y up, z = 0; view it along -z):
+
+  trunk (hip -> head), com, leg (hip -> foot; green in stance, grey in flight),
+  foot, grf (arrow from the foot, `grf_scale` metres per body weight; stance
+  only), vp and vp_line (the virtual point and the foot -> VP line the GRF is
+  aligned with; stance only), ground (the ground under the robot), label.
+
+Parameters: rate, grf_scale, head (trunk top above the CoM [m]), model.m and
+model.g (body weight; a scenario file's `/**` section sets them),
+stop_when_publishers_gone (exit once the state publisher has left; default true),
+wait_for_subscribers (take no state before `markers` has that many subscribers, e.g.
+1 for a recorder; default 0) and wait_timeout.
+It takes states with the recorder's fast receive loop and deserializes only the
+ones it draws, so it keeps up with the lockstep loop.
+"""
+from __future__ import annotations
+
+import collections
+import math
+import signal
+import sys
+import time
+
+FRAME_ID = "world"
+NAMESPACES = ("trunk", "com", "leg", "foot", "grf", "vp", "vp_line", "ground", "label")
+
+# colours (r, g, b, a)
+C_TRUNK = (0.12, 0.30, 0.70, 1.0)
+C_COM = (0.05, 0.05, 0.05, 1.0)
+C_STANCE = (0.10, 0.55, 0.20, 1.0)
+C_FLIGHT = (0.55, 0.55, 0.55, 1.0)
+C_FOOT = (0.20, 0.20, 0.20, 1.0)
+C_GRF = (0.85, 0.15, 0.10, 1.0)
+C_VP = (0.95, 0.60, 0.05, 1.0)
+C_GROUND = (0.35, 0.25, 0.15, 1.0)
+
+
+def hip_point(state):
+    """Hip from the foot and the leg (CONVENTIONS.md: foot = H + l (cos thL, -sin thL))."""
+    return (state.foot_x - state.leg_length * math.cos(state.leg_angle),
+            state.foot_y + state.leg_length * math.sin(state.leg_angle))
+
+
+def vp_point(state, r_vp, theta_vp, vp_frame):
+    """The virtual point: body frame (VP_A, frame 0) or world frame (VP_B, frame 1)."""
+    a = (state.theta + theta_vp) if vp_frame == 0 else (math.pi / 2 + theta_vp)
+    return state.x + r_vp * math.cos(a), state.y + r_vp * math.sin(a)
+
+
+def build_markers(state, command=None, body_weight=80.0 * 9.81, grf_scale=0.25, head=0.4):
+    """The MarkerArray for one State (command: TouchdownCommand in force, or None)."""
+    from geometry_msgs.msg import Point
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    stamp = state.header.stamp
+    out = MarkerArray()
+
+    def marker(ns, kind, color, scale=(0.05, 0.05, 0.05)):
+        m = Marker()
+        m.header.frame_id = FRAME_ID
+        m.header.stamp = stamp
+        m.ns, m.id, m.type, m.action = ns, NAMESPACES.index(ns), kind, Marker.ADD
+        m.pose.orientation.w = 1.0
+        m.scale.x, m.scale.y, m.scale.z = scale
+        m.color.r, m.color.g, m.color.b, m.color.a = color
+        out.markers.append(m)
+        return m
+
+    def delete(ns):
+        m = Marker()
+        m.header.frame_id = FRAME_ID
+        m.header.stamp = stamp
+        m.ns, m.id, m.action = ns, NAMESPACES.index(ns), Marker.DELETE
+        out.markers.append(m)
+
+    def pt(x, y):
+        return Point(x=float(x), y=float(y), z=0.0)
+
+    hip = hip_point(state)
+    top = (state.x + head * math.cos(state.theta), state.y + head * math.sin(state.theta))
+    stance = state.phase == 1
+    marker("trunk", Marker.LINE_STRIP, C_TRUNK, (0.06, 0.0, 0.0)).points = [pt(*hip), pt(*top)]
+    m = marker("com", Marker.SPHERE, C_COM, (0.09, 0.09, 0.09))
+    m.pose.position = pt(state.x, state.y)
+    marker("leg", Marker.LINE_STRIP, C_STANCE if stance else C_FLIGHT,
+           (0.03, 0.0, 0.0)).points = [pt(*hip), pt(state.foot_x, state.foot_y)]
+    m = marker("foot", Marker.SPHERE, C_FOOT, (0.05, 0.05, 0.05))
+    m.pose.position = pt(state.foot_x, state.foot_y)
+    if stance:
+        tip = (state.foot_x + grf_scale * state.grf_x / body_weight,
+               state.foot_y + grf_scale * state.grf_y / body_weight)
+        marker("grf", Marker.ARROW, C_GRF, (0.025, 0.05, 0.08)).points = [
+            pt(state.foot_x, state.foot_y), pt(*tip)]
+    else:
+        delete("grf")
+    if stance and command is not None:
+        v = vp_point(state, command.r_vp, command.theta_vp, command.vp_frame)
+        m = marker("vp", Marker.SPHERE, C_VP, (0.07, 0.07, 0.07))
+        m.pose.position = pt(*v)
+        marker("vp_line", Marker.LINE_STRIP, C_VP[:3] + (0.6,), (0.01, 0.0, 0.0)).points = [
+            pt(state.foot_x, state.foot_y), pt(*v)]
+    else:
+        delete("vp")
+        delete("vp_line")
+    marker("ground", Marker.LINE_STRIP, C_GROUND, (0.02, 0.0, 0.0)).points = [
+        pt(state.x - 3.0, state.ground_height), pt(state.x + 3.0, state.ground_height)]
+    m = marker("label", Marker.TEXT_VIEW_FACING, C_COM, (0.0, 0.0, 0.12))
+    m.pose.position = pt(state.x, state.y + head + 0.25)
+    t = stamp.sec + stamp.nanosec * 1e-9
+    m.text = f"step {state.step}  t = {t:.2f} s  {'stance' if stance else 'flight'}"
+    return out
+
+
+class DisplayClock:
+    """Which stamps to draw: the first one at or after each instant k / rate."""
+
+    def __init__(self, rate: float):
+        if not rate > 0:
+            raise ValueError(f"rate must be positive, got {rate}")
+        self.period_ns = int(round(1e9 / rate))
+        self.next_ns = None
+
+    def due(self, stamp_ns: int) -> bool:
+        if self.next_ns is not None and stamp_ns < self.next_ns:
+            if stamp_ns + self.period_ns < self.next_ns:   # time went back: a new run
+                self.next_ns = None
+            else:
+                return False
+        self.next_ns = (stamp_ns // self.period_ns + 1) * self.period_ns
+        return True
+
+
+class MarkersNode:
+    def __init__(self, node, rate=30.0, body_weight=80.0 * 9.81, grf_scale=0.25, head=0.4,
+                 hold=2.0):
+        from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+        from tslip_vp_msgs.msg import State, TouchdownCommand
+        from visualization_msgs.msg import MarkerArray
+        from .recorder_node import stamp_reader
+        from .takeloop import TakeLoop
+        self.node = node
+        self.State = State
+        self.clock = DisplayClock(rate)
+        self.body_weight, self.grf_scale, self.head = body_weight, grf_scale, head
+        self.commands = {}          # step -> TouchdownCommand
+        self.published = 0
+        self.loop = TakeLoop(node)
+        keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1,
+                              reliability=ReliabilityPolicy.RELIABLE,
+                              durability=DurabilityPolicy.VOLATILE)
+        self.pub = node.create_publisher(MarkerArray, "markers", QoSProfile(
+            history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.VOLATILE))
+        self._stamp = stamp_reader(State)
+        self._queue = collections.deque()   # due states waiting for their step's command
+        self.hold_ns = int(hold * 1e9)
+        # commands first: the loop drains its subscriptions in this order
+        self.loop.subscribe(TouchdownCommand, "touchdown", keep_all, self._on_command, raw=False)
+        self.state_sub = self.loop.subscribe(State, "state", keep_all, self._on_state, raw=True)
+
+    def _on_command(self, msg, info):
+        self.commands[msg.step] = msg
+        self._draw_queued()
+
+    def command_for(self, step):
+        if step in self.commands:
+            return self.commands[step]
+        earlier = [s for s in self.commands if s < step]
+        return self.commands[max(earlier)] if earlier else None
+
+    def _on_state(self, data, info):
+        from rclpy.serialization import deserialize_message
+        stamp = self._stamp(data)
+        if stamp is None or not self.clock.due(stamp):
+            return
+        self._queue.append((stamp, deserialize_message(bytes(data), self.State)))
+        self._draw_queued()
+
+    def _draw_queued(self, force=False):
+        """Draw due states in order. A stance state waits for its step's touch-down command
+        (DDS orders nothing across topics) while commands come at all, at most hold s of
+        simulation time; then it is drawn with the latest command."""
+        while self._queue:
+            stamp, state = self._queue[0]
+            waiting = (state.phase == 1 and state.step not in self.commands and self.commands
+                       and self._queue[-1][0] - stamp < self.hold_ns)
+            if waiting and not force:
+                return
+            self._queue.popleft()
+            self.pub.publish(build_markers(state, self.command_for(state.step),
+                                           self.body_weight, self.grf_scale, self.head))
+            self.published += 1
+
+    def run(self, stop, stop_when_publishers_gone=True, wait_for_subscribers=0,
+            wait_timeout=30.0):
+        """Draw until a signal (or the state publisher left). With wait_for_subscribers, no
+        state is taken before `markers` has that many matched subscribers (a recorder):
+        the states wait in the reader, so no marker array is published unheard."""
+        deadline = time.monotonic() + wait_timeout
+        while self.pub.get_subscription_count() < wait_for_subscribers:
+            if stop() or time.monotonic() > deadline:
+                self.node.get_logger().warning(
+                    f"markers has {self.pub.get_subscription_count()} of "
+                    f"{wait_for_subscribers} subscribers after {wait_timeout:g} s; drawing anyway")
+                break
+            time.sleep(0.01)
+        seen = False
+        last_graph = time.monotonic()
+        while not stop():
+            self.loop.spin_once(0.05)
+            now = time.monotonic()
+            if stop_when_publishers_gone and now - last_graph >= 0.2:
+                last_graph = now
+                n = self.node.count_publishers(self.state_sub.topic_name)
+                if n:
+                    seen = True
+                elif seen:
+                    self.loop.take_all()
+                    self._draw_queued(force=True)
+                    return "the state publisher left"
+        self.loop.take_all()
+        self._draw_queued(force=True)
+        return "signal"
+
+
+def main(args=None) -> int:
+    import rclpy
+    from rclpy.duration import Duration
+    from rclpy.signals import SignalHandlerOptions
+
+    stop = {"signal": 0}
+
+    def on_signal(signum, frame):
+        stop["signal"] = signum
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, on_signal)
+    node = rclpy.create_node("markers")
+    try:
+        for name, value in (("rate", 30.0), ("grf_scale", 0.25), ("head", 0.4),
+                            ("model.m", 80.0), ("model.g", 9.81),
+                            ("stop_when_publishers_gone", True), ("wait_for_subscribers", 0),
+                            ("wait_timeout", 30.0)):
+            node.declare_parameter(name, value)
+        p = lambda n: node.get_parameter(n).value  # noqa: E731
+        if not p("rate") > 0 or not p("model.m") > 0 or not p("model.g") > 0:
+            print("markers: rate, model.m and model.g must be positive", file=sys.stderr)
+            return 2
+        m = MarkersNode(node, p("rate"), p("model.m") * p("model.g"), p("grf_scale"), p("head"))
+        why = m.run(lambda: stop["signal"] != 0 or not rclpy.ok(), p("stop_when_publishers_gone"),
+                    p("wait_for_subscribers"), p("wait_timeout"))
+        m.pub.wait_for_all_acked(Duration(seconds=5))
+        print(f"markers: published {m.published} marker arrays ({why})", flush=True)
+        return 0
+    finally:
+        node.destroy_node()
+        try:
+            rclpy.shutdown()
+        except Exception:
+            pass
+
+
+if __name__ == "__main__":
+    sys.exit(main())
