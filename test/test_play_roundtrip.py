@@ -1,0 +1,85 @@
+"""Player node: record a run, play it back, record the playback, compare the two streams
+(decoded values and log times; not bytes: Fast CDR leaves padding uninitialised); and
+timed playback with a rate factor and the player's own /clock."""
+import re
+
+import pytest
+
+import record_harness as H
+
+from tslip_vp.bag import open_bag  # noqa: E402
+from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
+
+NS = "/play"
+NS_PER_S = 1_000_000_000
+
+
+@pytest.fixture(scope="module")
+def original(tmp_path_factory):
+    """A run recorded over DDS: test publishers -> recorder."""
+    tmp = tmp_path_factory.mktemp("play")
+    bag = tmp / "original"
+    messages = list(engine_messages(H.short_scenario(n_steps=4, kind="step_down", i_sd=2)))
+    with H.recorder(tmp, bag, NS, name="rec_original") as rec:
+        with H.Publishers(NS) as pubs:
+            pubs.wait_matched(1)
+            pubs.publish_run(messages)
+            pubs.wait_acked()
+        assert rec.wait(30) == 0, rec.output()
+    return tmp, bag
+
+
+def stream(bag):
+    got, _ = H.read_rosbags(bag)
+    return {topic: [(t, H.values(m)) for t, m in rows] for topic, rows in got.items()}
+
+
+def test_fast_playback_recorded_again_equals_the_original(original):
+    tmp, bag = original
+    again = tmp / "replayed"
+    with H.recorder(tmp, again, NS, name="rec_replay") as rec:
+        with H.player(tmp, bag, fast=True, wait_for_subscribers=1) as play:
+            assert play.wait(60) == 0, play.output()
+        assert rec.wait(30) == 0, rec.output()      # final status seen, the player has left
+    out = play.output()
+    n = open_bag(bag).message_count
+    assert f"published {n} messages" in out and "not every subscriber" not in out
+    a, b = stream(bag), stream(again)
+    assert a.keys() == b.keys() and len(a) >= 8
+    for topic in a:
+        assert len(b[topic]) == len(a[topic]), topic
+        assert b[topic] == a[topic], topic           # same values, same log times
+    qa, qb = open_bag(bag).topics, open_bag(again).topics
+    assert qb[f"{NS}/episode_status"].qos[0]["durability"] == "transient_local"
+    assert {q["reliability"] for t in qb.values() for q in t.qos} == {"reliable"}
+    assert qa[f"{NS}/state"].type_hash == qb[f"{NS}/state"].type_hash
+
+
+def test_timed_playback_keeps_the_timing_at_a_rate_and_publishes_clock(original):
+    tmp, bag = original
+    src = open_bag(bag)
+    rate = 2.0
+    again = tmp / "timed"
+    with H.recorder(tmp, again, NS, name="rec_timed") as rec:
+        with H.player(tmp, bag, rate=rate, publish_clock=True, clock_topic=f"{NS}/clock",
+                      wait_for_subscribers=1, topics=[f"{NS}/state", f"{NS}/contact",
+                                                      f"{NS}/episode_status"]) as play:
+            assert play.wait(60) == 0, play.output()
+        assert rec.wait(30) == 0, rec.output()
+    span = (src.end_ns - src.start_ns) / NS_PER_S
+    took = float(re.search(r"in ([0-9.]+) s", play.output()).group(1))
+    assert span / rate * 0.95 <= took <= span / rate + 1.0, (took, span)
+    got = open_bag(again)
+    assert set(got.topics) == {f"{NS}/state", f"{NS}/contact", f"{NS}/episode_status",
+                               f"{NS}/clock"}
+    assert got.topics[f"{NS}/state"].count == src.topics[f"{NS}/state"].count
+    recs = list(got.records([f"{NS}/state"]))
+    # publish time = the DDS send time (wall clock): spaced like the log times / rate
+    wall = (recs[-1][4] - recs[0][4]) / NS_PER_S
+    sim = (recs[-1][2] - recs[0][2]) / NS_PER_S
+    assert abs(wall - sim / rate) < 0.25, (wall, sim)
+    # the player's clock: one tick per distinct log time of what it played, increasing
+    played = sorted({t for _, _, t, _ in src.messages([f"{NS}/state", f"{NS}/contact",
+                                                        f"{NS}/episode_status"])})
+    clocks = [t for _, _, t, _ in got.messages([f"{NS}/clock"])]
+    assert clocks == played

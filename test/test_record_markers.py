@@ -1,0 +1,61 @@
+"""Markers node: the robot as a MarkerArray at 30 Hz of simulation time (not every tick),
+drawn from the states it receives, and recorded with the rest of the run."""
+import math
+
+import record_harness as H
+
+from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
+from tslip_vp.ros.markers_node import NAMESPACES, hip_point, vp_point  # noqa: E402
+
+NS = "/rec_markers"
+RATE = 30.0
+
+
+def test_markers_at_the_display_rate_recorded_with_the_run(tmp_path):
+    messages = [m for m in engine_messages(H.short_scenario(n_steps=4)) if m[0] != "markers"]
+    topics = [t for t in H.CONTRACT_TOPICS if t != "markers"]
+    with H.recorder(tmp_path, tmp_path / "run", NS) as rec, \
+            H.NodeProc("tslip_vp.ros.markers_node", tmp_path, "markers", NS,
+                       {"rate": RATE, "model.m": 80.0, "wait_for_subscribers": 1}) as mk:
+        with H.Publishers(NS, topics=topics) as pubs:
+            pubs.wait_matched(2, topics=["state", "touchdown"])   # recorder and markers node
+            pubs.wait_matched(1)
+            pubs.publish_run(messages)
+            pubs.wait_acked()
+        assert mk.wait(30) == 0, mk.output()      # the state publisher left: it stops
+        assert rec.wait(30) == 0, rec.output()
+    got, types = H.read_rosbags(tmp_path / "run")
+    assert types[f"{NS}/markers"] == "visualization_msgs/msg/MarkerArray"
+    states = pubs.published["state"]
+    stamps = [H.stamp_ns(s) for s in states]
+    period = round(1e9 / RATE)
+    due = sorted({min(s for s in stamps if s >= k * period)
+                  for k in range(int(stamps[-1] // period) + 1)})
+    arrays = got[f"{NS}/markers"]
+    assert f"published {len(due)} marker arrays" in mk.output()
+    assert [t for t, _ in arrays] == due           # log time = the drawn state's stamp
+    assert len(arrays) < len(states) / 20          # a display rate, not every control tick
+    by_stamp = {H.stamp_ns(s): s for s in states}
+    commands = {c.step: c for c in pubs.published["touchdown"]}
+    seen_stance = False
+    for t, arr in arrays:
+        s = by_stamp[t]
+        m = {mk_.ns: mk_ for mk_ in arr.markers}
+        assert set(m) <= set(NAMESPACES) and {"trunk", "leg", "foot", "com", "ground"} <= set(m)
+        assert all(x.header.frame_id == "world" and H.stamp_ns(x) == t for x in arr.markers)
+        hip = hip_point(s)
+        leg = m["leg"].points
+        assert math.isclose(leg[0].x, hip[0], abs_tol=1e-12) and leg[1].x == s.foot_x
+        assert (m["com"].pose.position.x, m["com"].pose.position.y) == (s.x, s.y)
+        if s.phase == 1:
+            seen_stance = True
+            arrow = m["grf"].points
+            assert m["grf"].action == 0 and arrow[0].x == s.foot_x
+            assert math.isclose(arrow[1].y - arrow[0].y, 0.25 * s.grf_y / (80.0 * 9.81),
+                                rel_tol=1e-12)
+            c = commands[s.step]
+            v = vp_point(s, c.r_vp, c.theta_vp, c.vp_frame)
+            assert (m["vp"].pose.position.x, m["vp"].pose.position.y) == v
+        else:
+            assert m["grf"].action == 2 and m["vp"].action == 2    # DELETE in flight
+    assert seen_stance
