@@ -3,6 +3,11 @@
 # Downhill (VP_B): the level gait's mean trunk pitch, duty factor as close below the target
 # as a periodic gait with stance ending by 98 % of the step allows.
 vp_b_2.0:
+  open_loop_eigenvalues:
+  - 1.2547363433597012
+  - 1.2249030449681555
+  - 1.2249030449681555
+  - 1.0049826212126234
   vp_type: vp_b
   speed: 2.0
   drop: 0.0
@@ -25,6 +30,11 @@ vp_b_2.0:
     duty_factor: 0.35
     damping_fraction: 0.1
 vp_b_2.0_dh10:
+  open_loop_eigenvalues:
+  - 1.29904278894753
+  - 1.29904278894753
+  - 1.0015719257162967
+  - 0.10391423997790128
   vp_type: vp_b
   speed: 2.0
   drop: -0.1
@@ -47,6 +57,11 @@ vp_b_2.0_dh10:
     duty_factor: 0.3200000000000009
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh20:
+  open_loop_eigenvalues:
+  - 1.302484147078378
+  - 1.302484147078378
+  - 0.9987931815785361
+  - 0.023781443299277366
   vp_type: vp_b
   speed: 2.0
   drop: -0.2
@@ -69,6 +84,11 @@ vp_b_2.0_dh20:
     duty_factor: 0.2850000000000009
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh30:
+  open_loop_eigenvalues:
+  - 1.32309460656857
+  - 1.32309460656857
+  - 0.999501727798113
+  - 0.009653042631552006
   vp_type: vp_b
   speed: 2.0
   drop: -0.3
@@ -91,6 +111,11 @@ vp_b_2.0_dh30:
     duty_factor: 0.2550000000000007
     theta_mean: 1.3813435360728565
 vp_b_2.0_dh40:
+  open_loop_eigenvalues:
+  - 1.3403239281863215
+  - 1.3403239281863215
+  - 0.9999213169913981
+  - 0.0027281061436503864
   vp_type: vp_b
   speed: 2.0
   drop: -0.39999999999999997
@@ -113,6 +138,11 @@ vp_b_2.0_dh40:
     duty_factor: 0.23500000000000032
     theta_mean: 1.3813435360728565
 vp_b_3.0:
+  open_loop_eigenvalues:
+  - 1.1782537740222827
+  - 1.1782537740222827
+  - 1.0327937342441609
+  - 0.9201219636660878
   vp_type: vp_b
   speed: 3.0
   drop: 0.0
@@ -135,6 +165,11 @@ vp_b_3.0:
     duty_factor: 0.31666666666666665
     damping_fraction: 0.1
 vp_b_3.0_dh10:
+  open_loop_eigenvalues:
+  - 1.1870488378753494
+  - 1.1870488378753494
+  - 0.9993698835750157
+  - 0.062235266661212346
   vp_type: vp_b
   speed: 3.0
   drop: -0.1
@@ -157,6 +192,11 @@ vp_b_3.0_dh10:
     duty_factor: 0.3008333333333346
     theta_mean: 1.418962132592951
 vp_b_3.0_dh20:
+  open_loop_eigenvalues:
+  - 1.198084835771466
+  - 1.198084835771466
+  - 0.99953193388134
+  - 0.0022337381399842393
   vp_type: vp_b
   speed: 3.0
   drop: -0.2
@@ -179,6 +219,11 @@ vp_b_3.0_dh20:
     duty_factor: 0.2650000000000003
     theta_mean: 1.418962132592951
 vp_b_3.0_dh30:
+  open_loop_eigenvalues:
+  - 1.2233415080168026
+  - 1.2233415080168026
+  - 1.0014604143822998
+  - 0.005617412705879463
   vp_type: vp_b
   speed: 3.0
   drop: -0.3
@@ -204,6 +249,11 @@ vp_b_3.0_dh40:
   error: no downhill gait at 3.0 m/s beyond a drop of -0.38 m (duty factor >= 0.12,
     stance ending by 98 % of the step)
 vp_b_4.0:
+  open_loop_eigenvalues:
+  - 1.1136639100170787
+  - 1.1136639100170787
+  - 1.0053751127944057
+  - 0.6132076550896061
   vp_type: vp_b
   speed: 4.0
   drop: 0.0
@@ -226,6 +276,11 @@ vp_b_4.0:
     duty_factor: 0.2833333333333333
     damping_fraction: 0.1
 vp_b_4.0_dh10:
+  open_loop_eigenvalues:
+  - 1.1233989896470074
+  - 1.1233989896470074
+  - 0.9998936639312788
+  - 0.02600771696349266
   vp_type: vp_b
   speed: 4.0
   drop: -0.1
@@ -248,6 +303,11 @@ vp_b_4.0_dh10:
     duty_factor: 0.2691666666666665
     theta_mean: 1.4300935081832826
 vp_b_4.0_dh20:
+  open_loop_eigenvalues:
+  - 1.1163041085927716
+  - 1.1163041085927716
+  - 0.9979546333321436
+  - 0.07020839789903505
   vp_type: vp_b
   speed: 4.0
   drop: -0.2
@@ -270,6 +330,11 @@ vp_b_4.0_dh20:
     duty_factor: 0.25500000000000184
     theta_mean: 1.4300935081832826
 vp_b_4.0_dh30:
+  open_loop_eigenvalues:
+  - 1.1456198796502866
+  - 1.1456198796502866
+  - 1.0009188096346473
+  - 0.04245597800877095
   vp_type: vp_b
   speed: 4.0
   drop: -0.3
@@ -292,6 +357,11 @@ vp_b_4.0_dh30:
     duty_factor: 0.222916666666666
     theta_mean: 1.4300935081832826
 vp_b_4.0_dh40:
+  open_loop_eigenvalues:
+  - 1.1709914728482924
+  - 1.1709914728482924
+  - 1.0003050901172397
+  - 0.03222723184941814
   vp_type: vp_b
   speed: 4.0
   drop: -0.39999999999999997
@@ -314,6 +384,11 @@ vp_b_4.0_dh40:
     duty_factor: 0.20291666666666713
     theta_mean: 1.4300935081832826
 vp_b_5.0:
+  open_loop_eigenvalues:
+  - 1.0549826396556399
+  - 1.0549826396556399
+  - 1.007854391503985
+  - 0.35829672700202375
   vp_type: vp_b
   speed: 5.0
   drop: 0.0
@@ -336,6 +411,11 @@ vp_b_5.0:
     duty_factor: 0.25
     damping_fraction: 0.1
 vp_b_5.0_dh10:
+  open_loop_eigenvalues:
+  - 1.0863577050132174
+  - 1.0863577050132174
+  - 0.999828063535738
+  - 0.004276553768974966
   vp_type: vp_b
   speed: 5.0
   drop: -0.1
@@ -358,6 +438,11 @@ vp_b_5.0_dh10:
     duty_factor: 0.23749999999999952
     theta_mean: 1.4303408374929705
 vp_b_5.0_dh20:
+  open_loop_eigenvalues:
+  - 1.0885208672612847
+  - 1.0885208672612847
+  - 1.0009371973025103
+  - 0.08030927443331717
   vp_type: vp_b
   speed: 5.0
   drop: -0.2
@@ -380,6 +465,11 @@ vp_b_5.0_dh20:
     duty_factor: 0.22500000000000006
     theta_mean: 1.4303408374929705
 vp_b_5.0_dh30:
+  open_loop_eigenvalues:
+  - 1.1162356337172792
+  - 1.1162356337172792
+  - 0.9979078646120436
+  - 0.05718811170002652
   vp_type: vp_b
   speed: 5.0
   drop: -0.3
@@ -402,6 +492,11 @@ vp_b_5.0_dh30:
     duty_factor: 0.2024999999999992
     theta_mean: 1.4303408374929705
 vp_b_5.0_dh40:
+  open_loop_eigenvalues:
+  - 1.1249079367888022
+  - 1.1249079367888022
+  - 0.9983562842481466
+  - 0.057826815511691235
   vp_type: vp_b
   speed: 5.0
   drop: -0.39999999999999997
@@ -424,6 +519,11 @@ vp_b_5.0_dh40:
     duty_factor: 0.18999999999999992
     theta_mean: 1.4303408374929705
 vp_a_2.0:
+  open_loop_eigenvalues:
+  - 2.0938090214944696
+  - 0.9727015867583642
+  - 0.9727015867583642
+  - 0.9225042530737969
   vp_type: vp_a
   speed: 2.0
   drop: 0.0
@@ -446,6 +546,11 @@ vp_a_2.0:
     duty_factor: 0.4
     damping_fraction: 0.1
 vp_a_3.0:
+  open_loop_eigenvalues:
+  - 1.2467545537538185
+  - 0.975036586842903
+  - 0.975036586842903
+  - 0.8359924472143017
   vp_type: vp_a
   speed: 3.0
   drop: 0.0
@@ -468,6 +573,11 @@ vp_a_3.0:
     duty_factor: 0.36000000000000004
     damping_fraction: 0.1
 vp_a_4.0:
+  open_loop_eigenvalues:
+  - 1.0292134830825415
+  - 0.9756908517578214
+  - 0.9756908517578214
+  - 0.32737318596826787
   vp_type: vp_a
   speed: 4.0
   drop: 0.0
@@ -490,6 +600,11 @@ vp_a_4.0:
     duty_factor: 0.32
     damping_fraction: 0.1
 vp_a_5.0:
+  open_loop_eigenvalues:
+  - 1.0106807821919153
+  - 0.9833493964879668
+  - 0.9833493964879668
+  - 0.026192532262148766
   vp_type: vp_a
   speed: 5.0
   drop: 0.0

@@ -94,9 +94,12 @@ def _downhill_at(level, cont, speed, d, theta_mean, guess, df_prev):
     return None
 
 
-def gait_record(g: Gait, cond: dict) -> dict:
+def gait_record(g: Gait, cond: dict, sim: SimParams = SimParams()) -> dict:
+    from .linear import linearise
     s = g.step
+    eig = linearise(g, sim).open_loop_eigs
     return {
+        "open_loop_eigenvalues": sorted((float(abs(e)) for e in eig), reverse=True),
         "vp_type": g.vp_type, "speed": g.speed, "drop": g.drop,
         "initial": dataclasses.asdict(g.apex),
         "theta_td": float(g.command.theta_td), "r_vp": float(g.command.r_vp),

@@ -36,6 +36,7 @@ ROUND_TOL = 0.005         # the paper quotes whole percent: 32.4 % is "32 %"
 GRF_TOL = 0.1             # BW
 
 COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_recover",
+           "rho_open", "rho_closed",
            "c", "duty_factor", "stance_start_pct", "stance_end_pct", "peak_grf_y_bw", "peak_brake_bw", "peak_prop_bw",
            "net_leg_work_J", "net_hip_work_J", "delta_E_P_J", "flags"]
 
@@ -57,7 +58,11 @@ def run_case(case_name: str, cases_dir: str = str(CASES_DIR),
     sc = load_scenario(path)
     steps: List[StepResult] = []
     out = score(case, sc, target_record(case, lib), full=True, keep=steps.append)
+    import yaml
+    tuning = (yaml.safe_load(path.read_text()).get("tuning") or {}).get("ros__parameters", {})
     return {"case": case.name, "outcome": dataclasses.asdict(out),
+            "rho_open": max(target_record(case, lib).get("open_loop_eigenvalues", [float("nan")])),
+            "rho_closed": tuning.get("rho_linear", float("nan")),
             "steps": [s.as_dict() for s in steps], "c_level": sc.model.c,
             "c_final": (sc.damping.values[-1] if sc.damping.values else sc.model.c),
             "m": sc.model.m, "g": sc.model.g}
@@ -120,6 +125,7 @@ def row_of(case: Case, run: dict) -> dict:
     return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
             "height_cm": round(case.height * 100), "recovered": bool(o["recovered"]),
             "steps_to_recover": o["steps_to_recover"],
+            "rho_open": run["rho_open"], "rho_closed": run["rho_closed"],
             "c": run["c_final"] if case.kind == "downhill" else run["c_level"],
             "duty_factor": duty, "stance_start_pct": (ref if case.kind == "step_down" else at).stance_start_pct,
             "stance_end_pct": (ref if case.kind == "step_down" else at).stance_end_pct,
@@ -137,7 +143,8 @@ def write_table(rows: List[dict], out: Path) -> None:
         for r in rows:
             w.writerow({k: r.get(k, "") for k in COLUMNS})
     fmt = {"speed": "{:.0f}", "c": "{:.0f}", "duty_factor": "{:.3f}", "peak_grf_y_bw": "{:.2f}",
-           "stance_start_pct": "{:.0f}", "stance_end_pct": "{:.0f}",
+           "stance_start_pct": "{:.0f}", "stance_end_pct": "{:.0f}", "rho_open": "{:.3f}",
+           "rho_closed": "{:.3f}",
            "peak_brake_bw": "{:.2f}", "peak_prop_bw": "{:.2f}", "net_leg_work_J": "{:.1f}",
            "net_hip_work_J": "{:.1f}", "delta_E_P_J": "{:.1f}"}
     lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
