@@ -1,4 +1,5 @@
 """Physics invariants of the kernel: energy, flight in closed form, events, VP geometry."""
+import dataclasses
 import math
 
 import numpy as np
@@ -266,3 +267,23 @@ def test_compiled_engine_equals_tick_by_tick_plant_and_controller():
     assert plant.k == eng.plant.k
     assert slow == fast
     assert np.array_equal(plant.S, eng.plant.S)
+
+
+def test_long_runs_stream_without_growing_memory():
+    """Per-step results stream out of the engine; nothing accumulates with the step count."""
+    import tracemalloc
+    from tslip_vp.config import load_scenario
+    sc = load_scenario("config/cases/sd_vp_b_5ms_20cm.yaml")
+
+    def peak(n):
+        eng = Engine(dataclasses.replace(sc, n_steps=n))
+        tracemalloc.start()
+        for _ in eng.steps():
+            pass
+        _, top = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        assert eng.summary.steps == n
+        return top
+
+    small, large = peak(100), peak(1000)
+    assert large < small + 64 * 1024, (small, large)
