@@ -1,0 +1,42 @@
+"""The whole bringup records to a bag (./tslip-vp run --record): plant, controller and
+recorder as processes; every message the nodes published is in the bag (counted against
+the plant's final status and tick indices), rosbags deserializes all of it, and the
+report turns it into the table and figures."""
+import io
+import subprocess
+import sys
+
+import record_harness as H
+
+from tslip_vp.analysis.report import make_report  # noqa: E402
+
+
+def test_bringup_records_everything_the_nodes_published(tmp_path):
+    import dataclasses
+    from tslip_vp.config import write_scenario
+    sc = H.short_scenario(n_steps=4)
+    path = write_scenario(dataclasses.replace(sc, terrain=dataclasses.replace(
+        sc.terrain, kind="step_down", i_sd=2)), tmp_path / "sc.yaml")
+    bag = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--record",
+                        str(bag), "--namespace", "/rec_bringup", "--quiet"],
+                       capture_output=True, text=True, timeout=180, env=H.dds_env())
+    assert p.returncode == 0, p.stdout + p.stderr
+    got, types = H.read_rosbags(bag)                 # every message deserialized
+    ns = "/rec_bringup"
+    final = got[f"{ns}/episode_status"][-1][1]
+    assert final.final and final.status == "completed" and final.steps == 4
+    ticks = [m.tick for _, m in got[f"{ns}/state"]]
+    assert ticks == list(range(final.ticks + 1))    # every state the plant published, once
+    assert len(got[f"{ns}/clock"]) == final.ticks + 1
+    assert [m.step for _, m in got[f"{ns}/step_summary"]] == list(range(4))
+    assert len(got[f"{ns}/contact"]) == 3 * 4       # touch-down, take-off, apex per step
+    commands = len(got[f"{ns}/hip_torque"]) + len(got[f"{ns}/touchdown"])
+    assert commands >= final.commands_received and final.commands_refused == 0
+    torque_ticks = [m.tick for _, m in got[f"{ns}/hip_torque"]]
+    assert torque_ticks[:final.ticks] == list(range(final.ticks))   # an answer to every tick
+    assert [m.step for _, m in got[f"{ns}/touchdown"]][:5] == list(range(5))
+    for topic, rows in got.items():                  # log time = the simulation-time stamp
+        assert all(t == H.stamp_ns(m) for t, m in rows if H.stamp_ns(m) is not None), topic
+    report = make_report(bag, tmp_path / "report", out=io.StringIO())
+    assert report["csv"].exists() and len(report["figures"]) == 5
