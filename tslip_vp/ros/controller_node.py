@@ -166,6 +166,7 @@ class ControllerNode(Node):
             tick, obs, stamp = q[0]
             step = int(obs[L.O_STEP])
             if self.ctrl is None:
+                self.cpu_start = time.process_time()
                 if tick != 0:
                     self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
                                               "not match the in-process engine")
@@ -190,9 +191,10 @@ class ControllerNode(Node):
         if msg.final and not self.finished:
             self.finished = True
             self.final = msg
+            cpu = time.process_time() - self.cpu_start if self.ctrl is not None else 0.0
             self.get_logger().info(f"episode ended: {msg.status}"
                                    f"{': ' + msg.reason if msg.reason else ''} "
-                                   f"({msg.steps} steps, {msg.ticks} ticks)")
+                                   f"({msg.steps} steps, {msg.ticks} ticks, {cpu:.2f} s cpu)")
 
 
 def main(args=None) -> int:

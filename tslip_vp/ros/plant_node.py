@@ -238,6 +238,7 @@ class PlantNode(Node):
         """Tick 0: publish the initial state; the controller answers it."""
         self.started = True
         self.t_start = time.monotonic()
+        self.cpu_start = time.process_time()
         self._publish_status("running", "")
         self._publish_tick([])
 
@@ -418,8 +419,10 @@ class PlantNode(Node):
         self._publish_status(status, reason, final=True)
         p = self.plant
         wall = time.monotonic() - self.t_start if self.t_start is not None else 0.0
+        self.cpu_time = time.process_time() - self.cpu_start if self.t_start is not None else 0.0
         text = (f"plant: {status}{': ' + reason if reason else ''} after {self.steps_done} steps, "
-                f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall ({self.mode}"
+                f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall, "
+                f"{self.cpu_time:.2f} s cpu ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
                 f"{self.n_received} received, {self.n_late} late, {self.n_missing} missing, "
                 f"{self.n_refused} refused{self._latency_text()}")
