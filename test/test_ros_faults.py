@@ -32,6 +32,18 @@ def test_controller_killed_plant_reports_timeout_and_stops_integrating(tmp_path)
         assert f"waiting for the hip torque command for tick {last_tick}" in sim.log("plant")
 
 
+def test_sigterm_ends_the_episode_with_a_final_status(tmp_path):
+    path = scenario(tmp_path, "term", n_steps=50, terrain=LEVEL)
+    with Sim(tmp_path, path, "term") as sim:
+        mon = sim.mon
+        assert mon.wait_for(lambda: len(mon.states) > 200, 60), sim.log("plant")
+        sim.plant.send_signal(signal.SIGTERM)
+        final = sim.wait_final(20)
+        assert final.status == "error" and "interrupted by SIGTERM" in final.reason
+        assert sim.wait_exit(sim.plant) == 2
+        assert sim.wait_exit(sim.controller) == 0   # it saw the final status and left
+
+
 class FakeController:
     """Answers as a controller would, but with the torques the test chooses."""
 

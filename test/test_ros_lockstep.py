@@ -31,7 +31,10 @@ def test_two_namespaced_simulations_do_not_interfere(tmp_path):
     b = scenario(tmp_path, "b_step", n_steps=6, terrain=STEP_DOWN,
                  controller={"i_sd": STEP_DOWN["i_sd"]})
     ref_a, ref_b = reference(a), reference(b)
-    with Sim(tmp_path, a, "twin_a") as sa, Sim(tmp_path, b, "twin_b") as sb:
+    # the second one on rclpy's SingleThreadedExecutor (the first on the EventsExecutor)
+    single = {"transport.executor": "single"}
+    with Sim(tmp_path, a, "twin_a") as sa, \
+            Sim(tmp_path, b, "twin_b", plant_params=single, controller_params=single) as sb:
         fa, fb = sa.wait_final(), sb.wait_final()
         assert fa.status == fb.status == "completed"
         assert_bit_equal(sa, ref_a)

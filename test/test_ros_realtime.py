@@ -7,7 +7,8 @@ def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path)
     with Sim(tmp_path, path, "realtime", plant_params={"transport.mode": "realtime"}) as sim:
         final = sim.wait_final(60)
         assert final.mode == "realtime"
-        assert final.status == "completed", final.reason
+        assert final.status == "completed", (final.reason, final.commands_late,
+                                             final.commands_missing, sim.log("plant")[-2000:])
         assert final.steps == 4
         assert sim.wait_exit(sim.plant) == 0
         # one wall-clock tick per control period: the run took about its simulated time
