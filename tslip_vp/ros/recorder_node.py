@@ -44,6 +44,11 @@ It stops, closes the bag and exits 0
 - on SIGINT/SIGTERM: it keeps taking messages until none has come for 0.2 s (at
   most 2 s), so what the nodes published just before is not cut off.
 Before closing it takes whatever is still queued.
+
+It checks its own work: gaps in each publisher's sequence numbers (a KEEP_LAST
+writer that overwrote samples the recorder had not acknowledged, or samples
+published before it matched) are counted, reported in its last line ("LOST n
+messages ...") and stored in the bag's `tslip_vp_recorder` metadata record.
 """
 from __future__ import annotations
 
@@ -235,7 +240,6 @@ class Recorder:
         self._written_since_flush = 0
         self._episode_ended = False
         self._last_message_wall = time.monotonic()
-        self._seen_publishers = False
         self.stop_reason = ""
         for entry in topics:
             name, _, type_name = entry.partition("=")
@@ -316,9 +320,17 @@ class Recorder:
         elif t["type"] == "rosgraph_msgs/msg/Clock":
             self._last_clock_ns = max(self._last_clock_ns, stamp)
         if not t["added"]:
-            self.writer.add_topic(topic, t["type"], self._offered_qos(topic))
+            qos = self._offered_qos(topic)
+            deadline = time.monotonic() + 1.0
+            while not qos and time.monotonic() < deadline:
+                # the data came before the graph knew its publisher (a loaded machine):
+                # the channel's QoS is written once, so give discovery a moment
+                time.sleep(0.005)
+                qos = self._offered_qos(topic)
+            self.writer.add_topic(topic, t["type"], qos)
             t["added"] = True
         self.writer.write(topic, data, stamp, info.get("source_timestamp") or stamp)
+        self._check_sequence(t, info.get("publication_sequence_number"))
         self._written_since_flush += 1
         self._last_message_wall = time.monotonic()
         if t["is_status"] and self.stop_at_episode_end and not self._episode_ended:
@@ -326,6 +338,30 @@ class Recorder:
             if deserialize_message(bytes(data), t["msg_type"]).final:
                 self._episode_ended = True
                 self.log.info(f"episode ended ({topic}); recording what is still in flight")
+
+    @staticmethod
+    def _check_sequence(t, seq):
+        """Count messages the recorder never got, from gaps in the writer's sequence numbers
+        (a KEEP_LAST writer overwrites samples the recorder has not acknowledged yet). Only
+        for a topic with a single publisher: the numbers are per writer."""
+        if seq is None or len(t.get("offered", ())) > 1:
+            t["unchecked"] = True
+            return
+        last = t.get("seq")
+        if last is None:
+            t["missed_before_first"] = seq - 1      # published before the recorder matched
+        elif seq > last + 1:
+            t["lost"] = t.get("lost", 0) + seq - last - 1
+        t["seq"] = seq if last is None else max(seq, last)
+
+    def losses(self) -> dict:
+        """{topic: messages its publisher sent that are not in the bag} (nonzero only)."""
+        out = {}
+        for name, t in self._subs.items():
+            n = t.get("lost", 0) + t.get("missed_before_first", 0)
+            if n:
+                out[name] = n
+        return out
 
     def _offered_qos(self, topic) -> list:
         """The offered QoS of the topic's publishers now, or as last seen: a publisher may
@@ -379,10 +415,9 @@ class Recorder:
                     self.discover_topics()
                 self.refresh_offered()
                 if self.stop_when_publishers_gone or self._episode_ended:
-                    n = self.publisher_count()
-                    if n:
-                        self._seen_publishers = True
-                    elif self._seen_publishers and self.writer.message_count:
+                    # a message received means a publisher was there, even if the recorder
+                    # never saw it in the graph (e.g. it was stopped while they came and went)
+                    if self.publisher_count() == 0 and self.writer.message_count:
                         self.stop_reason = ("end of episode" if self._episode_ended
                                             else "every publisher left")
                         break
@@ -396,10 +431,22 @@ class Recorder:
             self.log.warning(f"could not take the last queued messages: {e}")
         n = self.writer.message_count
         topics = sum(1 for t in self._subs.values() if t.get("added"))
+        lost = self.losses()
+        unchecked = sorted(k for k, t in self._subs.items() if t.get("unchecked"))
+        import json
+        self.writer.add_metadata("tslip_vp_recorder", {
+            "lost": json.dumps(lost, sort_keys=True), "unchecked": json.dumps(unchecked),
+            "stop_reason": self.stop_reason})
         self.writer.close()
         self.loop.destroy()
-        return (f"recorded {n} messages on {topics} topics to {self.bag_path}"
+        line = (f"recorded {n} messages on {topics} topics to {self.bag_path}"
                 + (f" (stopped: {self.stop_reason})" if self.stop_reason else ""))
+        if lost:
+            line += (f"; LOST {sum(lost.values())} messages the publishers sent ("
+                     + ", ".join(f"{k}: {v}" for k, v in sorted(lost.items()))
+                     + "): KEEP_LAST writers overwrote them before the recorder took them, "
+                     "or they were published before it matched")
+        return line
 
 
 def _declare(node):

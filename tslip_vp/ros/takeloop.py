@@ -93,3 +93,25 @@ class TakeLoop:
     def destroy(self):
         self._executor.remove_node(self.node)
         self._executor.shutdown(timeout_sec=0)
+
+
+def publish_waiting(pub, msg, stop=lambda: False, timeout: float = 60.0):
+    """publish(), waiting while a KEEP_ALL writer is full.
+
+    A KEEP_ALL writer keeps every sample until each reliable reader acknowledges it; when
+    its history is full (Fast DDS: 5000 samples) publish() blocks 100 ms and then fails.
+    Then wait for acknowledgements and try again, so the slowest subscriber sets the pace
+    (raises TimeoutError after `timeout` seconds without progress, or if stop() says so).
+    """
+    from rclpy._rclpy_pybind11 import RCLError
+    from rclpy.duration import Duration
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            pub.publish(msg)
+            return
+        except RCLError:
+            if stop() or time.monotonic() > deadline:
+                raise TimeoutError(f"{pub.topic_name}: the subscribers took nothing for "
+                                   f"{timeout:g} s") from None
+            pub.wait_for_all_acked(Duration(nanoseconds=50_000_000))
