@@ -30,6 +30,8 @@ import signal
 import sys
 import time
 
+from .takeloop import publish_waiting
+
 FRAME_ID = "world"
 NAMESPACES = ("trunk", "com", "leg", "foot", "grf", "vp", "vp_line", "ground", "label")
 
@@ -153,13 +155,13 @@ class MarkersNode:
         self.body_weight, self.grf_scale, self.head = body_weight, grf_scale, head
         self.commands = {}          # step -> TouchdownCommand
         self.published = 0
+        self.received = 0          # states taken
         self.loop = TakeLoop(node)
         keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1,
                               reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.VOLATILE)
-        self.pub = node.create_publisher(MarkerArray, "markers", QoSProfile(
-            history=HistoryPolicy.KEEP_LAST, depth=100, reliability=ReliabilityPolicy.RELIABLE,
-            durability=DurabilityPolicy.VOLATILE))
+        # KEEP_ALL: a recorder that falls behind makes this node wait, it loses nothing
+        self.pub = node.create_publisher(MarkerArray, "markers", keep_all)
         self._stamp = stamp_reader(State)
         self._queue = collections.deque()   # due states waiting for their step's command
         self.hold_ns = int(hold * 1e9)
@@ -179,6 +181,7 @@ class MarkersNode:
 
     def _on_state(self, data, info):
         from rclpy.serialization import deserialize_message
+        self.received += 1
         stamp = self._stamp(data)
         if stamp is None or not self.clock.due(stamp):
             return
@@ -196,8 +199,8 @@ class MarkersNode:
             if waiting and not force:
                 return
             self._queue.popleft()
-            self.pub.publish(build_markers(state, self.command_for(state.step),
-                                           self.body_weight, self.grf_scale, self.head))
+            publish_waiting(self.pub, build_markers(state, self.command_for(state.step),
+                                                    self.body_weight, self.grf_scale, self.head))
             self.published += 1
 
     def run(self, stop, stop_when_publishers_gone=True, wait_for_subscribers=0,
@@ -223,7 +226,7 @@ class MarkersNode:
                 n = self.node.count_publishers(self.state_sub.topic_name)
                 if n:
                     seen = True
-                elif seen:
+                elif seen or self.received:   # a state taken: its publisher was there
                     self.loop.take_all()
                     self._draw_queued(force=True)
                     return "the state publisher left"

@@ -39,6 +39,14 @@ def _remap(topic: str, rules) -> str:
     return topic
 
 
+def publish(pub, msg, stop=lambda: False, timeout: float = 60.0):
+    from .takeloop import publish_waiting
+    try:
+        publish_waiting(pub, msg, stop, timeout)
+    except TimeoutError as e:
+        raise PlayerError(str(e)) from None
+
+
 class Player:
     def __init__(self, node, bag, topics=(), remap=(), publish_clock=False,
                  clock_topic="/clock"):
@@ -122,8 +130,8 @@ class Player:
                 last_clock = log_time
                 self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = divmod(
                     log_time, 1_000_000_000)
-                self.clock_pub.publish(self._clock_msg)
-            self.publishers[topic].publish(bytes(data))
+                publish(self.clock_pub, self._clock_msg, stop)
+            publish(self.publishers[topic], bytes(data), stop)
             self.count += 1
         return self.count
 
