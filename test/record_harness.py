@@ -168,7 +168,8 @@ class Publishers:
             time.sleep(0.01)
 
     def publish(self, name, msg):
-        self.pubs[name].publish(msg)
+        from tslip_vp.ros.takeloop import publish_waiting
+        publish_waiting(self.pubs[name], msg, timeout=30.0)   # a full KEEP_ALL writer waits
         self.published[name].append(msg)
 
     def publish_run(self, messages, stop_before=None, burst=50):

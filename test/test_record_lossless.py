@@ -41,7 +41,7 @@ def recorded(tmp_path_factory):
 def test_every_published_message_is_in_the_bag(recorded):
     bag, published, n, out = recorded
     got, types = H.read_rosbags(bag)          # rosbags deserializes every message
-    assert f"recorded {n} messages" in out and "end of episode" in out
+    assert f"recorded {n} messages" in out and "end of episode" in out and "LOST" not in out
     assert sum(len(v) for v in got.values()) == n
     for name, msgs in published.items():
         topic = f"{NS}/{name}"
@@ -110,3 +110,44 @@ def test_a_signal_stops_the_recorder_cleanly(tmp_path, sig):
         assert r.message_count == n
     got, _ = H.read_rosbags(tmp_path / "run")
     assert len(got[f"{ns}/state"]) == len(pubs.published["state"])
+
+
+def test_a_stalled_recorder_makes_keep_all_writers_wait_and_reports_what_keep_last_lost(
+        tmp_path):
+    """SIGSTOP the recorder for 1 s while 6 s of states (KEEP_ALL writer) and clock
+    (KEEP_LAST 10) are published. The state writer keeps what the recorder has not
+    acknowledged; when its history is full (5000 samples) publishing waits: every state
+    reaches the bag. The clock writer overwrote what the recorder had not taken, and the
+    recorder says how many it lost, from the gaps in the writer's sequence numbers."""
+    import threading
+    import time
+    ns = "/rec_stall"
+    messages = [m for m in engine_messages(H.short_scenario(n_steps=20))
+                if m[0] in ("state", "clock") and m[2] <= 6_000_000_000]
+    with H.recorder(tmp_path, tmp_path / "run", ns) as rec:
+        with H.Publishers(ns, topics=["state"]) as kept, \
+                H.Publishers(ns, keep_all=False, topics=["clock"], name="test_clock") as last:
+            kept.wait_matched(1)
+            last.wait_matched(1)
+            rec.signal(signal.SIGSTOP)
+            resume = threading.Timer(1.0, rec.signal, (signal.SIGCONT,))
+            resume.start()
+            t0 = time.monotonic()
+            try:
+                for name, msg, _ in messages:
+                    (kept if name == "state" else last).publish(name, msg)
+            finally:
+                resume.join()
+                rec.signal(signal.SIGCONT)
+            took = time.monotonic() - t0
+            kept.wait_acked()
+            last.wait_acked()
+        assert rec.wait(30) == 0, rec.output()       # its publishers have left
+        out = rec.output()
+    got, _ = H.read_rosbags(tmp_path / "run")
+    states, clocks = kept.published["state"], last.published["clock"]
+    assert len(states) == 6001 and took >= 0.9      # the full writer waited for the recorder
+    assert [H.values(m) for _, m in got[f"{ns}/state"]] == [H.values(m) for m in states]
+    n_clock = len(got[f"{ns}/clock"])
+    assert n_clock < len(clocks)
+    assert f"LOST {len(clocks) - n_clock} messages" in out and f"{ns}/clock" in out
