@@ -97,9 +97,11 @@ def scenario_to_doc(sc: Scenario, extra_plant: Dict[str, Any] = None,
         out = {}
         for k, v in d.items():
             if isinstance(v, tuple):
-                v = [float(x) for x in v]
                 if not v:
                     continue          # ROS cannot type an empty list parameter
+                # an integer array stays one (damping.steps), everything else is double
+                ints = all(isinstance(x, int) and not isinstance(x, bool) for x in v)
+                v = [int(x) if ints else float(x) for x in v]
             out[k] = v
         return out
     plant = {"n_steps": sc.n_steps}

@@ -39,8 +39,8 @@ plant:
       theta_dot: 0.4001490375651565
     damping:
       steps:
-      - 2.0
-      - 7.0
+      - 2
+      - 7
       values:
       - 999.7121828191758
       - 9530.710173079235
@@ -62,6 +62,7 @@ controller:
     i_sd: -1
     r_vp_offset: 0.0
     theta_vp_offset: 0.0
+    theta_td_offset: 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

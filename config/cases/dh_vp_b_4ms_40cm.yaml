@@ -39,8 +39,8 @@ plant:
       theta_dot: 0.41106510924356493
     damping:
       steps:
-      - 2.0
-      - 7.0
+      - 2
+      - 7
       values:
       - 775.5211743629246
       - 7718.669984301212
@@ -62,6 +62,7 @@ controller:
     i_sd: -1
     r_vp_offset: 0.0
     theta_vp_offset: 0.0
+    theta_td_offset: 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

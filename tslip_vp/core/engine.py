@@ -89,6 +89,11 @@ class Plant:
         self.reason = ""
         self._apex_obs = self.observation()
 
+    @classmethod
+    def from_scenario(cls, sc: "Scenario", command: Optional[Command] = None) -> "Plant":
+        """The plant a scenario describes (model, sim, terrain, initial apex, damping)."""
+        return cls(sc.model, sc.sim, sc.terrain, sc.initial, command, damping=sc.damping)
+
     # -- commands ---------------------------------------------------------
     def _set_command(self, c: Command):
         K.set_command(self.S, c.theta_td, c.r_vp, c.theta_vp, c.vp_frame)
@@ -253,7 +258,7 @@ class Engine:
         """on_event is called with every event; on_ticks with blocks of tick observations
         (sampled mode, blocks of at most record_ticks rows)."""
         self.scenario = sc = scenario
-        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial, damping=sc.damping)
+        self.plant = Plant.from_scenario(sc)
         self.controller = Controller(sc.controller, sc.model.d_hip, self.plant.observation())
         self.plant.apply_command(self.controller.command)
         self.summary: Optional[RunSummary] = None

@@ -182,6 +182,7 @@ class DampingSchedule:
             if j and not i > self.steps[j - 1]:
                 raise ParameterError(f"parameter 'damping.steps[{j}]' = {i!r} must be larger "
                                      f"than the step before it")
+        object.__setattr__(self, "steps", tuple(int(i) for i in self.steps))
 
     def c(self, i: int, c0: float) -> float:
         if not self.steps:

@@ -22,7 +22,9 @@ def shared_defaults() -> Dict[str, Any]:
 
 def plant_defaults() -> Dict[str, Any]:
     flat = flatten(scenario_to_doc(Scenario())["plant"]["ros__parameters"])
-    flat.setdefault("terrain.heights", None)     # empty tuple: no typed ROS default
+    # empty tuples: no typed ROS default
+    for name in ("terrain.heights", "damping.steps", "damping.values"):
+        flat.setdefault(name, None)
     return flat
 
 
@@ -67,8 +69,9 @@ def locate_parameter_error(shared: dict, section: dict, groups: Dict[str, type])
         return "model"
     for key, cls in groups.items():
         data = dict(section.get(key, {}) or {})
-        if data.get("heights") is not None:
-            data["heights"] = tuple(data["heights"])
+        for key_list in ("heights", "steps", "values"):
+            if data.get(key_list) is not None:
+                data[key_list] = tuple(data[key_list])
         try:
             from_mapping(cls, data, key)
         except (ParameterError, TypeError):

@@ -1,0 +1,31 @@
+"""A shipped step-down case and a shipped downhill case over DDS, recorded to a bag:
+the bag's per-step numbers equal the in-process engine's, every float."""
+import dataclasses
+import subprocess
+import sys
+
+import pytest
+
+import record_harness as H
+
+from tslip_vp.analysis.bagtable import step_results
+from tslip_vp.config import load_scenario, write_scenario
+from tslip_vp.core.engine import Engine
+from tslip_vp.gait.tuner import CASES_DIR
+
+
+@pytest.mark.parametrize("case, n_steps", [("sd_vp_b_5ms_20cm", 10), ("dh_vp_b_5ms_20cm", 12)])
+def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_path):
+    sc = dataclasses.replace(load_scenario(CASES_DIR / f"{case}.yaml"), n_steps=n_steps)
+    path = write_scenario(sc, tmp_path / f"{case}.yaml")
+    bag = tmp_path / "bag"
+    p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--record",
+                        str(bag), "--namespace", f"/{case}", "--quiet"],
+                       capture_output=True, text=True, timeout=240, env=H.dds_env())
+    assert p.returncode == 0, p.stdout + p.stderr
+    over_dds = [r.as_dict() for r in step_results(bag)]
+    in_process = [r.as_dict() for r in Engine(sc).run()]
+    assert len(in_process) == n_steps
+    assert over_dds == in_process
+    # the perturbation is in it: the ground changed under the run
+    assert {r["ground_height"] for r in in_process} != {0.0}
