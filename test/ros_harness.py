@@ -95,7 +95,7 @@ def reference(path) -> Reference:
     contacts = [contact_floats(event_to_contact(ev, rate)) for ev in events]
 
     # the plant node's view of the same run
-    plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+    plant = Plant.from_scenario(sc)
     ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation())
     states, command_ticks, apex, steps = [], [], None, 0
     while True:

@@ -53,7 +53,7 @@ class FakeController:
         from tslip_vp.core.engine import Controller, Plant
         from tslip_vp.ros import topics as T
         sc = load_scenario(scenario_path)
-        p = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        p = Plant.from_scenario(sc)
         self.command = Controller(sc.controller, sc.model.d_hip, p.observation()).command
         node = sim.mon
         self.hip = node.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)

@@ -196,14 +196,14 @@ class PlantNode(Node):
         """Load the compiled kernel now (a throwaway plant, one tick), not at the first tick."""
         from ..core.engine import Controller
         sc = self.scenario
-        p = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        p = Plant.from_scenario(sc)
         p.apply_command(Controller(sc.controller, sc.model.d_hip, p.observation()).command)
         p.tick(0.0)
         p.observation()
 
     def _new_episode(self):
         sc = self.scenario
-        self.plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial)
+        self.plant = Plant.from_scenario(sc)
         self.hip: Dict[int, float] = {}            # tick -> valid torque
         self.td: Dict[int, Command] = {}           # tick -> touch-down command
         self.steps_done = 0
@@ -317,28 +317,36 @@ class PlantNode(Node):
             self._try_advance()
 
     def _try_advance(self):
-        """Lockstep: integrate tick k once every command due for it is there."""
+        """Lockstep: integrate tick k once every command due for it is there (and the
+        following ticks, if their commands were buffered already)."""
+        while not self.finished and self._advance_once():
+            pass
+
+    def _advance_once(self) -> bool:
         p = self.plant
         k = p.k
-        if self.finished:
-            return
         if p.awaiting_command:
             c = self.td.get(k)
             if c is None:
-                return
+                return False
+            del self.td[k]
             try:
                 p.apply_command(c)
             except CommandRefused as e:
-                del self.td[k]
                 self._refuse(CommandRefusal.TOUCHDOWN, k, c.step, str(e))
-                return
+                return False
+        elif k in self.td:
+            c = self.td.pop(k)
+            self._refuse(CommandRefusal.TOUCHDOWN, k, c.step,
+                         f"no touch-down command is due (step {p.step})")
         tau = self.hip.get(k)
         if tau is None:
-            return
+            return False
         events = p.tick(tau)
         self.hip.pop(k, None)
         self.td.pop(k, None)
         self._publish_tick(events)
+        return True
 
     def _hold(self, tau: float, tick: int):
         self._held_tau, self._held_tick, self._held_wall = tau, tick, time.monotonic()

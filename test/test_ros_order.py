@@ -1,0 +1,96 @@
+"""Delivery order never matters: the plant and controller nodes' callbacks fed directly
+(in this process, no spinning), in both orders, give the same answers."""
+import rclpy
+import pytest
+from rclpy.context import Context
+
+from tslip_vp_msgs.msg import ContactEvent
+
+from ros_harness import DOMAIN_ID, LEVEL, scenario
+
+
+@pytest.fixture
+def ros(tmp_path):
+    """The default rclpy context with the scenario as parameter file (what the nodes read)."""
+    path = scenario(tmp_path, "order", n_steps=3, terrain=LEVEL)
+    from tslip_vp.ros.launch import params_file_for, ros_args
+    pf = params_file_for(path, tmp_path, "/order")
+    rclpy.init(args=["x"] + ros_args(pf, "/order"), domain_id=DOMAIN_ID)
+    yield path
+    rclpy.shutdown()
+
+
+def _capture(pub):
+    """Replace publish; keep a copy (a node may reuse its message object)."""
+    import copy
+    out = []
+    pub.publish = lambda m: out.append(copy.deepcopy(m))
+    return out
+
+
+def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(ros):
+    from tslip_vp.config import load_scenario
+    from tslip_vp.core import layout as L
+    from tslip_vp.core.engine import Engine
+    from tslip_vp.ros.controller_node import ControllerNode
+    from tslip_vp.ros.convert import event_to_contact, obs_to_state
+    sc = load_scenario(ros)
+    events, blocks = [], []
+    Engine(sc, on_event=events.append, on_ticks=blocks.append).run()
+    apex = next(ev for ev in events if ev.type == L.EV_APEX)
+    rate = sc.sim.control_rate
+    import numpy as np
+    rows = np.concatenate(blocks)
+    answers = []
+    for contact_first in (False, True):
+        node = ControllerNode()
+        node.matched = True
+        hips, tds = _capture(node.pub_hip), _capture(node.pub_td)
+        node._on_state(obs_to_state(rows[0], 0, rate))
+        assert [m.tick for m in tds] == [0] and [m.tick for m in hips] == [0]
+        k = apex.tick
+        st = obs_to_state(rows[k], k, rate)
+        ce = event_to_contact(apex, rate)
+        if contact_first:
+            node._on_contact(ce)
+            assert len(tds) == 1            # nothing yet: no state for it
+            node._on_state(st)
+        else:
+            node._on_state(st)
+            assert len(tds) == 1 and len(hips) == 1   # the apex state waits for its event
+            node._on_contact(ce)
+        assert [m.tick for m in tds] == [0, k] and tds[1].step == apex.apex.step
+        assert [m.tick for m in hips] == [0, k]
+        answers.append((tds[1].theta_td, tds[1].r_vp, tds[1].theta_vp, hips[1].torque))
+        node.destroy_node()
+    assert answers[0] == answers[1]
+
+
+def test_plant_integrates_a_tick_only_with_every_command_due_either_order(ros):
+    from tslip_vp.ros.convert import command_to_touchdown, hip_torque_msg
+    from tslip_vp.ros.plant_node import PlantNode
+    from tslip_vp.config import load_scenario
+    from tslip_vp.core.engine import Controller, Plant
+    sc = load_scenario(ros)
+    p0 = Plant.from_scenario(sc)
+    cmd = Controller(sc.controller, sc.model.d_hip, p0.observation()).command
+    finals = []
+    for hip_first in (False, True):
+        node = PlantNode()
+        states = _capture(node.pub_state)
+        node.start()
+        assert node.plant.k == 0 and node.plant.awaiting_command
+        td, hip = command_to_touchdown(cmd, 0), hip_torque_msg(0, 0.0)
+        first, second = (node._on_hip, node._on_touchdown) if hip_first else \
+            (node._on_touchdown, node._on_hip)
+        first(hip if hip_first else td)
+        assert node.plant.k == 0                 # one of the two is not enough
+        # a command for a later tick is buffered, not used for this one
+        node._on_hip(hip_torque_msg(1, 0.0))
+        assert node.plant.k == 0
+        second(td if hip_first else hip)
+        assert node.plant.k == 2                 # tick 0, then the buffered tick 1
+        finals.append(node.plant.observation().tobytes())
+        assert len(states) == 3
+        node.destroy_node()
+    assert finals[0] == finals[1]
