@@ -33,7 +33,7 @@ def level(sc, mode, n):
                                sim=dataclasses.replace(sc.sim, mode=mode))
 
 
-def engine_speed(sc, repeats=3):
+def engine_speed(sc, repeats=5):
     best = None
     for _ in range(repeats):
         eng = Engine(sc)
@@ -80,9 +80,11 @@ def main():
                          theta_td=c.theta_td, r_vp=c.r_vp, theta_vp=c.theta_vp,
                          body_frame=(c.vp_type == "vp_a"))
     n_ref = 10
-    t0 = time.perf_counter()
-    ref_apex, ref_sim = ref.run((a.x, a.y, a.theta, a.x_dot, a.theta_dot), n_ref)
-    ref_wall = time.perf_counter() - t0
+    ref_wall = float("inf")
+    for _ in range(3):                    # best of three, as for the engine
+        t0 = time.perf_counter()
+        ref_apex, ref_sim = ref.run((a.x, a.y, a.theta, a.x_dot, a.theta_dot), n_ref)
+        ref_wall = min(ref_wall, time.perf_counter() - t0)
     rows.append(("solve_ivp DOP853 (rtol=atol=1e-12)", ref_sim / ref_wall, ref_wall / n_ref))
 
     ours = kernel_apexes(sc, n_ref)

@@ -44,7 +44,7 @@ _ROOT_ITERS = 200
 # --------------------------------------------------------------------------
 # stance
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _stance_forces(z, S, P):
     """Leg geometry, forces and powers in stance for the state z[0:6]."""
     x, y, th, xd, yd, thd = z[0], z[1], z[2], z[3], z[4], z[5]
@@ -76,7 +76,7 @@ def _stance_forces(z, S, P):
     return l, ld, fax, tau, fx, fy, p_sp, p_dp, p_hip, hx, hy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _deriv(z, S, P, dz):
     """Stance ODE right-hand side; returns (l, fx, fy) for the event functions."""
     l, ld, fax, tau, fx, fy, p_sp, p_dp, p_hip, hx, hy = _stance_forces(z, S, P)
@@ -100,7 +100,7 @@ def _deriv(z, S, P, dz):
     return l, fx, fy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rk4(za, k1, h, S, P, out, k2, k3, k4, tmp):
     """One classical RK4 step of length h from za, whose derivative k1 is given.
 
@@ -127,7 +127,7 @@ _GBS_K = 5
 _W_GBS = 14                 # first work row of the extrapolation table (K x K rows)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _midpoint(za, ka, H, n, S, P, out, zm, zn, kk):
     h = H / n
     for i in range(NZ):
@@ -144,7 +144,7 @@ def _midpoint(za, ka, H, n, S, P, out, zm, zn, kk):
         out[i] = 0.5 * (zn[i] + zm[i] + h * kk[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _gbs(za, ka, H, S, P, out, w):
     """One extrapolated step of length H from za (derivative ka given)."""
     K2 = _GBS_K * _GBS_K
@@ -164,7 +164,7 @@ def _gbs(za, ka, H, S, P, out, w):
         out[i] = fin[i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _step(za, ka, h, S, P, out, w):
     """The stance stepper: RK4 (sampled mode) or order-8 extrapolation (continuous)."""
     if P[P_CONT] > 0.5:
@@ -173,7 +173,7 @@ def _step(za, ka, h, S, P, out, w):
         _rk4(za, ka, h, S, P, out, w[4], w[5], w[6], w[7])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _stance_g(z, l, fy, S, P, g):
     """Stance event functions; each event is a sign change of one entry."""
     hgt = z[1] - S[GROUND]
@@ -186,7 +186,7 @@ def _stance_g(z, l, fy, S, P, g):
     g[6] = P[P_THMAX] - z[2]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _hermite_g(j, s, za, ka, zb, kb, h, S, P, zh, g):
     """Event function j on the cubic Hermite interpolant of the substep (no integration)."""
     t = s / h
@@ -203,13 +203,14 @@ def _hermite_g(j, s, za, ka, zb, kb, h, S, P, zh, g):
     return g[j]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _stance_root(j, za, ka, zb, kb, ga, gb, h, S, P, w):
     """Substep length s in (0, h] at which stance event function j is zero.
 
     A first estimate comes from the cubic Hermite interpolant of the substep
-    (cheap); then secant steps on the integrator itself, kept inside the
-    bracket (Illinois when a secant step leaves it), converge in a few steps.
+    (cheap); one integrator step goes there, and secant steps of a short RK4 step
+    from that state, kept inside the bracket, converge in a few evaluations.
+    The state at the returned time is left in w[8].
     """
     out, kt, g, zh = w[8], w[9], w[12], w[13]
     if gb == 0.0:
@@ -235,33 +236,58 @@ def _stance_root(j, za, ka, zb, kb, ga, gb, h, S, P, w):
             if side == -1:
                 fhi *= 0.5
             side = -1
-    # 2) secant on the integrator, safeguarded by the true bracket
+    # 2) one integrator step to the estimate, then secant steps on an RK4 step from
+    #    there: the distance left is tiny, so that step is exact to roundoff
+    base, kbase = w[_W_ROOT], w[_W_ROOT + 1]
     lo, hi, flo, fhi = 0.0, h, ga, gb
-    x_prev, f_prev = (lo, flo) if x < 0.5 * h else (hi, fhi)
+    x0 = x
+    _step(za, ka, x0, S, P, base, w)
+    l, fx, fy = _deriv(base, S, P, kbase)
+    _stance_g(base, l, fy, S, P, g)
+    f = g[j]
+    for i in range(NZ):
+        out[i] = base[i]
+    if abs(f) <= _G_TOL[j]:
+        return x0
+    # slope of the event function from the interpolant, for the first secant step
+    eps = 1e-6 * h
+    slope = (_hermite_g(j, min(x0 + eps, h), za, ka, zb, kb, h, S, P, zh, g)
+             - _hermite_g(j, max(x0 - eps, 0.0), za, ka, zb, kb, h, S, P, zh, g)) / (
+                 min(x0 + eps, h) - max(x0 - eps, 0.0))
+    x, x_prev, f_prev = x0, x0, f
+    x_new = x0 - f / slope if slope != 0.0 else 0.5 * (lo + hi)
     for it in range(_ROOT_ITERS):
-        _step(za, ka, x, S, P, out, w)
-        l, fx, fy = _deriv(out, S, P, kt)
-        _stance_g(out, l, fy, S, P, g)
-        f = g[j]
-        if abs(f) <= _G_TOL[j]:
-            return x
         if (f > 0.0) == (fhi > 0.0):
             hi, fhi = x, f
         else:
             lo, flo = x, f
         if hi - lo <= 1e-15:
             break
-        x_new = x - f * (x - x_prev) / (f - f_prev) if f != f_prev else -1.0
-        if not (lo < x_new < hi) or it >= 12:
+        if not (lo < x_new < hi) or it >= 20:
             x_new = (lo * fhi - hi * flo) / (fhi - flo) if it < 40 else 0.5 * (lo + hi)
             if not (lo < x_new < hi):
                 x_new = 0.5 * (lo + hi)
-        x_prev, f_prev, x = x, f, x_new
+        if abs(x_new - x0) > 1e-4:
+            # too far for one RK4 step: a new integrator step from the substep start
+            x0 = x_new
+            _step(za, ka, x0, S, P, base, w)
+            _deriv(base, S, P, kbase)
+            for i in range(NZ):
+                out[i] = base[i]
+        else:
+            _rk4(base, kbase, x_new - x0, S, P, out, w[4], w[5], w[6], w[7])
+        l, fx, fy = _deriv(out, S, P, kt)
+        _stance_g(out, l, fy, S, P, g)
+        x_prev, f_prev, x, f = x, f, x_new, g[j]
+        if abs(f) <= _G_TOL[j]:
+            return x
+        x_new = x - f * (x - x_prev) / (f - f_prev) if f != f_prev else -1.0
     # the bracket end `hi` keeps the sign of gb: the event condition holds there
+    _step(za, ka, hi, S, P, out, w)
     return hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _stance_segment(S, P, t_end, w):
     """Integrate stance from S[T] to t_end or the first stance event.
 
@@ -307,15 +333,16 @@ def _stance_segment(S, P, t_end, w):
                 if s < (best_s - 1e-12 if best_j == 0 else best_s):
                     best_s = s
                     best_j = j
+                    zbest = w[_W_ROOT + 2]
+                    for i in range(NZ):
+                        zbest[i] = w[8][i]
         if best_j < 0 and i_sub == 0 and ga[0] >= 0.0 and gb[0] >= 0.0:
             best_s = 0.0          # leg never compressed: contact ends where it began
             best_j = 0
         if best_j >= 0:
-            if best_s > 0.0:
-                _step(za, ka, best_s, S, P, zb, w)
-            else:
-                for i in range(NZ):
-                    zb[i] = za[i]
+            src = w[_W_ROOT + 2] if best_s > 0.0 else za     # the state the root ended on
+            for i in range(NZ):
+                zb[i] = src[i]
             _store_stance(S, zb, ta + best_s if best_s < hs else tb, P)
             if best_j == 0:
                 return EV_TAKEOFF, R_LEG_LENGTH
@@ -346,7 +373,7 @@ def _stance_segment(S, P, t_end, w):
     return -1, R_NONE
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _store_stance(S, z, t, P):
     S[T] = t
     for i in range(6):
@@ -358,7 +385,7 @@ def _store_stance(S, z, t, P):
 # --------------------------------------------------------------------------
 # flight (closed form)
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _flight_g(j, S, P, s):
     """Flight event function j at time S[T] + s, from the anchor state S."""
     y = S[Y] + S[YD] * s - 0.5 * P[P_G] * s * s
@@ -374,7 +401,7 @@ def _flight_g(j, S, P, s):
     return P[P_THMAX] - th
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _flight_move(S, P, s):
     """Advance the flight anchor S by s seconds (closed form) and accumulate int(theta)."""
     g = P[P_G]
@@ -386,7 +413,7 @@ def _flight_move(S, P, s):
     S[T] = S[T] + s
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _flight_segment(S, P, t_end, w):
     """Advance flight from S[T] to t_end or the first flight event."""
     t0 = S[T]
@@ -444,7 +471,7 @@ def _flight_segment(S, P, t_end, w):
     return -1, R_NONE
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _flight_root_from(j, S, P, sa, ga, gb, h):
     """Root of flight event j in (sa, sa + h], as an offset from sa."""
     if gb == 0.0:
@@ -481,7 +508,7 @@ def _flight_root_from(j, S, P, sa, ga, gb, h):
 # --------------------------------------------------------------------------
 # observation, events, public entry points
 # --------------------------------------------------------------------------
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def observe(S, P, out):
     """Fill out[N_O] with what the plant reports (State.msg) for the kernel state S."""
     out[O_T] = S[T]
@@ -519,7 +546,7 @@ def observe(S, P, out):
         out[O_TAU] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _record(S, P, E, n_ev, etype, reason):
     if n_ev < MAX_EVENTS:
         E[n_ev, E_TYPE] = etype
@@ -528,7 +555,7 @@ def _record(S, P, E, n_ev, etype, reason):
     return n_ev + 1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _handle_event(S, P, Q, E, n_ev, etype, reason):
     if etype == EV_TOUCHDOWN:
         n_ev = _record(S, P, E, n_ev, etype, reason)
@@ -569,7 +596,8 @@ def _handle_event(S, P, Q, E, n_ev, etype, reason):
     return n_ev
 
 
-N_WORK = _W_GBS + _GBS_K * _GBS_K + 3
+_W_ROOT = _W_GBS + _GBS_K * _GBS_K + 3      # root finding: base state, its derivative, best state
+N_WORK = _W_ROOT + 3
 
 
 def work_arrays():
@@ -577,7 +605,7 @@ def work_arrays():
     return np.zeros((N_WORK, NZ))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def set_command(S, theta_td, r_vp, theta_vp, frame):
     """Put a touch-down command in force (ends the wait that began at the apex)."""
     S[THTD] = theta_td
@@ -589,7 +617,7 @@ def set_command(S, theta_td, r_vp, theta_vp, frame):
     S[AWAIT] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def advance(S, P, Q, E, W, t_end, stop_at_apex):
     """Integrate from S[T] to t_end, or to the first apex when stop_at_apex.
 
@@ -615,14 +643,14 @@ def advance(S, P, Q, E, W, t_end, stop_at_apex):
     return n_ev
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tick(S, P, Q, E, W, t_end, tau):
     """One control tick in sampled mode: hold `tau` from S[T] to t_end."""
     S[TAU] = tau if S[PHASE] > 0.5 else 0.0
     return advance(S, P, Q, E, W, t_end, False)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def run_sampled(S, P, Q, E, W, period, k, max_ticks, obs, rec):
     """Plant + sampled VP hip law, tick by tick, until an event or max_ticks.
 

@@ -13,7 +13,7 @@ from numba import njit
 from .layout import FRAME_BODY, O_PHASE, O_X, O_Y, O_TH, O_FX, O_FY, O_FAX
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vp_direction(c_th, s_th, c_vp, s_vp, frame):
     """Unit vector CoM -> VP for r_vp > 0, from cos/sin of the pitch and of theta_vp."""
     if frame == FRAME_BODY:          # VP_A: the trunk axis rotated by theta_vp
@@ -21,14 +21,14 @@ def vp_direction(c_th, s_th, c_vp, s_vp, frame):
     return -s_vp, c_vp               # VP_B: the world vertical rotated by theta_vp
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vp_position(x, y, th, r_vp, theta_vp, frame):
     """World position of the VP for CoM (x, y) and trunk pitch th."""
     ex, ey = vp_direction(cos(th), sin(th), cos(theta_vp), sin(theta_vp), frame)
     return x + r_vp * ex, y + r_vp * ey
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey):
     """tau = l F_a b / a for the leg (unit u foot->hip, length l) and VP direction e."""
     wx = x + r_vp * ex - foot_x      # r_FV
@@ -38,7 +38,7 @@ def vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey):
     return l * f_axial * b / a
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def vp_hip_torque(x, y, th, foot_x, foot_y, f_axial, r_vp, theta_vp, frame, d_hip):
     """Hip torque [N m] (trunk on leg, CCW positive) that aims the GRF at the VP."""
     c_th, s_th = cos(th), sin(th)
@@ -49,7 +49,7 @@ def vp_hip_torque(x, y, th, foot_x, foot_y, f_axial, r_vp, theta_vp, frame, d_hi
     return vp_torque_on_leg(x, y, foot_x, foot_y, dx / l, dy / l, l, f_axial, r_vp, ex, ey)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def sampled_hip_torque(obs, r_vp, theta_vp, frame, d_hip):
     """What the controller sends for one tick: the VP law at the sampled state, 0 in flight."""
     if obs[O_PHASE] < 0.5:
