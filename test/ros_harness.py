@@ -28,6 +28,11 @@ REPO = Path(__file__).resolve().parents[1]
 DEFAULT = REPO / "config" / "default.yaml"
 
 
+def unique_ns(name: str) -> str:
+    """A namespace unique to this test run (two runs that share a domain id stay apart)."""
+    return f"/{name.strip('/')}_{os.getpid()}"
+
+
 def env() -> dict:
     return dict(os.environ)
 
@@ -134,7 +139,7 @@ class Sim:
                  exe=None, monitor: bool = True):
         from tslip_vp.ros.launch import executable, params_file_for, ros_args
         self.tmp = Path(tmp_path)
-        self.ns = "/" + namespace.strip("/")
+        self.ns = unique_ns(namespace)
         self.exe = exe or executable
         pp = {"transport.wait_for": ["state:2", "contact:2", "step_summary:1"]}
         if not controller:

@@ -5,7 +5,7 @@ import subprocess
 import sys
 import time
 
-from ros_harness import LEVEL, alive, children_of, env, scenario
+from ros_harness import LEVEL, alive, children_of, env, scenario, unique_ns
 
 
 def _bringup(args, **kw):
@@ -15,7 +15,7 @@ def _bringup(args, **kw):
 
 def test_bringup_runs_a_scenario_and_prints_the_table(tmp_path):
     path = scenario(tmp_path, "bring", n_steps=20, terrain=LEVEL)
-    p = _bringup([str(path), "--steps", "3", "--namespace", "bring_ok", "--quiet"])
+    p = _bringup([str(path), "--steps", "3", "--namespace", unique_ns("bring_ok"), "--quiet"])
     out, err = p.communicate(timeout=120)
     assert p.returncode == 0, out + err
     lines = out.splitlines()
@@ -30,7 +30,7 @@ def test_bringup_returns_1_on_a_fall(tmp_path):
     # a narrow pitch window: the trunk leaves it in the first step
     path = scenario(tmp_path, "fall", n_steps=5, terrain=LEVEL,
                     sim={"theta_min": 1.40, "theta_max": 1.47})
-    p = _bringup([str(path), "--namespace", "bring_fall", "--quiet"])
+    p = _bringup([str(path), "--namespace", unique_ns("bring_fall"), "--quiet"])
     out, err = p.communicate(timeout=120)
     assert p.returncode == 1, out + err
     assert "INVALID" in out and "fall: pitch" in out
@@ -38,7 +38,7 @@ def test_bringup_returns_1_on_a_fall(tmp_path):
 
 def test_bringup_stops_cleanly_on_ctrl_c_without_orphans(tmp_path):
     path = scenario(tmp_path, "long", n_steps=200, terrain=LEVEL)
-    p = _bringup([str(path), "--namespace", "bring_int"])
+    p = _bringup([str(path), "--namespace", unique_ns("bring_int")])
     # wait for the first table row: both nodes run
     deadline = time.monotonic() + 60
     header_seen = False

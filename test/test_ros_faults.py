@@ -123,6 +123,8 @@ def test_invalid_touchdown_command_is_refused(tmp_path):
 
 
 def _run_node(tmp_path, exe, params: dict, namespace="bad"):
+    from ros_harness import unique_ns
+    namespace = unique_ns(namespace)
     from tslip_vp.ros.launch import executable, params_file_for, ros_args
     path = scenario(tmp_path, "base", n_steps=3, terrain=LEVEL)
     section = {"plant": params} if exe == "plant" else {"controller": params}
@@ -162,7 +164,7 @@ def test_invalid_runtime_parameter_change_is_refused_with_the_reason(tmp_path):
     from rclpy.parameter_client import AsyncParameterClient
     path = scenario(tmp_path, "rt", n_steps=3, terrain=LEVEL)
     with Sim(tmp_path, path, "rtparam", controller=False) as sim:
-        client = AsyncParameterClient(sim.mon, "/rtparam/plant")
+        client = AsyncParameterClient(sim.mon, f"{sim.ns}/plant")
         assert client.wait_for_services(30)
 
         def set_(name, value):

@@ -6,7 +6,7 @@ from rclpy.context import Context
 
 from tslip_vp_msgs.msg import ContactEvent
 
-from ros_harness import DOMAIN_ID, LEVEL, scenario
+from ros_harness import DOMAIN_ID, LEVEL, scenario, unique_ns
 
 
 @pytest.fixture
@@ -14,8 +14,9 @@ def ros(tmp_path):
     """The default rclpy context with the scenario as parameter file (what the nodes read)."""
     path = scenario(tmp_path, "order", n_steps=3, terrain=LEVEL)
     from tslip_vp.ros.launch import params_file_for, ros_args
-    pf = params_file_for(path, tmp_path, "/order")
-    rclpy.init(args=["x"] + ros_args(pf, "/order"), domain_id=DOMAIN_ID)
+    ns = unique_ns("order")
+    pf = params_file_for(path, tmp_path, ns)
+    rclpy.init(args=["x"] + ros_args(pf, ns), domain_id=DOMAIN_ID)
     yield path
     rclpy.shutdown()
 
