@@ -69,20 +69,13 @@ class Reference:
     command_ticks: List[int]   # tick 0 and the apex ticks: a touch-down command is applied there
 
 
-# State fields that depend on the touch-down command in flight (the leg at theta_td)
-LEG_FIELDS = ("foot_x", "foot_y", "leg_angle")
-
-
 def reference(path) -> Reference:
     """core.engine.Engine on the same scenario file, as the messages the plant publishes.
 
-    The one difference between the two is when a state is observed at a tick where a
-    touch-down command is applied (tick 0 and every apex tick): the plant node publishes
-    state k *before* the command (it is the controller's answer to that state), the engine
-    records it after. Only the flight leg (foot point, leg angle) depends on the command,
-    and in flight the hip torque is zero, so the physics is the same. This builds the plant
-    node's states with the core Plant and Controller tick by tick and checks that they equal
-    the engine's recorded observations in every float but those three at those ticks.
+    The engine records each tick's state as the plant node publishes it (before the
+    touch-down command answering it); this also builds the plant node's states with the
+    core Plant and Controller tick by tick and checks that they equal the engine's in
+    every float.
     """
     from tslip_vp.config import load_scenario
     from tslip_vp.core import layout as L
@@ -96,7 +89,6 @@ def reference(path) -> Reference:
     results = eng.run()
     rows = np.concatenate(blocks) if blocks else np.zeros((0, L.N_O))
     engine_states = [state_floats(obs_to_state(rows[k], k, rate)) for k in range(len(rows))]
-    engine_states.append(state_floats(obs_to_state(eng.plant.observation(), eng.plant.k, rate)))
     contacts = [contact_floats(event_to_contact(ev, rate)) for ev in events]
 
     # the plant node's view of the same run
@@ -119,12 +111,7 @@ def reference(path) -> Reference:
             if ev.type == L.EV_APEX:
                 apex, steps = ev.apex, steps + 1
     assert len(states) == len(engine_states)
-    names = ["tick", "step", "phase"] + [n for n, _ in STATE_FLOATS]
-    leg = [names.index(n) for n in LEG_FIELDS]
     for k, (a, b) in enumerate(zip(states, engine_states)):
-        if k in command_ticks:
-            a = tuple(v for i, v in enumerate(a) if i not in leg)
-            b = tuple(v for i, v in enumerate(b) if i not in leg)
         assert bits(a) == bits(b), f"tick {k}: the core Plant differs from the engine"
     return Reference(states, contacts, results, eng.summary, command_ticks)
 

@@ -256,24 +256,38 @@ class Engine:
     def __init__(self, scenario: Scenario, on_event: Optional[Callable[[Event], None]] = None,
                  on_ticks: Optional[Callable[[np.ndarray], None]] = None, record_ticks: int = 4096):
         """on_event is called with every event; on_ticks with blocks of tick observations
-        (sampled mode, blocks of at most record_ticks rows)."""
+        (sampled mode, blocks of at most record_ticks rows): the state of every tick as the
+        plant node publishes it, i.e. before the touch-down command answering it."""
         self.scenario = sc = scenario
         self.plant = Plant.from_scenario(sc)
-        self.controller = Controller(sc.controller, sc.model.d_hip, self.plant.observation())
+        self._obs0 = self.plant.observation()        # tick 0, before any command
+        self.controller = Controller(sc.controller, sc.model.d_hip, self._obs0)
         self.plant.apply_command(self.controller.command)
         self.summary: Optional[RunSummary] = None
         self.on_event, self.on_ticks = on_event, on_ticks
         self._rec = np.zeros((record_ticks, L.N_O)) if on_ticks is not None else None
+        self._pending: Optional[ApexInfo] = None     # the apex that ended the last steps()
+
+    def _apply(self, apex: ApexInfo):
+        try:
+            self.plant.apply_command(self.controller.on_apex(apex))
+        except CommandRefused as e:
+            self.plant.status, self.plant.reason = "error", str(e)
 
     def steps(self, n_steps: Optional[int] = None) -> Iterator[StepResult]:
         n_steps = self.scenario.n_steps if n_steps is None else n_steps
-        plant, ctrl = self.plant, self.controller
+        plant = self.plant
         sampled = self.scenario.sim.mode == "sampled"
         done_steps = 0
         status, reason = "completed", ""
+        if self.on_ticks is not None and plant.k == 0 and sampled:
+            self.on_ticks(self._obs0[None, :].copy())
+        if self._pending is not None:                # continue a run that stopped at an apex
+            self._apply(self._pending)
+            self._pending = None
         # a step needs at most t_step_max / period ticks; bound each call by that
         max_ticks = int(self.scenario.sim.t_step_max * self.scenario.sim.control_rate) + 2
-        while done_steps < n_steps:
+        while done_steps < n_steps and not plant.done:
             if sampled:
                 events, n_rec = plant.run_sampled(max_ticks, self._rec)
                 if n_rec and self.on_ticks is not None:
@@ -286,16 +300,14 @@ class Engine:
                 if ev.type == L.EV_APEX:
                     done_steps += 1
                     yield ev.step_result
-                    cmd = ctrl.on_apex(ev.apex)
-                    try:
-                        plant.apply_command(cmd)
-                    except CommandRefused as e:
-                        plant.status, plant.reason = "error", str(e)
+                    if done_steps < n_steps:
+                        self._apply(ev.apex)
+                    else:                            # as the plant node: no command after the last step
+                        self._pending = ev.apex
                 elif ev.terminal:
                     yield ev.step_result
-            if plant.done:
-                status, reason = plant.status, plant.reason
-                break
+        if plant.done:
+            status, reason = plant.status, plant.reason
         self.summary = RunSummary(status, reason, done_steps, float(plant.S[L.T]), plant.k)
 
     def run(self, n_steps: Optional[int] = None) -> List[StepResult]:

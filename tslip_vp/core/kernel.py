@@ -655,20 +655,21 @@ def run_sampled(S, P, Q, E, W, period, k, max_ticks, obs, rec):
     """Plant + sampled VP hip law, tick by tick, until an event or max_ticks.
 
     The same `observe` -> `sampled_hip_torque` -> `tick` sequence the plant and
-    controller nodes perform over DDS. If rec has rows, the observation at each
+    controller nodes perform over DDS. If rec has rows, the observation after each
     tick is stored there (the caller flushes it). Returns (k, n_events, n_rec).
     """
     n_rec = 0
     for _ in range(max_ticks):
         observe(S, P, obs)
-        if n_rec < rec.shape[0]:
-            rec[n_rec, :] = obs
-            n_rec += 1
         tau = sampled_hip_torque(obs, S[RVP], S[THVP], S[VPFRAME], P[P_DH])
         if not abs(tau) <= P[P_TAUMAX]:
             return k, -1, n_rec
         n = tick(S, P, Q, E, W, (k + 1) * period, tau)
         k += 1
+        if n_rec < rec.shape[0]:
+            # state k as the plant node publishes it: before any command for it
+            observe(S, P, rec[n_rec])
+            n_rec += 1
         if n > 0 or S[DONE] > 0.5 or (rec.shape[0] > 0 and n_rec == rec.shape[0]):
             return k, n, n_rec
     return k, 0, n_rec
