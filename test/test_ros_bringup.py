@@ -61,3 +61,17 @@ def test_bringup_stops_cleanly_on_ctrl_c_without_orphans(tmp_path):
         time.sleep(0.05)
     assert not any(alive(k) for k in kids), [k for k in kids if alive(k)]
     assert "interrupted" in out            # the plant's final status says why
+
+
+def test_bringup_stops_the_plant_when_the_controller_fails_to_start(tmp_path):
+    # a controller-only setting the scenario loader does not check: the controller node does
+    path = scenario(tmp_path, "badctrl", n_steps=3, terrain=LEVEL,
+                    extra_controller={"transport": {"executor": "bogus"}})
+    t0 = time.monotonic()
+    p = _bringup([str(path), "--namespace", unique_ns("bring_bad"), "--quiet"])
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 2, (out, err)
+    assert "the controller exited with status 2" in err
+    assert "'transport.executor'" in err            # its own message, shown despite --quiet
+    assert "interrupted" in out                     # the plant's final status
+    assert time.monotonic() - t0 < 30               # not the plant's 30 s discovery timeout

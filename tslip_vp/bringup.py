@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -109,8 +110,10 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             out.flush()
 
     procs: List[NodeProcess] = []
-    child_out = open(os.devnull, "w") if quiet else None
     tmp = tempfile.TemporaryDirectory(prefix="tslip_vp_bringup_")
+    # --quiet: the nodes' output goes to a file, shown only if a node fails
+    child_log = Path(tmp.name) / "nodes.log" if quiet else None
+    child_out = open(child_log, "w") if quiet else None
     init_rclpy([])
     monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary)
     executor = SingleThreadedExecutor()
@@ -159,27 +162,41 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                 print("bringup: the plant was not discovered in 60 s", file=sys.stderr)
                 break
             if ctrl.poll() is not None and ctrl.returncode != 0:
-                print(f"bringup: the controller exited with status {ctrl.returncode}",
-                      file=sys.stderr)
-                # the plant notices (command timeout) and ends the episode itself
-                ctrl = None
-                procs = [p for p in procs if p.name != "controller"]
+                print(f"bringup: the controller exited with status {ctrl.returncode}: "
+                      "stopping the plant", file=sys.stderr)
+                break
             if timeout is not None and time.monotonic() - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
                 break
         # let the plant finish on its own, collect the last summaries and the final status
-        deadline = time.monotonic() + (10.0 if not stop else 0.0)
+        failed = ctrl.poll() not in (None, 0)
+        deadline = time.monotonic() + (10.0 if not (stop or failed) else 0.0)
         while plant.poll() is None and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
+        if plant.poll() is None:
+            # stopped early: the plant publishes a final status (interrupted) on SIGINT
+            plant.send_signal(signal.SIGINT)
+            t_stop = time.monotonic()
+            while plant.poll() is None and time.monotonic() - t_stop < 5.0:
+                executor.spin_once(timeout_sec=0.05)
         # a recorder closes its bag by itself at the end of the episode
         rec = [p for p in procs if p.name == "recorder"]
         while rec and rec[0].poll() is None and time.monotonic() < deadline + 10.0 and not stop:
             executor.spin_once(timeout_sec=0.05)
         stop_all(procs)
-        for _ in range(10):
+        t_end = time.monotonic()
+        while monitor.final is None and time.monotonic() - t_end < 1.0:
+            executor.spin_once(timeout_sec=0.05)
+        for _ in range(5):
             executor.spin_once(timeout_sec=0.01)
         final = monitor.final
         rc = plant.returncode
+        if child_log is not None and (rc not in (0, 1) or any(
+                p.returncode not in (0, None, -2, -15) for p in procs)):
+            child_out.flush()
+            tail = child_log.read_text().splitlines()[-20:]
+            if tail:
+                print("bringup: the nodes' last output:\n  " + "\n  ".join(tail), file=sys.stderr)
         code = rc if rc in (0, 1, 2) else 2
         if final is not None:
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
