@@ -89,7 +89,6 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     env = setup_environment(os.environ, domain_id)
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
                        if k in env})
-    import rclpy
     from .analysis.table import header, row, write_csv
     from .ros import topics as T
     from .ros.common import StopFlag, init_rclpy, shutdown_rclpy

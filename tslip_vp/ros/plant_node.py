@@ -360,15 +360,19 @@ class PlantNode(Node):
         if p.awaiting_command:
             c = self.td.pop(k, None)
             if c is not None:
-                p.apply_command(c)            # validated on receipt
-            elif self._last_cmd is not None:
+                try:
+                    p.apply_command(c)
+                except CommandRefused as e:
+                    self._refuse(CommandRefusal.TOUCHDOWN, k, c.step, str(e))
+                    c = None
+            if c is None:
+                if self._last_cmd is None:
+                    return False              # step 0: nothing to hold, wait for it
                 # late or missing: hold the last command, re-issued for the new step
                 self.n_missing += 1
                 c = Command(p.step, self._last_cmd.theta_td, self._last_cmd.r_vp,
                             self._last_cmd.theta_vp, self._last_cmd.vp_frame)
                 p.apply_command(c)
-            else:
-                return False                  # step 0: nothing to hold, wait for it
             self._last_cmd = c
         tau = self.hip.pop(k, None)
         if tau is not None:
