@@ -73,5 +73,7 @@ def test_bringup_stops_the_plant_when_the_controller_fails_to_start(tmp_path):
     assert p.returncode == 2, (out, err)
     assert "the controller exited with status 2" in err
     assert "'transport.executor'" in err            # its own message, shown despite --quiet
-    assert "interrupted" in out                     # the plant's final status
+    # the plant's final status (interrupted), unless it was stopped before this process
+    # and the plant had even discovered each other
+    assert "interrupted" in out or "without a final status" in out
     assert time.monotonic() - t0 < 30               # not the plant's 30 s discovery timeout
