@@ -25,11 +25,8 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
                         str(bag), "--namespace", "/rec_bringup", "--quiet"],
                        capture_output=True, text=True, timeout=180, env=H.dds_env())
     assert p.returncode == 0, p.stdout + p.stderr
+    assert not keep_last_writers(), "the node suite's stream writers must be KEEP_ALL"
     lost = recorder_losses(bag)
-    if lost and keep_last_writers():
-        pytest.xfail(f"the recorder lost {lost}: the node suite's writers {keep_last_writers()} "
-                     "are KEEP_LAST, so a recorder that falls behind (a loaded machine) loses "
-                     "what they overwrite instead of making them wait (KEEP_ALL)")
     assert not lost, lost
     got, types = H.read_rosbags(bag)                 # every message deserialized
     ns = "/rec_bringup"

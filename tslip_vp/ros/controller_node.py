@@ -33,6 +33,7 @@ from ..core.apex import ApexInfo
 from ..core.engine import Controller
 from ..core.params import ParameterError
 from . import topics as T
+from .takeloop import publish_waiting
 from .common import (StopFlag, controller_defaults, declare, describe_error, init_rclpy,
                      locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
 from .convert import command_to_touchdown, contact_to_apex, state_to_obs
@@ -132,7 +133,7 @@ class ControllerNode(Node):
     # -- answers ------------------------------------------------------------------
     def _send(self, pub, msg):
         if self.matched:
-            pub.publish(msg)
+            publish_waiting(pub, msg)
             return
         self.outbox.append((pub, msg))
         self.flush_outbox()
@@ -146,7 +147,7 @@ class ControllerNode(Node):
                 return
             self.matched = True
         for pub, msg in self.outbox:
-            pub.publish(msg)
+            publish_waiting(pub, msg)
         self.outbox.clear()
 
     def _on_state(self, msg: State):

@@ -48,6 +48,7 @@ from ..core.apex import Command
 from ..core.engine import CommandRefused, Event, Plant, Scenario
 from ..core.params import ParameterError
 from . import topics as T
+from .takeloop import publish_waiting
 from .common import (StopFlag, declare, describe_error, init_rclpy, locate_parameter_error,
                      make_executor, overridden_names, param_values, plant_defaults, shared_defaults,
                      shutdown_rclpy)
@@ -245,15 +246,15 @@ class PlantNode(Node):
     def _publish_tick(self, events: List[Event]):
         p, rate = self.plant, self.rate
         for ev in events:
-            self.pub_contact.publish(event_to_contact(ev, rate))
+            publish_waiting(self.pub_contact, event_to_contact(ev, rate))
             if ev.step_result is not None:
-                self.pub_summary.publish(result_to_summary(ev.step_result,
+                publish_waiting(self.pub_summary, result_to_summary(ev.step_result,
                                                            tick_stamp(_stamp(), ev.tick, rate)))
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
         tick_stamp(self._clock_msg.clock, p.k, rate)
-        self.pub_clock.publish(self._clock_msg)
-        self.pub_state.publish(fill_state(self._state_msg, p.observation(), p.k, rate))
+        publish_waiting(self.pub_clock, self._clock_msg)
+        publish_waiting(self.pub_state, fill_state(self._state_msg, p.observation(), p.k, rate))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
         if self.mode == "realtime":
@@ -270,7 +271,7 @@ class PlantNode(Node):
         m = CommandRefusal()
         tick_stamp(m.header.stamp, self.plant.k, self.rate)
         m.command, m.tick, m.step, m.plant_tick, m.reason = command, tick, step, self.plant.k, reason
-        self.pub_refusal.publish(m)
+        publish_waiting(self.pub_refusal, m)
         self.get_logger().error(f"refused {'hip torque' if command == 0 else 'touch-down'} command "
                                 f"for tick {tick}: {reason}")
 

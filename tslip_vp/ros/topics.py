@@ -16,19 +16,17 @@ COMMAND_REFUSALS = "command_refusals"
 HIP_TORQUE = "hip_torque"
 TOUCHDOWN = "touchdown"
 
-# Plant -> controller data and controller -> plant commands: RELIABLE, volatile,
-# deep enough that a reader lagging a few hundred ticks (a recorder, a test)
-# loses nothing.
-STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
+# Plant -> controller data, controller -> plant commands and the clock: RELIABLE,
+# volatile, KEEP_ALL. A reader that falls behind (a recorder on a loaded machine)
+# makes the writer wait instead of losing messages: its history fills, publish()
+# blocks, and the nodes publish through takeloop.publish_waiting, which waits for
+# the acknowledgements and retries. In lockstep nothing is ever far behind.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
-COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                         reliability=ReliabilityPolicy.RELIABLE,
-                         durability=DurabilityPolicy.VOLATILE)
+COMMAND_QOS = STREAM_QOS
 # /clock: RELIABLE writer (serves rclpy's BEST_EFFORT TimeSource reader too)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = STREAM_QOS
 # Latched: late joiners get the latest status.
 STATUS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                         reliability=ReliabilityPolicy.RELIABLE,
