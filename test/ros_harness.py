@@ -99,10 +99,6 @@ def reference(path) -> Reference:
         obs = plant.observation()
         states.append(state_floats(obs_to_state(obs, plant.k, rate)))
         if plant.done or steps >= sc.n_steps:
-            if plant.awaiting_command:
-                # the run ends at this apex; the engine still applies the next step's
-                # command before its last observation
-                command_ticks.append(plant.k)
             break
         if plant.awaiting_command:
             command_ticks.append(plant.k)
