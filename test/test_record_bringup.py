@@ -44,6 +44,10 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
     assert [m.step for _, m in got[f"{ns}/touchdown"]][:5] == list(range(5))
     for topic, rows in got.items():                  # log time = the simulation-time stamp
         assert all(t == H.stamp_ns(m) for t, m in rows if H.stamp_ns(m) is not None), topic
+    assert got[f"{ns}/markers"], "the markers node runs with --record and is recorded"
+    # the bringup wrote the table and figures next to the bag
+    beside = tmp_path / "run_report"
+    assert (beside / "steps.csv").exists() and len(list(beside.glob("*.png"))) == 5
     report = make_report(bag, tmp_path / "report", out=io.StringIO())
     assert report["csv"].exists() and len(report["figures"]) == 5
 

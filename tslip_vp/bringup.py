@@ -46,8 +46,10 @@ def _default_scenario() -> Path:
 # before the plant's tick 0 when --record is given and the module exists.
 # With a recorder, the plant and the controller wait for these subscriber counts before
 # tick 0 (the controller, this process and the recorder).
-RECORDER_PLANT_WAIT = ("clock:2", "state:2", "contact:2", "step_summary:2", "command_refusals:1")
-RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:2")
+# With --record the markers node runs too (it subscribes to state and touchdown, and
+# waits for the recorder before it draws), hence one more subscriber on those.
+RECORDER_PLANT_WAIT = ("clock:2", "state:3", "contact:2", "step_summary:2", "command_refusals:1")
+RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:3")
 
 
 def recorder_command(bag_path, namespace: str, scenario) -> Optional[List[str]]:
@@ -75,7 +77,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             steps: Optional[int] = None, domain_id: Optional[int] = None, every: int = 1,
             csv: Optional[str] = None, record: Optional[str] = None,
             timeout: Optional[float] = None, out=None, plant_params: Optional[dict] = None,
-            quiet: bool = False) -> int:
+            quiet: bool = False, gif: bool = False) -> int:
     out = out or sys.stdout
     scenario = Path(scenario) if scenario else _default_scenario()
     from .config import ConfigError, load_scenario
@@ -139,6 +141,10 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
         pp["transport.wait_for"] = wait_for
         params_file = params_file_for(scenario, tmp.name, ns, plant=pp, controller=cp)
+        if record:
+            procs.append(NodeProcess("markers", executable("markers") + ros_args(
+                params_file, ns, params={"wait_for_subscribers": 1}),
+                env=env, stdout=child_out, stderr=child_out))
         plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
                             env=env, stdout=child_out, stderr=child_out)
         procs.append(plant)
@@ -209,6 +215,12 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         if csv:
             write_csv(results, csv)
             print(f"per-step table written to {csv}", file=out)
+        if record and Path(record).exists():
+            # the table and figures next to the bag (the animation on request)
+            from .analysis.report import make_report
+            rep = make_report(record, gif=gif, out=open(os.devnull, "w"))
+            print(f"bag: {record}; table and figures: {rep['dir']}"
+                  + (f"; animation: {rep['gif']}" if rep.get("gif") else ""), file=out)
         return code
     finally:
         stop_all(procs, grace=3.0)
@@ -231,7 +243,9 @@ def add_arguments(p: argparse.ArgumentParser):
                    "else a private one derived from the PID)")
     p.add_argument("--every", type=int, default=1, help="print every n-th step")
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
-    p.add_argument("--record", metavar="BAG", help="also record the run (recorder node)")
+    p.add_argument("--record", metavar="BAG", help="also record the run (recorder and markers "
+                   "nodes); the table and figures go next to the bag")
+    p.add_argument("--gif", action="store_true", help="with --record: also the animation")
     p.add_argument("--timeout", type=float, help="stop after this many seconds of wall time")
     p.add_argument("--quiet", action="store_true", help="hide the nodes' log output")
 
@@ -239,7 +253,7 @@ def add_arguments(p: argparse.ArgumentParser):
 def run_args(args) -> int:
     return bringup(args.scenario, namespace=args.namespace, transport_mode=args.transport,
                    steps=args.steps, domain_id=args.domain_id, every=args.every, csv=args.csv,
-                   record=args.record, timeout=args.timeout, quiet=args.quiet)
+                   record=args.record, timeout=args.timeout, quiet=args.quiet, gif=args.gif)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

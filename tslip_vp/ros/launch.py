@@ -18,7 +18,8 @@ import yaml
 
 PACKAGE = "tslip_vp"
 MODULES = {"plant": "tslip_vp.ros.plant_node", "controller": "tslip_vp.ros.controller_node",
-           "recorder": "tslip_vp.ros.recorder_node", "bringup": "tslip_vp.bringup"}
+           "recorder": "tslip_vp.ros.recorder_node", "markers": "tslip_vp.ros.markers_node",
+           "player": "tslip_vp.ros.player_node", "bringup": "tslip_vp.bringup"}
 
 
 def executable(name: str) -> List[str]:
