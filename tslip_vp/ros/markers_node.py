@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import collections
 import math
-import signal
 import sys
 import time
 
@@ -190,11 +189,12 @@ class MarkersNode:
 
     def _draw_queued(self, force=False):
         """Draw due states in order. A stance state waits for its step's touch-down command
-        (DDS orders nothing across topics) while commands come at all, at most hold s of
-        simulation time; then it is drawn with the latest command."""
+        (DDS orders nothing across topics) at most hold s of simulation time; then it is
+        drawn with the latest command."""
         while self._queue:
             stamp, state = self._queue[0]
-            waiting = (state.phase == 1 and state.step not in self.commands and self.commands
+            # (also before any command came: the first may still be on its way)
+            waiting = (state.phase == 1 and state.step not in self.commands
                        and self._queue[-1][0] - stamp < self.hold_ns)
             if waiting and not force:
                 return
@@ -238,16 +238,10 @@ class MarkersNode:
 def main(args=None) -> int:
     import rclpy
     from rclpy.duration import Duration
-    from rclpy.signals import SignalHandlerOptions
 
-    stop = {"signal": 0}
-
-    def on_signal(signum, frame):
-        stop["signal"] = signum
-
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, on_signal)
+    from .common import StopFlag, init_rclpy
+    init_rclpy(args)
+    stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("markers")
     try:
         for name, value in (("rate", 30.0), ("grf_scale", 0.25), ("head", 0.4),
@@ -260,7 +254,7 @@ def main(args=None) -> int:
             print("markers: rate, model.m and model.g must be positive", file=sys.stderr)
             return 2
         m = MarkersNode(node, p("rate"), p("model.m") * p("model.g"), p("grf_scale"), p("head"))
-        why = m.run(lambda: stop["signal"] != 0 or not rclpy.ok(), p("stop_when_publishers_gone"),
+        why = m.run(lambda: bool(stop) or not rclpy.ok(), p("stop_when_publishers_gone"),
                     p("wait_for_subscribers"), p("wait_timeout"))
         m.pub.wait_for_all_acked(Duration(seconds=5))
         print(f"markers: published {m.published} marker arrays ({why})", flush=True)

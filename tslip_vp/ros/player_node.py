@@ -19,7 +19,6 @@ Durability follows what the bag recorded as offered (transient_local stays so).
 """
 from __future__ import annotations
 
-import signal
 import sys
 import time
 
@@ -147,19 +146,13 @@ def main(args=None) -> int:
     import rclpy
     from rcl_interfaces.msg import ParameterDescriptor
     from rclpy.parameter import Parameter
-    from rclpy.signals import SignalHandlerOptions
     from ..bag import BagError, open_bag
 
-    stop = {"signal": 0}
-
-    def on_signal(signum, frame):
-        stop["signal"] = signum
-
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, on_signal)
+    from .common import StopFlag, init_rclpy
+    init_rclpy(args)
+    stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("player")
-    stopped = lambda: stop["signal"] != 0 or not rclpy.ok()  # noqa: E731
+    stopped = lambda: bool(stop) or not rclpy.ok()  # noqa: E731
     try:
         arrays = ParameterDescriptor(type=Parameter.Type.STRING_ARRAY.value)
         node.declare_parameter("bag", "")
@@ -185,7 +178,7 @@ def main(args=None) -> int:
         acked = player.wait_acked(p("wait_timeout"))
         print(f"player: published {n} messages from {bag.path} in {time.monotonic() - t0:.2f} s"
               + ("" if acked else " (not every subscriber acknowledged them all)")
-              + (" (interrupted)" if stop["signal"] else ""), flush=True)
+              + (" (interrupted)" if stop else ""), flush=True)
         return 0
     except (BagError, PlayerError) as e:
         print(f"player: {e}", file=sys.stderr, flush=True)

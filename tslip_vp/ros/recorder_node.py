@@ -53,7 +53,6 @@ messages ...") and stored in the bag's `tslip_vp_recorder` metadata record.
 from __future__ import annotations
 
 import importlib
-import signal
 import struct
 import sys
 import time
@@ -471,18 +470,12 @@ def _declare(node):
 
 def main(args=None) -> int:
     import rclpy
-    from rclpy.signals import SignalHandlerOptions
     from .. import provenance as prov
     from ..bag import BagError
 
-    stop = {"signal": 0}
-
-    def on_signal(signum, frame):
-        stop["signal"] = signum
-
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, on_signal)
+    from .common import StopFlag, init_rclpy
+    init_rclpy(args)
+    stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("recorder")
     rec = None
     try:
@@ -506,7 +499,7 @@ def main(args=None) -> int:
                        stop_when_publishers_gone=p("stop_when_publishers_gone"),
                        end_grace=p("end_grace"), fsync=p("fsync"))
         node.get_logger().info(f"recording {namespace.rstrip('/')}/* to {bag}")
-        rec.run(lambda: stop["signal"] != 0 or not rclpy.ok())
+        rec.run(lambda: bool(stop) or not rclpy.ok())
         print(f"recorder: {rec.close()}", flush=True)
         return 0
     except (BagError, RecorderError) as e:
