@@ -246,8 +246,32 @@ vp_b_3.0_dh30:
     duty_factor: 0.2350000000000007
     theta_mean: 1.418962132592951
 vp_b_3.0_dh40:
-  error: no downhill gait at 3.0 m/s beyond a drop of -0.38 m (duty factor >= 0.12,
-    stance ending by 98 % of the step)
+  open_loop_eigenvalues:
+  - 1.215296142878696
+  - 1.215296142878696
+  - 0.9992605138714152
+  - 0.008735856400310826
+  vp_type: vp_b
+  speed: 3.0
+  drop: -0.39999999999999997
+  initial:
+    x: 0.0
+    y: 1.017018056448067
+    x_dot: 3.0
+    theta: 1.392498238203246
+    theta_dot: 0.2699500856648283
+  theta_td: 1.3580972431058167
+  r_vp: -0.25
+  theta_vp: 0.0
+  c: 9616.555410409488
+  duty_factor: 0.2149708060486019
+  mean_theta_step: 1.4189621125153347
+  mean_theta_stance: 1.4113362580926994
+  peak_grf_y_bw: 5.47319831479976
+  residual: 4.663614637934188e-05
+  conditions:
+    duty_factor: 0.21497134444141447
+    theta_mean: 1.4189621323799648
 vp_b_4.0:
   open_loop_eigenvalues:
   - 1.1136639100170787

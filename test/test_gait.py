@@ -125,7 +125,7 @@ def test_every_case_has_a_shipped_parameter_file_or_a_recorded_reason():
             continue
         with pytest.raises(KeyError):
             target_record(c, LIB)
-    assert len(names) >= len(all_cases()) - 1
+    assert len(names) == len(all_cases())
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])

@@ -103,8 +103,10 @@ def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> Controller
     k_tvp = gains.get("k_theta_vp", 0.0)
     # the VP-angle law holds theta_vp at the gait's value when the stance mean is the gait's
     theta_vp_des = lv["theta_vp"] - k_tvp * (theta_des - lv["mean_theta_stance"])
+    # the radius of the gait the run settles on (downhill at 3 m/s, 40 cm: -0.25 m)
+    r_vp = target_record(case, lib)["r_vp"]
     return ControllerParams(
-        vp_type=case.vp_type, r_vp=R_VP[case.vp_type], theta_vp=theta_vp_des,
+        vp_type=case.vp_type, r_vp=r_vp, theta_vp=theta_vp_des,
         theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des,
         i_sd=I_SD if case.kind == "step_down" else -1,
         **{k: float(v) for k, v in gains.items() if k != "c_boost"})

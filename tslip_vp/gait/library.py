@@ -47,7 +47,8 @@ def level_gait(vp_type: str, speed: float, sim: SimParams) -> Tuple[Gait, dict]:
     return polished(g, sim, tol=SAMPLED_TOL, **cond), cond
 
 
-def downhill_gaits(speed: float, level: Gait, sim: SimParams):
+def downhill_gaits(speed: float, level: Gait, sim: SimParams, r_vp: float = R_VP["vp_b"],
+                   start: Gait = None, drops=DROPS):
     """Downhill VP_B gaits for every drop, by continuation from the level gait.
 
     The drop grows in increments that halve (to 1 cm) when no gait is found; at
@@ -57,14 +58,15 @@ def downhill_gaits(speed: float, level: Gait, sim: SimParams):
     """
     cont = dataclasses.replace(sim, mode="continuous")
     theta_mean = level.step.mean_theta_step
-    guess = [level.apex.y, level.apex.theta, level.apex.theta_dot, level.command.theta_td,
-             level.model.c / 1000.0]
+    g0 = start or level
+    guess = [g0.apex.y, g0.apex.theta, g0.apex.theta_dot, g0.command.theta_td,
+             g0.model.c / 1000.0]
     out = {}
-    d_now, df_prev, inc = 0.0, level.duty_factor, 0.05
-    for drop in DROPS:
+    d_now, df_prev, inc = g0.drop, g0.duty_factor, 0.05
+    for drop in drops:
         while d_now > drop + 1e-12:
             d = max(drop, d_now - inc)
-            g = _downhill_at(level, cont, speed, d, theta_mean, guess, df_prev)
+            g = _downhill_at(level, cont, speed, d, theta_mean, guess, df_prev, r_vp)
             if g is None:
                 if inc <= 0.01 + 1e-12:
                     out[drop] = NoGait(f"no downhill gait at {speed} m/s beyond a drop of "
@@ -81,11 +83,11 @@ def downhill_gaits(speed: float, level: Gait, sim: SimParams):
     return out
 
 
-def _downhill_at(level, cont, speed, d, theta_mean, guess, df_prev):
+def _downhill_at(level, cont, speed, d, theta_mean, guess, df_prev, r_vp):
     target = min(downhill_duty_factor(speed, d), df_prev + 0.005)
     for df in np.arange(target, 0.12, -0.01):
         try:
-            g = find_gait(level.model, cont, speed, "vp_b", R_VP["vp_b"], duty_factor=float(df),
+            g = find_gait(level.model, cont, speed, "vp_b", r_vp, duty_factor=float(df),
                           theta_mean=theta_mean, drop=float(d), guess=guess, tol=1e-8)
         except NoGait:
             continue
@@ -119,7 +121,7 @@ def compute_library(sim: SimParams = SimParams(), progress=print) -> Dict[str, d
             progress(f"level {vp} {v} m/s: c = {g.model.c:.0f}, duty {g.duty_factor:.3f}, "
                      f"residual {g.residual:.1e}")
             if vp == "vp_b":
-                for drop, found in downhill_gaits(v, g, sim).items():
+                for drop, found in downhill_family(v, g, sim).items():
                     if isinstance(found, NoGait):
                         lib[gait_key(vp, v, drop)] = {"error": str(found)}
                         progress(f"  downhill {drop:+.1f} m: {found}")
@@ -127,8 +129,31 @@ def compute_library(sim: SimParams = SimParams(), progress=print) -> Dict[str, d
                     gd, cd = found
                     lib[gait_key(vp, v, drop)] = gait_record(gd, cd)
                     progress(f"  downhill {drop:+.1f} m: c = {gd.model.c:.0f}, duty "
-                             f"{gd.duty_factor:.3f}, residual {gd.residual:.1e}")
+                             f"{gd.duty_factor:.3f}, r_vp {gd.command.r_vp:+.2f}, "
+                             f"residual {gd.residual:.1e}")
     return lib
+
+
+# the smallest change where no downhill gait exists with the paper's VP_B radius:
+# the VP 5 cm (then 10 cm) closer to the CoM, for those drops only
+FALLBACK_R_VP = (-0.25, -0.2)
+
+
+def downhill_family(speed: float, level: Gait, sim: SimParams) -> dict:
+    """Downhill gaits for every drop; drops without one at r_vp = -0.3 m are retried,
+    continuing from the last gait found, with the VP closer to the CoM."""
+    out = downhill_gaits(speed, level, sim)
+    missing = [d for d in DROPS if not isinstance(out.get(d), tuple)]
+    if not missing:
+        return out
+    found = [d for d in DROPS if isinstance(out.get(d), tuple)]
+    start = out[found[-1]][0] if found else None
+    for r in FALLBACK_R_VP:
+        more = downhill_gaits(speed, level, sim, r_vp=r, start=start, drops=missing)
+        if all(isinstance(more.get(d), tuple) for d in missing):
+            out.update(more)
+            return out
+    return out
 
 
 def save_library(lib: Dict[str, dict], path=GAITS_FILE, header=""):

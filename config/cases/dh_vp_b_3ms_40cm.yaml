@@ -1,0 +1,93 @@
+# dh_vp_b_3ms_40cm: downhill of 40 cm at 3 m/s with VP_B; gains tuned by CMA-ES.
+# Rerun: ./tslip-vp simulate config/cases/dh_vp_b_3ms_40cm.yaml   (over DDS: ./tslip-vp run <this file>)
+# The 'tuning' section is provenance: no node reads it.
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 999.7121828191758
+plant:
+  ros__parameters:
+    n_steps: 553
+    sim:
+      mode: sampled
+      control_rate: 1000.0
+      h_max: 0.001
+      h_cont: 0.02
+      y_min: 0.5
+      y_max: 5.0
+      theta_min: 0.5235987755982988
+      theta_max: 2.6179938779914944
+      t_step_max: 5.0
+      tau_max: 5000.0
+    terrain:
+      kind: downhill
+      step_height: 0.0
+      i_sd: 5
+      drop_per_step: -0.4
+      i_start: 3
+    initial:
+      x: 0.0
+      y: 1.0715681215713455
+      x_dot: 3.0
+      theta: 1.4182958707084612
+      theta_dot: 0.4001490375651565
+    damping:
+      steps:
+      - 2
+      - 7
+      values:
+      - 999.7121828191758
+      - 9616.555410409488
+controller:
+  ros__parameters:
+    vp_type: vp_b
+    r_vp: -0.25
+    theta_vp: -9.132447177616539e-06
+    theta_td: 1.2627956745347133
+    xdot_des: 3.0
+    theta_des: 1.418962132592951
+    k_y: 0.1367595667336875
+    k_xdot0: 0.08670436590632914
+    k_xdot: -0.18364908494687565
+    k_theta: 0.010152447126333357
+    k_theta_bar: 0.08124841533314416
+    k_r: 0.006730034842986646
+    k_theta_vp: 0.03311829035614746
+    i_sd: -1
+    r_vp_offset: 0.0
+    theta_vp_offset: 0.0
+    theta_td_offset: 0.0
+    ky_reference: ground_next
+    r_vp_law: magnitude
+    theta_bar_window: step
+    theta_vp_window: stance
+tuning:
+  ros__parameters:
+    tool: tslip_vp.gait.tuner (CMA-ES)
+    objective: 'cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived);
+      else mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered:
+      100 + worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1
+      %, |dtheta_mean|/1 deg); + 1e3 max(0, rho_linear - 0.99)'
+    seed: 2805128449
+    generations: 5
+    evaluations: 60
+    popsize: 12
+    max_generations: 40
+    cost: 0.44220161307560124
+    recovered: true
+    steps_to_recover: 17
+    rho_linear: 0.8546205546676048
+    tslip_vp: 0.1.0
+    git_revision: 7d6ee03ee0720a15820afc55c73dcb4c020275e0
+    python: 3.11.7
+    numpy: 2.4.6
+    numba: 0.68.1
+    scipy: 1.17.1
+    cma: 4.6.0
+    gaits: config/gaits.yaml
