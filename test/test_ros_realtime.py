@@ -9,6 +9,9 @@ def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path)
     with Sim(tmp_path, path, "realtime", plant_params={"transport.mode": "realtime",
                                                        "transport.hold_timeout": 0.02}) as sim:
         final = sim.wait_final(60)
+        # the final status is published before the plant logs its summary: read the log
+        # once the process has ended
+        rc = sim.wait_exit(sim.plant)
         log = sim.log("plant")
         assert final.mode == "realtime" and final.final
         print(f"realtime: {final.status}, {final.ticks} ticks, {final.commands_late} late, "
@@ -17,9 +20,10 @@ def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path)
         # starved machine) that the robot fell, which realtime mode must then report
         if final.status != "completed":
             assert final.status == "fall" and final.commands_missing > 0, (final.reason, log)
+            assert rc == 1
         else:
             assert final.steps == 4
-            assert sim.wait_exit(sim.plant) == 0
+            assert rc == 0
         # one wall-clock tick per control period: the run took about its simulated time
         assert final.wall_time >= 0.8 * final.sim_time
         assert abs(final.ticks / 250.0 - final.sim_time) < 1e-9
