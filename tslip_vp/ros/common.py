@@ -13,6 +13,8 @@ from ..core.engine import Scenario
 from ..core.params import ModelParams, ParameterError, from_mapping
 
 DYNAMIC = ParameterDescriptor(dynamic_typing=True)
+# parameters rclpy declares itself
+RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
 
 def shared_defaults() -> Dict[str, Any]:
@@ -36,6 +38,19 @@ def declare(node, defaults: Dict[str, Any], descriptor: ParameterDescriptor = DY
     """Declare dotted parameters (dynamic typing: the core validates the values)."""
     for name, value in defaults.items():
         node.declare_parameter(name, value, descriptor)
+
+
+def declare_all(node, role: str, groups, rclpy_names=()) -> None:
+    """Declare every group of dotted defaults; refuse overrides that name none of them."""
+    known = set(rclpy_names)
+    for g in groups:
+        declare(node, g)
+        known |= set(g)
+    unknown = sorted(n for n in overridden_names(node)
+                     if n not in known and not n.startswith("qos_overrides."))
+    if unknown:
+        raise ParameterError(f"unknown {role} parameter{'s' if len(unknown) > 1 else ''} "
+                             f"{', '.join(repr(u) for u in unknown)}")
 
 
 def overridden_names(node) -> Iterable[str]:

@@ -34,7 +34,8 @@ from ..core.engine import Controller
 from ..core.params import ParameterError
 from . import topics as T
 from .takeloop import publish_waiting
-from .common import (StopFlag, controller_defaults, declare, describe_error, init_rclpy,
+from .common import (RCLPY_PARAMETERS, StopFlag, controller_defaults, declare_all,
+                     describe_error, init_rclpy,
                      locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
 from .convert import command_to_touchdown, contact_to_apex, state_to_obs
 
@@ -42,7 +43,6 @@ TRANSPORT_DEFAULTS = {"transport.executor": "events",
                       # command topics that must have this many subscribers before the
                       # first answer is sent ("name" or "name:count"; a recorder adds one)
                       "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN]}
-RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
 
 class ControllerNode(Node):
@@ -51,15 +51,8 @@ class ControllerNode(Node):
         if "use_sim_time" not in overridden_names(self):
             self.set_parameters([Parameter("use_sim_time", value=True)])
         self._shared, self._ctrl = shared_defaults(), controller_defaults()
-        declare(self, self._shared)
-        declare(self, self._ctrl)
-        declare(self, TRANSPORT_DEFAULTS)
-        known = set(self._shared) | set(self._ctrl) | set(TRANSPORT_DEFAULTS) | RCLPY_PARAMETERS
-        unknown = sorted(n for n in overridden_names(self)
-                         if n not in known and not n.startswith("qos_overrides."))
-        if unknown:
-            raise ParameterError(f"unknown controller parameter{'s' if len(unknown) > 1 else ''} "
-                                 f"{', '.join(repr(u) for u in unknown)}")
+        declare_all(self, "controller", (self._shared, self._ctrl, TRANSPORT_DEFAULTS),
+                    RCLPY_PARAMETERS)
         self.cp, self.d_hip = self._build()
         self.executor_kind = self.get_parameter("transport.executor").value
         if self.executor_kind not in ("events", "single"):

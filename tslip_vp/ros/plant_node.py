@@ -49,8 +49,8 @@ from ..core.engine import CommandRefused, Event, Plant, Scenario
 from ..core.params import ParameterError
 from . import topics as T
 from .takeloop import publish_waiting
-from .common import (StopFlag, declare, describe_error, init_rclpy, locate_parameter_error,
-                     make_executor, overridden_names, param_values, plant_defaults, shared_defaults,
+from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, init_rclpy, locate_parameter_error,
+                     make_executor, param_values, plant_defaults, shared_defaults,
                      shutdown_rclpy)
 from .convert import (event_to_contact, fill_state, result_to_summary, tick_stamp,
                       touchdown_to_command)
@@ -66,8 +66,6 @@ TRANSPORT_DEFAULTS = {
 }
 # may change while an episode runs; everything else is fixed for the episode
 RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log", "transport.hold_timeout"}
-# parameters rclpy declares itself
-RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
 
 def check_transport(t: Dict[str, object]) -> None:
@@ -113,15 +111,8 @@ class PlantNode(Node):
     def __init__(self):
         super().__init__("plant")
         self._shared, self._plant = shared_defaults(), plant_defaults()
-        declare(self, self._shared)
-        declare(self, self._plant)
-        declare(self, TRANSPORT_DEFAULTS)
-        known = set(self._shared) | set(self._plant) | set(TRANSPORT_DEFAULTS) | RCLPY_PARAMETERS
-        unknown = sorted(n for n in overridden_names(self)
-                         if n not in known and not n.startswith("qos_overrides."))
-        if unknown:
-            raise ParameterError(f"unknown plant parameter{'s' if len(unknown) > 1 else ''} "
-                                 f"{', '.join(repr(u) for u in unknown)}")
+        declare_all(self, "plant", (self._shared, self._plant, TRANSPORT_DEFAULTS),
+                    RCLPY_PARAMETERS)
         self.scenario = self._build_scenario()
         _check_sampled(self.scenario)
         self.transport = self._transport()
