@@ -187,6 +187,32 @@ def _stance_g(z, l, fy, S, P, g):
 
 
 @njit(cache=True, error_model="numpy")
+def _falsi_point(lo, hi, flo, fhi):
+    """The regula falsi point of a bracket (its middle if that falls outside)."""
+    x = (lo * fhi - hi * flo) / (fhi - flo) if fhi != flo else 0.5 * (lo + hi)
+    if not (lo < x < hi):
+        x = 0.5 * (lo + hi)
+    return x
+
+
+@njit(cache=True, error_model="numpy")
+def _illinois(x, f, lo, hi, flo, fhi, side):
+    """Shrink the bracket to the side of x that keeps the sign change; halve the value
+    of an end kept twice in a row (Illinois), so both ends converge."""
+    if (f > 0.0) == (fhi > 0.0):
+        hi, fhi = x, f
+        if side == 1:
+            flo *= 0.5
+        side = 1
+    else:
+        lo, flo = x, f
+        if side == -1:
+            fhi *= 0.5
+        side = -1
+    return lo, hi, flo, fhi, side
+
+
+@njit(cache=True, error_model="numpy")
 def _hermite_g(j, s, za, ka, zb, kb, h, S, P, zh, g):
     """Event function j on the cubic Hermite interpolant of the substep (no integration)."""
     t = s / h
@@ -220,22 +246,11 @@ def _stance_root(j, za, ka, zb, kb, ga, gb, h, S, P, w):
     x = h
     side = 0
     for _ in range(60):
-        x = (lo * fhi - hi * flo) / (fhi - flo) if fhi != flo else 0.5 * (lo + hi)
-        if not (lo < x < hi):
-            x = 0.5 * (lo + hi)
+        x = _falsi_point(lo, hi, flo, fhi)
         f = _hermite_g(j, x, za, ka, zb, kb, h, S, P, zh, g)
         if f == 0.0 or hi - lo <= 1e-15 * h:
             break
-        if (f > 0.0) == (fhi > 0.0):
-            hi, fhi = x, f
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        else:
-            lo, flo = x, f
-            if side == -1:
-                fhi *= 0.5
-            side = -1
+        lo, hi, flo, fhi, side = _illinois(x, f, lo, hi, flo, fhi, side)
     # 2) one integrator step to the estimate, then secant steps on an RK4 step from
     #    there: the distance left is tiny, so that step is exact to roundoff
     base, kbase = w[_W_ROOT], w[_W_ROOT + 1]
@@ -264,9 +279,7 @@ def _stance_root(j, za, ka, zb, kb, ga, gb, h, S, P, w):
         if hi - lo <= 1e-15:
             break
         if not (lo < x_new < hi) or it >= 20:
-            x_new = (lo * fhi - hi * flo) / (fhi - flo) if it < 40 else 0.5 * (lo + hi)
-            if not (lo < x_new < hi):
-                x_new = 0.5 * (lo + hi)
+            x_new = _falsi_point(lo, hi, flo, fhi) if it < 40 else 0.5 * (lo + hi)
         if abs(x_new - x0) > 1e-4:
             # too far for one RK4 step: a new integrator step from the substep start
             x0 = x_new
@@ -481,25 +494,11 @@ def _flight_root_from(j, S, P, sa, ga, gb, h):
     s = h
     side = 0
     for _ in range(_ROOT_ITERS):
-        if fhi == flo:
-            s = 0.5 * (lo + hi)
-        else:
-            s = (lo * fhi - hi * flo) / (fhi - flo)
-        if not (lo < s < hi):
-            s = 0.5 * (lo + hi)
+        s = _falsi_point(lo, hi, flo, fhi)
         f = _flight_g(j, S, P, sa + s)
         if f == 0.0:
             return s
-        if (f > 0.0) == (fhi > 0.0):
-            hi, fhi = s, f
-            if side == 1:
-                flo *= 0.5
-            side = 1
-        else:
-            lo, flo = s, f
-            if side == -1:
-                fhi *= 0.5
-            side = -1
+        lo, hi, flo, fhi, side = _illinois(s, f, lo, hi, flo, fhi, side)
         if hi - lo <= 1e-15:
             break
     return hi
