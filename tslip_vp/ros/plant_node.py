@@ -451,9 +451,14 @@ class PlantNode(Node):
         m.commands_missing, m.commands_refused = self.n_missing, self.n_refused
         self.pub_status.publish(m)
 
-    def flush(self, timeout: float = 2.0):
-        """Wait until the last messages are acknowledged by every reader."""
-        for pub in (self.pub_status, self.pub_summary, self.pub_state, self.pub_contact):
+    def flush(self, timeout: float = 5.0):
+        """Wait until the last messages are acknowledged by every reader.
+
+        Fast DDS resends a sample lost in transport only on the writer's periodic
+        heartbeat (3 s by default): the wait must outlast it, or a reader can be left
+        without the last states when this process exits."""
+        for pub in (self.pub_status, self.pub_summary, self.pub_state, self.pub_contact,
+                    self.pub_clock):
             try:
                 pub.wait_for_all_acked(Duration(seconds=timeout))
             except Exception:
