@@ -239,7 +239,7 @@ def main(args=None) -> int:
     import rclpy
     from rclpy.duration import Duration
 
-    from .common import StopFlag, init_rclpy
+    from .common import StopFlag, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("markers")
@@ -261,10 +261,7 @@ def main(args=None) -> int:
         return 0
     finally:
         node.destroy_node()
-        try:
-            rclpy.shutdown()
-        except Exception:
-            pass
+        shutdown_rclpy()
 
 
 if __name__ == "__main__":

@@ -148,7 +148,7 @@ def main(args=None) -> int:
     from rclpy.parameter import Parameter
     from ..bag import BagError, open_bag
 
-    from .common import StopFlag, init_rclpy
+    from .common import StopFlag, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("player")
@@ -185,10 +185,7 @@ def main(args=None) -> int:
         return 2
     finally:
         node.destroy_node()
-        try:
-            rclpy.shutdown()
-        except Exception:
-            pass
+        shutdown_rclpy()
 
 
 if __name__ == "__main__":

@@ -473,7 +473,7 @@ def main(args=None) -> int:
     from .. import provenance as prov
     from ..bag import BagError
 
-    from .common import StopFlag, init_rclpy
+    from .common import StopFlag, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("recorder")
@@ -512,10 +512,7 @@ def main(args=None) -> int:
         return 2
     finally:
         node.destroy_node()
-        try:
-            rclpy.shutdown()
-        except Exception:
-            pass
+        shutdown_rclpy()
 
 
 if __name__ == "__main__":
