@@ -14,12 +14,12 @@ def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path)
         rc = sim.wait_exit(sim.plant)
         log = sim.log("plant")
         assert final.mode == "realtime" and final.final
-        print(f"realtime: {final.status}, {final.ticks} ticks, {final.commands_late} late, "
-              f"{final.commands_missing} missing, {final.commands_refused} refused")
+        print(f"realtime: {final.status}, {final.ticks} ticks, {final.hip_torques_late} late, "
+              f"{final.hip_torques_missing} missing, {final.commands_refused} refused")
         # the end of the episode: its n_steps, unless commands were missed so badly (a
         # starved machine) that the robot fell, which realtime mode must then report
         if final.status != "completed":
-            assert final.status == "fall" and final.commands_missing > 0, (final.reason, log)
+            assert final.status == "fall" and final.hip_torques_missing > 0, (final.reason, log)
             assert rc == 1
         else:
             assert final.steps == 4
@@ -29,9 +29,10 @@ def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path)
         assert abs(final.ticks / 250.0 - final.sim_time) < 1e-9
         # the counts are reported and add up
         assert final.commands_received > 0
-        assert final.commands_missing <= final.ticks
-        assert final.commands_late <= final.commands_received
-        assert f"{final.commands_late} late, {final.commands_missing} missing" in log
+        assert final.hip_torques_missing <= final.ticks
+        assert final.hip_torques_late <= final.commands_received
+        assert (f"hip torques: {final.hip_torques_late} late, {final.hip_torques_missing} missing"
+                in log)
         assert "latency p50" in log
         # states still one per tick, in order
         mon = sim.mon

@@ -206,8 +206,11 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         if final is not None:
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
                   f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
-                  f"{final.wall_time:.2f} s ({final.mode}); commands: {final.commands_late} late, "
-                  f"{final.commands_missing} missing, {final.commands_refused} refused",
+                  f"{final.wall_time:.2f} s ({final.mode}); commands: {final.commands_refused} "
+                  f"refused, {final.commands_foreign} foreign; hip torques: "
+                  f"{final.hip_torques_late} late, {final.hip_torques_missing} missing; "
+                  f"touch-downs: {final.touchdowns_too_late} too late, "
+                  f"{final.touchdowns_missing} missing",
                   file=out, flush=True)
         else:
             print(f"\nbringup: the plant exited with status {rc} without a final status",

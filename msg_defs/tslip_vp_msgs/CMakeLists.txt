@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/StepSummary.msg"
   "msg/EpisodeStatus.msg"
   "msg/CommandRefusal.msg"
+  "msg/RecorderProgress.msg"
   DEPENDENCIES std_msgs builtin_interfaces
 )
 

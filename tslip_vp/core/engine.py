@@ -186,7 +186,8 @@ class Plant:
             if etype == L.EV_APEX:
                 mean_step, mean_stance = step_means(self.Q, obs[L.O_T])
                 apex = apex_info_from_obs(obs, mean_step, mean_stance, float(self.Q[L.THD_TO]))
-                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=True)
+                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=True,
+                                  c=float(self.P[L.P_C]))
                 self._apex_obs = obs
                 # the ground that becomes current at the apex after this one, and
                 # the damping of the step that begins here (stance has not begun)
@@ -194,7 +195,8 @@ class Plant:
                 self.P[L.P_C] = self.damping.c(int(obs[L.O_STEP]), self.model.c)
             elif etype in (L.EV_FALL, L.EV_DAMPING):
                 self.Q[:] = self.S
-                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=False)
+                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=False,
+                                  c=float(self.P[L.P_C]))
                 self.status = "fall" if etype == L.EV_FALL else "damping_limit"
                 self.reason = L.REASON_NAMES[reason]
             out.append(Event(etype, reason, self.k, obs, apex, res))

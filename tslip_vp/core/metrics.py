@@ -45,6 +45,7 @@ class StepResult:
     work_hip_neg: float
     energy: float               # at the end of the step [J]
     ground_height: float
+    leg_damping: float          # bilinear damping c in force for the stance [N s/m^2]
 
     def as_dict(self):
         return asdict(self)
@@ -79,8 +80,8 @@ def _stance_time(Q, t_end):
     return float(t_to - Q[L.T_TD])
 
 
-def step_result(Q, end_obs, start_obs, model, valid: bool) -> StepResult:
-    """Step i from its snapshot Q, the observation where it ended and apex i."""
+def step_result(Q, end_obs, start_obs, model, valid: bool, c: float) -> StepResult:
+    """Step i from its snapshot Q, the observation where it ended and apex i; c: its damping."""
     t0 = float(Q[L.T_APEX])
     t1 = float(end_obs[L.O_T])
     t_step = t1 - t0
@@ -110,5 +111,5 @@ def step_result(Q, end_obs, start_obs, model, valid: bool) -> StepResult:
         work_damper=float(Q[L.W_DP]),
         work_hip_pos=float(Q[L.W_HIP_POS]), work_hip_neg=float(Q[L.W_HIP_NEG]),
         energy=mechanical_energy(end_obs, model.m, model.J, model.g, model.k, model.l0),
-        ground_height=float(Q[L.GROUND]),
+        ground_height=float(Q[L.GROUND]), leg_damping=float(c),
     )

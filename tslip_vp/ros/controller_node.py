@@ -53,7 +53,7 @@ class ControllerNode(Node):
         self._shared, self._ctrl = shared_defaults(), controller_defaults()
         declare_all(self, "controller", (self._shared, self._ctrl, TRANSPORT_DEFAULTS),
                     RCLPY_PARAMETERS)
-        self.cp, self.d_hip = self._build()
+        self.cp, self.d_hip, self.c_model = self._build()
         self.executor_kind = self.get_parameter("transport.executor").value
         if self.executor_kind not in ("events", "single"):
             raise ParameterError(f"parameter 'transport.executor' = {self.executor_kind!r} "
@@ -67,6 +67,8 @@ class ControllerNode(Node):
         self.create_subscription(ContactEvent, T.CONTACT, self._on_contact, T.STREAM_QOS)
         self.create_subscription(EpisodeStatus, T.EPISODE_STATUS, self._on_status, T.STATUS_QOS)
         self.ctrl = None
+        self.controller_id = T.new_id()
+        self.run_id = 0                          # the plant run it answers (from State 0)
         self.last_step = -1
         self.queue = deque()                     # (tick, obs, stamp) in arrival (= tick) order
         self.apex: Dict[int, ApexInfo] = {}      # step -> APEX event not yet used
@@ -107,12 +109,12 @@ class ControllerNode(Node):
         except (ParameterError, TypeError) as e:
             group = locate_parameter_error(shared, {}, {})
             raise ParameterError(describe_error(e, group)) from None
-        return sc.controller, sc.model.d_hip
+        return sc.controller, sc.model.d_hip, sc.model.c
 
     def _on_set_parameters(self, params) -> SetParametersResult:
         changes = {p.name: p.value for p in params}
         try:
-            cp, d_hip = self._build(changes)
+            cp, d_hip, c_model = self._build(changes)
         except ParameterError as e:
             return SetParametersResult(successful=False, reason=str(e))
         fixed = sorted(set(changes) - RCLPY_PARAMETERS)
@@ -120,7 +122,7 @@ class ControllerNode(Node):
             return SetParametersResult(successful=False, reason=(
                 f"the episode is running: {', '.join(repr(n) for n in fixed)} "
                 f"{'is' if len(fixed) == 1 else 'are'} fixed for the episode"))
-        self.cp, self.d_hip = cp, d_hip
+        self.cp, self.d_hip, self.c_model = cp, d_hip, c_model
         return SetParametersResult(successful=True)
 
     # -- answers ------------------------------------------------------------------
@@ -146,7 +148,7 @@ class ControllerNode(Node):
     def _on_state(self, msg: State):
         if self.finished:
             return
-        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp))
+        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp, msg.run_id))
         self._drain()
 
     def _on_contact(self, msg: ContactEvent):
@@ -157,7 +159,7 @@ class ControllerNode(Node):
     def _drain(self):
         q = self.queue
         while q:
-            tick, obs, stamp = q[0]
+            tick, obs, stamp, run_id = q[0]
             step = int(obs[L.O_STEP])
             if self.ctrl is None:
                 self.cpu_start = time.process_time()
@@ -165,21 +167,27 @@ class ControllerNode(Node):
                     self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
                                               "not match the in-process engine")
                 self.ctrl = Controller(self.cp, self.d_hip, obs)
+                self.run_id = run_id
                 self.last_step = step
-                self._send(self.pub_td, command_to_touchdown(self.ctrl.command, tick, stamp))
+                self._send(self.pub_td, self._touchdown(self.ctrl.command, tick, stamp))
             elif step > self.last_step:
                 a = self.apex.pop(step, None)
                 if a is None:
                     return                   # the APEX event of this step is not here yet
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
-                self._send(self.pub_td, command_to_touchdown(cmd, tick, stamp))
+                self._send(self.pub_td, self._touchdown(cmd, tick, stamp))
             m = self._hip_msg if self.matched else HipTorqueCommand()
             m.header.stamp = stamp
+            m.run_id, m.controller_id = self.run_id, self.controller_id
             m.tick = tick
             m.torque = self.ctrl.hip_torque(obs)
             self._send(self.pub_hip, m)
             q.popleft()
+
+    def _touchdown(self, cmd, tick, stamp):
+        return command_to_touchdown(cmd, tick, stamp, self.run_id, self.controller_id,
+                                    leg_damping=self.c_model)
 
     def _on_status(self, msg: EpisodeStatus):
         if msg.final and not self.finished:

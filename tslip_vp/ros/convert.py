@@ -85,9 +85,10 @@ def state_floats(msg: State) -> tuple:
 
 
 # -- ContactEvent -------------------------------------------------------------
-def event_to_contact(ev: Event, rate: float) -> ContactEvent:
+def event_to_contact(ev: Event, rate: float, run_id: int = 0) -> ContactEvent:
     """A core Event -> ContactEvent (the apex fields from Event.apex at an APEX)."""
     m = ContactEvent()
+    m.run_id = m.state.run_id = run_id
     tick_stamp(m.header.stamp, ev.tick, rate)
     m.header.frame_id = FRAME_ID
     m.type = int(ev.type)
@@ -120,10 +121,13 @@ def contact_floats(m: ContactEvent) -> tuple:
 
 
 # -- commands -----------------------------------------------------------------
-def command_to_touchdown(c: Command, tick: int, stamp=None) -> TouchdownCommand:
+def command_to_touchdown(c: Command, tick: int, stamp=None, run_id: int = 0,
+                         controller_id: int = 0, leg_damping: float = 0.0) -> TouchdownCommand:
     m = TouchdownCommand()
     if stamp is not None:
         m.header.stamp = stamp
+    m.run_id, m.controller_id = run_id, controller_id
+    m.leg_damping = float(leg_damping)
     m.step = int(c.step)
     m.tick = int(tick)
     m.theta_td = float(c.theta_td)
@@ -138,20 +142,23 @@ def touchdown_to_command(m: TouchdownCommand) -> Command:
                    vp_frame=int(m.vp_frame))
 
 
-def hip_torque_msg(tick: int, torque: float, stamp=None) -> HipTorqueCommand:
+def hip_torque_msg(tick: int, torque: float, stamp=None, run_id: int = 0,
+                   controller_id: int = 0) -> HipTorqueCommand:
     m = HipTorqueCommand()
     if stamp is not None:
         m.header.stamp = stamp
+    m.run_id, m.controller_id = run_id, controller_id
     m.tick = int(tick)
     m.torque = float(torque)
     return m
 
 
 # -- StepSummary ----------------------------------------------------------------
-def result_to_summary(r: StepResult, stamp=None) -> StepSummary:
+def result_to_summary(r: StepResult, stamp=None, run_id: int = 0) -> StepSummary:
     m = StepSummary()
     if stamp is not None:
         m.header.stamp = stamp
+    m.run_id = run_id
     m.step = int(r.step)
     m.valid = bool(r.valid)
     m.takeoff_reason = int(r.takeoff_reason)

@@ -92,6 +92,7 @@ def engine_messages(scenario, markers_rate=30.0, n_steps=None, summary_out=None
     st = EpisodeStatus()
     C.tick_stamp(st.header.stamp, s.ticks, rate)
     st.code = STATUS.get(s.status, 6)
+    st.contract_version = EpisodeStatus.CONTRACT_VERSION
     st.status, st.reason, st.final, st.mode = s.status, s.reason, True, "lockstep"
     st.steps, st.ticks, st.sim_time = s.steps, s.ticks, s.sim_time
     yield "episode_status", st, ns_of(s.ticks)

@@ -23,6 +23,8 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.wait_for           topics of this node that must have subscribers before tick 0,
                                "name" or "name:count" (default ["state", "contact"])
   transport.executor           events (rclpy's EventsExecutor, default) | single
+  transport.run_id             this run's identity in every message (CONTRACT.md, "Run identity");
+                               0 (default): a random one
 
 Exit status: 0 completed, 1 fall or damping limit, 2 error (invalid parameter,
 command timeout, discovery timeout, interrupted).
@@ -63,7 +65,10 @@ TRANSPORT_DEFAULTS = {
     "transport.discovery_timeout": 30.0,
     "transport.wait_for": [T.STATE, T.CONTACT],
     "transport.executor": "events",
+    "transport.run_id": 0,
 }
+FINAL_CAUSES = {"completed": EpisodeStatus.CAUSE_COMPLETED, "fall": EpisodeStatus.CAUSE_FALL,
+                "damping_limit": EpisodeStatus.CAUSE_DAMPING_LIMIT}
 # may change while an episode runs; everything else is fixed for the episode
 RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log", "transport.hold_timeout"}
 
@@ -83,6 +88,10 @@ def check_transport(t: Dict[str, object]) -> None:
         raise ParameterError(f"parameter 'transport.executor' = {t['transport.executor']!r} "
                              "is not one of ['events', 'single']")
     parse_wait_for(t["transport.wait_for"])
+    rid = t["transport.run_id"]
+    if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
+        raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
+                             "(0: a random one)")
 
 
 def _check_sampled(sc: Scenario):
@@ -195,6 +204,8 @@ class PlantNode(Node):
 
     def _new_episode(self):
         sc = self.scenario
+        # kept across rebuilds before tick 0 (a parameter change does not make a new run)
+        self.run_id = self.transport["transport.run_id"] or getattr(self, "run_id", 0) or T.new_id()
         self.plant = Plant.from_scenario(sc)
         self.hip: Dict[int, float] = {}            # tick -> valid torque
         self.td: Dict[int, Command] = {}           # tick -> touch-down command
@@ -202,7 +213,8 @@ class PlantNode(Node):
         self.started = False
         self.finished = False
         self.final_status, self.final_reason = "", ""
-        self.n_received = self.n_late = self.n_missing = self.n_refused = 0
+        self.n_received = self.n_refused = self.n_foreign = 0
+        self.n_hip_late = self.n_hip_missing = self.n_td_late = self.n_td_missing = 0
         self.t_start = None
         self._tick_wall = 0.0          # wall time when state k was published
         self._wait_logged = False
@@ -210,6 +222,7 @@ class PlantNode(Node):
         self._silent_logged = False
         self._last_cmd: Optional[Command] = None
         self._state_msg = State()
+        self._state_msg.run_id = self.run_id
         self._clock_msg = Clock()
         self._pub_wall: Dict[int, float] = {}     # realtime: tick -> wall time state k was sent
         self.latencies: List[float] = []          # realtime: state k sent -> hip torque k received
@@ -236,13 +249,15 @@ class PlantNode(Node):
 
     def _publish_tick(self, events: List[Event]):
         p, rate = self.plant, self.rate
+        apex = False
         for ev in events:
-            publish_waiting(self.pub_contact, event_to_contact(ev, rate))
+            publish_waiting(self.pub_contact, event_to_contact(ev, rate, self.run_id))
             if ev.step_result is not None:
-                publish_waiting(self.pub_summary, result_to_summary(ev.step_result,
-                                                           tick_stamp(_stamp(), ev.tick, rate)))
+                publish_waiting(self.pub_summary, result_to_summary(
+                    ev.step_result, tick_stamp(_stamp(), ev.tick, rate), self.run_id))
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
+                apex = True
         tick_stamp(self._clock_msg.clock, p.k, rate)
         publish_waiting(self.pub_clock, self._clock_msg)
         publish_waiting(self.pub_state, fill_state(self._state_msg, p.observation(), p.k, rate))
@@ -255,12 +270,15 @@ class PlantNode(Node):
             self.finish(p.status, p.reason)
         elif self.steps_done >= self.scenario.n_steps:
             self.finish("completed", "")
+        elif apex:                     # the latched status stays current: once per step
+            self._publish_status("running", "")
 
     # -- commands -------------------------------------------------------------------
     def _refuse(self, command: int, tick: int, step: int, reason: str):
         self.n_refused += 1
         m = CommandRefusal()
         tick_stamp(m.header.stamp, self.plant.k, self.rate)
+        m.run_id = self.run_id
         m.command, m.tick, m.step, m.plant_tick, m.reason = command, tick, step, self.plant.k, reason
         publish_waiting(self.pub_refusal, m)
         self.get_logger().error(f"refused {'hip torque' if command == 0 else 'touch-down'} command "
@@ -279,7 +297,7 @@ class PlantNode(Node):
             self._refuse(CommandRefusal.HIP_TORQUE, tick, self.plant.step, str(e))
             return
         if tick < k:
-            self.n_late += 1
+            self.n_hip_late += 1
             if self.mode == "realtime" and tick > self._held_tick:
                 self._hold(tau, tick)
             return
@@ -294,7 +312,7 @@ class PlantNode(Node):
         p, tick = self.plant, msg.tick
         c = touchdown_to_command(msg)
         if tick < p.k:
-            self.n_late += 1
+            self.n_td_late += 1
             return
         if tick == p.k:
             try:
@@ -361,7 +379,7 @@ class PlantNode(Node):
                 if self._last_cmd is None:
                     return False              # step 0: nothing to hold, wait for it
                 # late or missing: hold the last command, re-issued for the new step
-                self.n_missing += 1
+                self.n_td_missing += 1
                 c = Command(p.step, self._last_cmd.theta_td, self._last_cmd.r_vp,
                             self._last_cmd.theta_vp, self._last_cmd.vp_frame)
                 p.apply_command(c)
@@ -372,7 +390,7 @@ class PlantNode(Node):
         else:
             # the hold rule: the newest valid torque (by tick), while it is at most
             # transport.hold_timeout old in simulation time; zero torque after that
-            self.n_missing += 1
+            self.n_hip_missing += 1
             age = (k - self._held_tick) / self.rate
             tau = self._held_tau if (self._held_tick >= 0
                                      and age <= self.transport["transport.hold_timeout"]) else 0.0
@@ -428,8 +446,9 @@ class PlantNode(Node):
                 f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall, "
                 f"{self.cpu_time:.2f} s cpu ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
-                f"{self.n_received} received, {self.n_late} late, {self.n_missing} missing, "
-                f"{self.n_refused} refused{self._latency_text()}")
+                f"{self.n_received} received, {self.n_refused} refused, {self.n_foreign} foreign; "
+                f"hip torques: {self.n_hip_late} late, {self.n_hip_missing} missing; touch-downs: "
+                f"{self.n_td_late} too late, {self.n_td_missing} missing{self._latency_text()}")
         (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
 
     def _latency_text(self) -> str:
@@ -443,12 +462,17 @@ class PlantNode(Node):
     def _publish_status(self, status: str, reason: str, final: bool = False):
         m = EpisodeStatus()
         tick_stamp(m.header.stamp, self.plant.k, self.rate)
+        m.contract_version, m.run_id = EpisodeStatus.CONTRACT_VERSION, self.run_id
         m.code = T.STATUS_CODES[status]
         m.status, m.reason, m.final, m.mode = status, reason, final, self.mode
+        if final:
+            m.cause = FINAL_CAUSES.get(status, EpisodeStatus.CAUSE_ERROR)
         m.steps, m.ticks, m.sim_time = self.steps_done, self.plant.k, float(self.plant.S[L.T])
         m.wall_time = time.monotonic() - self.t_start if self.t_start is not None else 0.0
-        m.commands_received, m.commands_late = self.n_received, self.n_late
-        m.commands_missing, m.commands_refused = self.n_missing, self.n_refused
+        m.commands_received, m.commands_refused = self.n_received, self.n_refused
+        m.commands_foreign = self.n_foreign
+        m.hip_torques_late, m.hip_torques_missing = self.n_hip_late, self.n_hip_missing
+        m.touchdowns_too_late, m.touchdowns_missing = self.n_td_late, self.n_td_missing
         self.pub_status.publish(m)
 
     def flush(self, timeout: float = 5.0):

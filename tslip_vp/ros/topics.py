@@ -5,6 +5,8 @@ under /sim1/... . The plant publishes `clock` relative too; a controller with
 use_sim_time subscribes the absolute /clock, so in a namespace it is started
 with `-r /clock:=/sim1/clock` (bringup does this).
 """
+import os
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 CLOCK = "clock"
@@ -43,3 +45,8 @@ STATUS_NAMES = {0: "starting", 1: "running", 2: "waiting", 3: "completed", 4: "f
                 5: "damping_limit", 6: "error"}
 STATUS_CODES = {v: k for k, v in STATUS_NAMES.items()}
 EXIT_CODES = {"completed": 0, "fall": 1, "damping_limit": 1, "error": 2}
+
+
+def new_id() -> int:
+    """A random non-zero 63-bit identity: run_id, controller_id (fits a ROS integer parameter)."""
+    return int.from_bytes(os.urandom(8), "little") >> 1 or 1

@@ -19,6 +19,7 @@ uint8 REASON_TRIP=7         # FALL: foot below a raised ground already at the ap
 uint8 REASON_TIME=8         # FALL: no event within the configured maximum step time
 
 std_msgs/Header header      # stamp = simulation time of the tick that reports the event
+uint64 run_id               # the plant's run (CONTRACT.md, "Run identity")
 uint8 type
 uint8 reason
 uint32 step                 # step index after the event (an APEX starts this step)

@@ -6,6 +6,7 @@ uint8 PHASE_FLIGHT=0
 uint8 PHASE_STANCE=1
 
 std_msgs/Header header      # stamp = simulation time = tick * control period; frame_id "world"
+uint64 run_id               # the plant's run (CONTRACT.md, "Run identity"); never 0
 uint64 tick                 # control tick index k (t = k * period)
 uint32 step                 # step index i: increments at each apex (step i runs apex i -> apex i+1)
 uint8 phase                 # PHASE_FLIGHT or PHASE_STANCE at the tick instant

@@ -1,5 +1,6 @@
 # Per-step results of the core for step i (apex i -> apex i+1). SI units; BW = body weight m*g.
 std_msgs/Header header
+uint64 run_id               # the plant's run (CONTRACT.md, "Run identity")
 uint32 step
 bool valid                  # false if the step ended on a fall or at the damping limit
 uint8 takeoff_reason        # ContactEvent.REASON_*
@@ -35,3 +36,4 @@ float64 work_hip_pos
 float64 work_hip_neg
 float64 energy              # total mechanical energy at apex i+1 [J]
 float64 ground_height       # ground of step i [m]
+float64 leg_damping         # bilinear leg damping c in force for the stance of step i [N s/m^2]
