@@ -1,5 +1,6 @@
 # Default scenario (the main job): VP_B (r_vp = -0.3 m, world frame) at 5 m/s over a 20 cm
-# step-down at step 3; 60 steps. It is config/cases/sd_vp_b_5ms_20cm.yaml (gait from
+# step-down at step 3 (only the plant's terrain knows where: the controller perceives the
+# drop in the APEX event); 60 steps. It is config/cases/sd_vp_b_5ms_20cm.yaml (gait from
 # config/gaits.yaml, gains tuned by ./tslip-vp tune) with fewer steps.
 /**:
   ros__parameters:
@@ -52,10 +53,11 @@ controller:
     k_theta_bar: 0.06640385947823636
     k_r: 0.06033383642601848
     k_theta_vp: 0.023390140603430348
-    i_sd: 3
-    r_vp_offset: -0.061013634445542385
-    theta_vp_offset: 0.0037446614581164
-    theta_td_offset: 0.0
+    # step offsets: functions of the perceived ground change dy, a1 u + a2 u|u| + a3 u^3 with
+    # u = -dy / 0.4 m (tuned at 20 cm: r'_vp = -0.061 m, theta'_vp = 0.0037 rad)
+    r_vp_offset: [-0.12202726889108478, 0.0, 0.0]
+    theta_vp_offset: [0.007489322916232801, 0.0, 0.0]
+    theta_td_offset: [0.0, 0.0, 0.0]
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

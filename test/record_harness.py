@@ -47,13 +47,13 @@ def dds_env() -> dict:
 
 
 def short_scenario(n_steps=4, **terrain):
-    """config/default.yaml cut to n_steps (a step-down at terrain['i_sd'] if given)."""
+    """config/default.yaml cut to n_steps (a step-down at terrain['i_sd'] if given: the
+    controller perceives it there)."""
     import dataclasses
     from tslip_vp.config import load_scenario
     sc = load_scenario(DEFAULT)
     t = dataclasses.replace(sc.terrain, **terrain) if terrain else sc.terrain
-    c = dataclasses.replace(sc.controller, i_sd=t.i_sd)
-    return dataclasses.replace(sc, n_steps=n_steps, terrain=t, controller=c)
+    return dataclasses.replace(sc, n_steps=n_steps, terrain=t)
 
 
 # -- node processes ------------------------------------------------------------------------

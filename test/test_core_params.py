@@ -1,6 +1,7 @@
 """Parameter validation, scenario files and the apex laws."""
 import dataclasses
 import math
+import random
 
 import pytest
 
@@ -58,7 +59,9 @@ def test_sim_ranges(kwargs, name):
 
 @pytest.mark.parametrize("kwargs, name", [
     ({"vp_type": "vp_c"}, "vp_type"), ({"r_vp": 0.0}, "r_vp"), ({"theta_td": 4.0}, "theta_td"),
-    ({"i_sd": 2.5}, "i_sd"), ({"i_sd": -2}, "i_sd"), ({"ky_reference": "sky"}, "ky_reference"),
+    ({"r_vp_offset": (0.1, 0.0)}, "r_vp_offset"), ({"theta_vp_offset": 0.1}, "theta_vp_offset"),
+    ({"theta_td_offset": (0.0, float("nan"), 0.0)}, r"theta_td_offset\[1\]"),
+    ({"ky_reference": "sky"}, "ky_reference"),
     ({"r_vp_law": "x"}, "r_vp_law"), ({"theta_bar_window": "x"}, "theta_bar_window"),
 ])
 def test_controller_ranges(kwargs, name):
@@ -83,7 +86,8 @@ def test_terrain_kinds_and_heights():
 
 def test_scenario_file_round_trip_and_errors(tmp_path):
     sc = Scenario(model=ModelParams(c=321.0), terrain=Terrain(kind="sequence", heights=(0, -0.1)),
-                  controller=ControllerParams(k_xdot0=0.1, i_sd=3), n_steps=7)
+                  controller=ControllerParams(k_xdot0=0.1, r_vp_offset=(-0.1, 0.02, 0.0)),
+                  n_steps=7)
     p = write_scenario(sc, tmp_path / "s.yaml")
     assert load_scenario(p) == sc
     # unknown keys are refused by name, bad values name the parameter and the file
@@ -148,14 +152,69 @@ def test_apex_law_terms_and_signs():
     assert one(k_theta_vp=2.0, theta_vp_window="step").theta_vp == pytest.approx(2.0 * 0.04)
 
 
-def test_step_down_offsets_apply_at_apex_i_sd_only():
-    cp = ControllerParams(theta_td=1.2, r_vp=-0.3, theta_vp=0.01, i_sd=2, r_vp_offset=0.1,
-                          theta_vp_offset=0.05, k_theta_vp=1.0, theta_des=1.5)
-    laws = ApexLaws(cp, _apex(0))
-    c1 = laws.on_apex(_apex(1))
-    c2 = laws.on_apex(_apex(2))
-    c3 = laws.on_apex(_apex(3))
-    assert c1.r_vp == -0.3 and c1.theta_vp == 0.01
-    assert c2.r_vp == pytest.approx(-0.4) and c2.theta_vp == pytest.approx(0.06)
-    assert c3.r_vp == pytest.approx(-0.35) and c3.theta_vp == pytest.approx(0.01)
-    assert c3.vp_frame == L.FRAME_WORLD
+def test_controller_parameters_hold_no_step_index():
+    # the controller learns of a drop from the APEX event, never from a step number
+    names = {f.name: f.type for f in dataclasses.fields(ControllerParams)}
+    assert not [n for n, t in names.items() if t == "int" or "i_sd" in n or "step" in n]
+
+
+OFFSETS = dict(r_vp_offset=(-0.08, 0.03, -0.01), theta_vp_offset=(0.02, -0.01, 0.004),
+               theta_td_offset=(0.01, 0.002, -0.003))
+
+
+def _f(coef, dy):
+    u = -dy / 0.4
+    return coef[0] * u + coef[1] * u * abs(u) + coef[2] * u ** 3
+
+
+def test_offsets_fire_where_the_ground_changes_each_relative_to_its_steps_law_value():
+    # k_r = 0: the law's radius is |r_des|; its offsets relax by half per step (eq. 4a)
+    cp = ControllerParams(theta_td=1.2, r_vp=-0.3, theta_vp=0.01, k_theta_vp=1.0, theta_des=1.5,
+                          k_xdot0=0.1, xdot_des=5.0, **OFFSETS)
+    law = dataclasses.replace(cp, r_vp_offset=(0, 0, 0), theta_vp_offset=(0, 0, 0),
+                              theta_td_offset=(0, 0, 0))
+    ground = [0.0] * 4 + [-0.2] * 5 + [-0.25] * 4 + [-0.17]      # drops at 4, 9; step-up at 13
+    rng = random.Random(3)
+    apexes = [_apex(i, x_dot=5.0 + 0.01 * rng.uniform(-1, 1), mean_st=1.5 + 0.01 * rng.uniform(-1, 1),
+                    ground=g) for i, g in enumerate(ground)]
+    with_off, without = ApexLaws(cp, apexes[0]), ApexLaws(law, apexes[0])
+    r_expect = 0.3
+    for i in range(1, len(ground)):
+        a, b = with_off.on_apex(apexes[i]), without.on_apex(apexes[i])
+        dy = ground[i] - ground[i - 1]
+        # theta_td and theta_vp: exactly that step's law value plus f(dy), no memory of
+        # earlier offsets (eq. 3 integrates its offset-free value)
+        assert a.theta_td == pytest.approx(b.theta_td + _f(OFFSETS["theta_td_offset"], dy), abs=1e-15)
+        assert a.theta_vp == pytest.approx(b.theta_vp + _f(OFFSETS["theta_vp_offset"], dy), abs=1e-15)
+        # r_vp: the law's average of the radius commanded the step before, plus f(dy)
+        r_expect = 0.5 * (r_expect + 0.3) + _f(OFFSETS["r_vp_offset"], dy)
+        assert a.r_vp == pytest.approx(-r_expect, abs=1e-15)
+        assert (a.theta_td == b.theta_td and a.theta_vp == b.theta_vp) == (dy == 0.0)
+    # the two drops got offsets scaled by their own heights, the step-up the mirrored one
+    assert _f(OFFSETS["theta_vp_offset"], -0.05) != 0.0
+    assert _f(OFFSETS["r_vp_offset"], 0.08) == -_f(OFFSETS["r_vp_offset"], -0.08)
+
+
+def test_downhill_offsets_do_not_accumulate():
+    cp = ControllerParams(theta_td=1.2, r_vp=-0.3, theta_des=1.5, k_y=0.5, **OFFSETS)
+    law = dataclasses.replace(cp, r_vp_offset=(0, 0, 0), theta_vp_offset=(0, 0, 0),
+                              theta_td_offset=(0, 0, 0))
+    a, b = ApexLaws(cp, _apex(0)), ApexLaws(law, _apex(0))
+    for i in range(1, 60):        # a periodic downhill gait: apex and ground drop together
+        ap = _apex(i, y=1.0 - 0.1 * i, ground=-0.1 * i)
+        ca, cb = a.on_apex(ap), b.on_apex(ap)
+        assert ca.theta_td == pytest.approx(cb.theta_td + _f(OFFSETS["theta_td_offset"], -0.1), abs=1e-14)
+        assert ca.theta_vp == pytest.approx(cb.theta_vp + _f(OFFSETS["theta_vp_offset"], -0.1), abs=1e-15)
+    # r'_vp(dy) every step: 4a's average settles 2 r' from the law's radius, bounded
+    assert abs(ca.r_vp) == pytest.approx(0.3 + 2 * _f(OFFSETS["r_vp_offset"], -0.1), abs=1e-12)
+    assert cb.theta_td == 1.2
+
+
+def test_offset_function_form():
+    from tslip_vp.core.params import OFFSET_DROP_SCALE, offset_value
+    assert OFFSET_DROP_SCALE == 0.4
+    c = (0.3, -0.2, 0.1)
+    for dy in (-0.45, -0.4, -0.2, -0.05, 0.0, 0.03, 0.1):
+        assert offset_value(c, dy) == pytest.approx(_f(c, dy), abs=1e-15)
+    assert offset_value(c, -0.4) == pytest.approx(sum(c))
+    assert offset_value(c, 0.0) == 0.0

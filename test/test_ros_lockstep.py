@@ -10,8 +10,7 @@ from ros_harness import LEVEL, STEP_DOWN, Sim, assert_bit_equal, reference, scen
 
 @pytest.mark.parametrize("name,terrain,steps", [("level", LEVEL, 8), ("step_down", STEP_DOWN, 6)])
 def test_lockstep_equals_in_process_engine(tmp_path, name, terrain, steps):
-    path = scenario(tmp_path, name, n_steps=steps, terrain=terrain,
-                    controller={"i_sd": STEP_DOWN["i_sd"]} if name == "step_down" else None)
+    path = scenario(tmp_path, name, n_steps=steps, terrain=terrain)
     ref = reference(path)
     assert ref.summary.status == "completed" and ref.summary.steps == steps
     with Sim(tmp_path, path, f"lock_{name}") as sim:
@@ -28,8 +27,7 @@ def test_lockstep_equals_in_process_engine(tmp_path, name, terrain, steps):
 
 def test_two_namespaced_simulations_do_not_interfere(tmp_path):
     a = scenario(tmp_path, "a_level", n_steps=6, terrain=LEVEL)
-    b = scenario(tmp_path, "b_step", n_steps=6, terrain=STEP_DOWN,
-                 controller={"i_sd": STEP_DOWN["i_sd"]})
+    b = scenario(tmp_path, "b_step", n_steps=6, terrain=STEP_DOWN)
     ref_a, ref_b = reference(a), reference(b)
     # the second one on rclpy's SingleThreadedExecutor (the first on the EventsExecutor)
     single = {"transport.executor": "single"}

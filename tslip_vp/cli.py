@@ -108,8 +108,12 @@ def _cmd_reproduce(args) -> int:
     except KeyError as e:
         print(f"tslip-vp reproduce: {e.args[0]}", file=sys.stderr)
         return 2
-    rows = reproduce(Path(args.out), names, workers=args.workers, scheduler=args.scheduler,
-                     progress=lambda m: print(m, flush=True), figures=not args.no_figures)
+    rows, runs = reproduce(Path(args.out), names, workers=args.workers, scheduler=args.scheduler,
+                           progress=lambda m: print(m, flush=True))
+    if not args.no_figures:
+        from .analysis.paper_figures import all_figures
+        from .gait.sweep import PAPER
+        all_figures(rows, runs, Path(args.out), PAPER)
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
     print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "

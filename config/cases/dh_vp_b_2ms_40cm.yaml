@@ -59,10 +59,18 @@ controller:
     k_theta_bar: 0.03577071677004815
     k_r: 0.06245161494350236
     k_theta_vp: -0.01808352527234668
-    i_sd: -1
-    r_vp_offset: 0.0
-    theta_vp_offset: 0.0
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

@@ -59,10 +59,18 @@ controller:
     k_theta_bar: 0.03936478812032527
     k_r: 0.012207285053940671
     k_theta_vp: 0.08612285783022719
-    i_sd: -1
-    r_vp_offset: 0.0
-    theta_vp_offset: 0.0
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

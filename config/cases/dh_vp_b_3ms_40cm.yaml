@@ -59,10 +59,18 @@ controller:
     k_theta_bar: 0.08124841533314416
     k_r: 0.006730034842986646
     k_theta_vp: 0.03311829035614746
-    i_sd: -1
-    r_vp_offset: 0.0
-    theta_vp_offset: 0.0
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

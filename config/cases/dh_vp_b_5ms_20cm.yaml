@@ -59,10 +59,18 @@ controller:
     k_theta_bar: -0.0032873505484570147
     k_r: 0.0049392899853684365
     k_theta_vp: 0.12045493670809068
-    i_sd: -1
-    r_vp_offset: 0.0
-    theta_vp_offset: 0.0
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step

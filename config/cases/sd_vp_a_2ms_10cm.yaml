@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.1184268629263354
     k_r: 0.09179614245198897
     k_theta_vp: 0.09388381560002089
-    i_sd: 3
-    r_vp_offset: 0.0027446261462986685
-    theta_vp_offset: 0.07482256785915836
+    r_vp_offset:
+    - 0.010978504585194674
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.29929027143663345
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

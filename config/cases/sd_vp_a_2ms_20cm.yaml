@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.10045441576529049
     k_r: 0.1567026759149142
     k_theta_vp: 0.10786739644802464
-    i_sd: 3
-    r_vp_offset: -0.0418312376874922
-    theta_vp_offset: 0.05863465472106917
+    r_vp_offset:
+    - -0.08366247537498439
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.11726930944213836
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

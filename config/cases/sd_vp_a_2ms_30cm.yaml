@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.10526808502646764
     k_r: 0.13387282269040457
     k_theta_vp: 0.09236809060578215
-    i_sd: 3
-    r_vp_offset: -0.041234676631794115
-    theta_vp_offset: 0.04134976608068663
+    r_vp_offset:
+    - -0.05497956884239216
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0551330214409155
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.00037906836107858607
     k_r: 0.06552890889941221
     k_theta_vp: 0.08632503327764966
-    i_sd: 3
-    r_vp_offset: 0.025179285582170145
-    theta_vp_offset: -0.030952556480118947
+    r_vp_offset:
+    - 0.05035857116434029
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.061905112960237894
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

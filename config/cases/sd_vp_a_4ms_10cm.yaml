@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.04312834792703452
     k_r: 0.02588309978072755
     k_theta_vp: 0.14334467519205574
-    i_sd: 3
-    r_vp_offset: 0.01627881833482374
-    theta_vp_offset: -0.004886246966152676
+    r_vp_offset:
+    - 0.06511527333929495
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.019544987864610706
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.026761262861390904
     k_r: 0.02461620608891298
     k_theta_vp: 0.15111160019634612
-    i_sd: 3
-    r_vp_offset: 0.028812178946432475
-    theta_vp_offset: -0.0057845322337612606
+    r_vp_offset:
+    - 0.05762435789286495
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.011569064467522521
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

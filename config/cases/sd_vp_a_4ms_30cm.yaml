@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.03922967482017525
     k_r: 0.029624585819334172
     k_theta_vp: 0.15854500349990208
-    i_sd: 3
-    r_vp_offset: 0.05293018639529612
-    theta_vp_offset: -0.017751354164861195
+    r_vp_offset:
+    - 0.07057358186039484
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.02366847221981493
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

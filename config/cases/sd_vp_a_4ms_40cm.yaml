@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.06116290033022462
     k_r: 0.017018935764190057
     k_theta_vp: 0.13729132181594642
-    i_sd: 3
-    r_vp_offset: 0.06354140082860153
-    theta_vp_offset: -0.01129911118487076
+    r_vp_offset:
+    - 0.06354140082860153
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.01129911118487076
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -73,7 +82,7 @@ tuning:
     max_generations: 40
     cost: 0.8561540791608733
     recovered: true
-    steps_to_recover: 39
+    steps_to_recover: 41
     rho_linear: 0.9476734884168002
     tslip_vp: 0.1.0
     git_revision: 2da109f87d244b960c7127846216959e2979cf26
@@ -83,3 +92,6 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'
+    steps_to_recover_as_tuned: 39

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.03840824831063021
     k_r: 0.031044851899520737
     k_theta_vp: 0.0626293339761253
-    i_sd: 3
-    r_vp_offset: -0.132383231418746
-    theta_vp_offset: 0.006692630311318587
+    r_vp_offset:
+    - -0.529532925674984
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.026770521245274348
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.0022624378388849983
     k_r: 0.06546738886121452
     k_theta_vp: 0.061706431178129954
-    i_sd: 3
-    r_vp_offset: -0.1300873852556955
-    theta_vp_offset: -0.02338809788648997
+    r_vp_offset:
+    - -0.173449847007594
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.03118413051531996
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.021102959085009403
     k_r: 0.08496995024555597
     k_theta_vp: 0.08506357888431178
-    i_sd: 3
-    r_vp_offset: -0.12050029614392857
-    theta_vp_offset: -0.030086998085487062
+    r_vp_offset:
+    - -0.12050029614392857
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.030086998085487062
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,10 +52,18 @@ controller:
     k_theta_bar: 0.06343788581961639
     k_r: 0.08590334749709047
     k_theta_vp: -0.01319015665885471
-    i_sd: 3
-    r_vp_offset: -0.12639796597073527
-    theta_vp_offset: -0.005148143058941583
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - -0.25279593194147054
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.010296286117883167
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -84,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,10 +52,18 @@ controller:
     k_theta_bar: 0.09803713710214292
     k_r: 0.01937241375318732
     k_theta_vp: 0.021904918843373936
-    i_sd: 3
-    r_vp_offset: -0.004863366933678572
-    theta_vp_offset: 0.02826061981261822
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - -0.0064844892449047635
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0376808264168243
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -84,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.0516320525174294
     k_r: 0.09768508194712969
     k_theta_vp: 0.13009342566993642
-    i_sd: 3
-    r_vp_offset: -0.020069544492143643
-    theta_vp_offset: -0.020701054982772315
+    r_vp_offset:
+    - -0.04013908898428729
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.04140210996554463
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

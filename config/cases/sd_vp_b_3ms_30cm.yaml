@@ -52,9 +52,18 @@ controller:
     k_theta_bar: -0.06490038265771493
     k_r: 0.09955575688193367
     k_theta_vp: 0.05813059523652554
-    i_sd: 3
-    r_vp_offset: 0.007905494431343642
-    theta_vp_offset: -0.030411148474850647
+    r_vp_offset:
+    - 0.010540659241791523
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.04054819796646753
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

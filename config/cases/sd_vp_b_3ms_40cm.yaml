@@ -52,10 +52,18 @@ controller:
     k_theta_bar: 0.014954911273588872
     k_r: 0.01762792529498335
     k_theta_vp: 0.06409264857343873
-    i_sd: 3
-    r_vp_offset: -0.11466262150274875
-    theta_vp_offset: -0.009617526565896897
-    theta_td_offset: 0.0
+    r_vp_offset:
+    - -0.11466262150274875
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.009617526565896897
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -84,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

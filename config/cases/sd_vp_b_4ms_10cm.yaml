@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.09609414612503979
     k_r: 0.01035861236101138
     k_theta_vp: 0.07617370789867896
-    i_sd: 3
-    r_vp_offset: -0.04613245455833833
-    theta_vp_offset: 0.004034864408046076
+    r_vp_offset:
+    - -0.18452981823335332
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.016139457632184304
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.08786643871989905
     k_r: 0.01208093011320446
     k_theta_vp: 0.09048157202126705
-    i_sd: 3
-    r_vp_offset: -0.051367232410931385
-    theta_vp_offset: 0.0002787185050650101
+    r_vp_offset:
+    - -0.10273446482186277
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.0005574370101300202
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

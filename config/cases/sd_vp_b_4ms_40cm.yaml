@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.08257624159934074
     k_r: 0.002061160661219269
     k_theta_vp: 0.08225162746587635
-    i_sd: 3
-    r_vp_offset: -0.05469722836732754
-    theta_vp_offset: -0.0018502829163708592
+    r_vp_offset:
+    - -0.05469722836732754
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - -0.0018502829163708592
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.06793385039800369
     k_r: 0.06691431986319862
     k_theta_vp: 0.01786613258592092
-    i_sd: 3
-    r_vp_offset: -0.05995506654513629
-    theta_vp_offset: 0.0025908548029674352
+    r_vp_offset:
+    - -0.23982026618054517
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.010363419211869741
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.06640385947823636
     k_r: 0.06033383642601848
     k_theta_vp: 0.023390140603430348
-    i_sd: 3
-    r_vp_offset: -0.061013634445542385
-    theta_vp_offset: 0.0037446614581164
+    r_vp_offset:
+    - -0.12202726889108478
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.007489322916232801
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.06165553163603995
     k_r: 0.0660091259809878
     k_theta_vp: 0.03385553117447358
-    i_sd: 3
-    r_vp_offset: -0.06724717004308552
-    theta_vp_offset: 0.007395027762410204
+    r_vp_offset:
+    - -0.08966289339078069
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.00986003701654694
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

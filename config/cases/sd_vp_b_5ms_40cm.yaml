@@ -52,9 +52,18 @@ controller:
     k_theta_bar: 0.06896259977881403
     k_r: 0.07137388864795086
     k_theta_vp: 0.05422121660336308
-    i_sd: 3
-    r_vp_offset: -0.09433861803570884
-    theta_vp_offset: 0.006848352735789214
+    r_vp_offset:
+    - -0.09433861803570885
+    - 0.0
+    - 0.0
+    theta_vp_offset:
+    - 0.006848352735789214
+    - 0.0
+    - 0.0
+    theta_td_offset:
+    - 0.0
+    - 0.0
+    - 0.0
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
@@ -83,3 +92,5 @@ tuning:
     scipy: 1.17.1
     cma: 4.6.0
     gaits: config/gaits.yaml
+    offsets: 'tuned as r''_vp, theta''_vp at the case''s drop (apex 3 only); re-expressed
+      as functions proportional to the perceived drop: a1 = offset * 0.4 m / drop'

@@ -6,11 +6,10 @@ engine both use this class. Readings of the paper: CONVENTIONS.md.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
-from .params import ControllerParams
+from .params import ControllerParams, offset_value
 
 
 @dataclass(frozen=True)
@@ -38,59 +37,65 @@ class Command:
 
 
 class ApexLaws:
+    """Eq. 3 integrates theta_td from its own (offset-free) value; eq. 4a averages r_vp
+    from the radius in force over the last step; eq. 4b has no memory. The step offsets
+    are functions of the ground change perceived at this apex, added to this step's law
+    values: theta_td's and theta_vp's act on this step only, r_vp's then relaxes through
+    4a's average (halving every step), as in the paper. None accumulates (CONVENTIONS.md)."""
+
     def __init__(self, cp: ControllerParams, apex0: ApexInfo):
         """apex0: the initial apex (t = 0); its pitch rate is the reference of eq. 4a."""
         self.cp = cp
         self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame)
+        self._theta_td = cp.theta_td        # eq. 3's state: the law's value without offsets
         self._prev = apex0
         self._ground_before_prev = apex0.ground
         self._theta_dot0 = apex0.theta_dot
+
+    def perceived_drop(self, a: ApexInfo) -> float:
+        """The ground change the controller perceives at apex i: the ground of step i (in
+        the APEX event) minus that of step i-1 (< 0: a drop)."""
+        return a.ground - self._prev.ground
 
     def _height_change(self, a: ApexInfo) -> float:
         p = self._prev
         ref = self.cp.ky_reference
         if ref == "world":
             return a.y - p.y
+        if ref == "signed":          # eq. 3 literally, dy_GND signed (< 0 for a drop)
+            return (a.y - p.y) + (a.ground - p.ground)
         if ref == "ground_last":     # height above the ground the robot last stood on
             return (a.y - p.ground) - (p.y - self._ground_before_prev)
         return (a.y - a.ground) - (p.y - p.ground)   # above the ground of the coming step
 
     def on_apex(self, a: ApexInfo) -> Command:
         cp, c = self.cp, self.command
+        dy = self.perceived_drop(a)
         mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
-        theta_td = (c.theta_td
-                    + cp.k_y * self._height_change(a)
-                    + cp.k_xdot0 * (cp.xdot_des - a.x_dot)
-                    + cp.k_xdot * (a.x_dot - self._prev.x_dot)
-                    + cp.k_theta * abs(cp.theta_des - a.theta)
-                    + cp.k_theta_bar * (cp.theta_des - mean_bar))
+        self._theta_td = (self._theta_td
+                          + cp.k_y * self._height_change(a)
+                          + cp.k_xdot0 * (cp.xdot_des - a.x_dot)
+                          + cp.k_xdot * (a.x_dot - self._prev.x_dot)
+                          + cp.k_theta * abs(cp.theta_des - a.theta)
+                          + cp.k_theta_bar * (cp.theta_des - mean_bar))
+        theta_td = self._theta_td + offset_value(cp.theta_td_offset, dy)
 
+        # the offsets are exactly zero where the ground does not change
         d_rate = abs(a.theta_dot_takeoff - self._theta_dot0)
         if cp.r_vp_law == "magnitude":
-            # max(0, .) acts on the radius magnitude; the side (above/below) is kept
-            sign = math.copysign(1.0, cp.r_vp)
-            if a.step == cp.i_sd:
-                mag = abs(c.r_vp) + cp.r_vp_offset
-            else:
-                mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - cp.k_r * d_rate))
-            r_vp = sign * mag
+            # max(0, .) acts on the radius magnitude; the side (above/below) is kept; an
+            # offset larger than the magnitude moves the VP across the CoM, as 4a's sum would
+            mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - cp.k_r * d_rate))
+            r_vp = math.copysign(1.0, cp.r_vp) * (mag + offset_value(cp.r_vp_offset, dy))
         else:
-            if a.step == cp.i_sd:
-                r_vp = c.r_vp + cp.r_vp_offset
-            else:
-                r_vp = 0.5 * (c.r_vp + max(0.0, cp.r_vp - cp.k_r * d_rate))
+            r_vp = (0.5 * (c.r_vp + max(0.0, cp.r_vp - cp.k_r * d_rate))
+                    + offset_value(cp.r_vp_offset, dy))
 
         mean_vp = a.mean_theta_stance if cp.theta_vp_window == "stance" else a.mean_theta_step
-        if a.step == cp.i_sd:
-            theta_vp = c.theta_vp + cp.theta_vp_offset
-        else:
-            theta_vp = cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
+        theta_vp = (cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
+                    + offset_value(cp.theta_vp_offset, dy))
 
         self._ground_before_prev = self._prev.ground
         self._prev = a
         self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame)
-        if a.step == cp.i_sd and cp.theta_td_offset:
-            # extension: the step-down step alone lands at an offset angle; the
-            # leg-angle law goes on from its own value
-            return dataclasses.replace(self.command, theta_td=theta_td + cp.theta_td_offset)
         return self.command

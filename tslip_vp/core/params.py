@@ -106,6 +106,29 @@ class ApexState:
             _check(f_.name, getattr(self, f_.name))
 
 
+# the drop at which the offset functions' variable u is 1: the paper's largest step
+OFFSET_DROP_SCALE = 0.4     # [m]
+OFFSETS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset")
+
+
+def _coefficients(name, value) -> Tuple[float, float, float]:
+    """Three finite coefficients of an offset function, as a tuple of floats."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
+        raise ParameterError(f"parameter '{name}' = {value!r} must be a list of three "
+                             "coefficients [a1, a2, a3]")
+    for j, v in enumerate(value):
+        _check(f"{name}[{j}]", v)
+    return tuple(float(v) for v in value)
+
+
+def offset_value(coefficients, dy: float) -> float:
+    """An offset function at the perceived ground change dy (< 0: a drop):
+    a1 u + a2 u |u| + a3 u^3 with u = -dy / OFFSET_DROP_SCALE. Odd in dy, zero at dy = 0."""
+    a1, a2, a3 = coefficients
+    u = -dy / OFFSET_DROP_SCALE
+    return a1 * u + a2 * u * abs(u) + a3 * u * u * u
+
+
 @dataclass(frozen=True)
 class ControllerParams:
     """VP control: the apex laws (eqs. 3, 4a, 4b) and the VP hip law (eq. 1).
@@ -128,13 +151,15 @@ class ControllerParams:
     k_theta_bar: float = 0.0         # [1]
     k_r: float = 0.0                 # k_rVP [m s/rad]
     k_theta_vp: float = 0.0          # [1]
-    i_sd: int = -1                   # step index of the step-down step (-1: none)
-    r_vp_offset: float = 0.0         # r'_vp added to |r_vp| at apex i_sd [m]
-    theta_vp_offset: float = 0.0     # theta'_vp added to theta_vp at apex i_sd [rad]
-    # extension beyond the paper (off by default): theta_td offset for step i_sd only [rad]
-    theta_td_offset: float = 0.0
+    # step offsets (paper III-C, r'_vp and theta'_vp; theta_td's is an extension): closed-form
+    # functions of the ground change dy the controller perceives at an apex, each the three
+    # coefficients (a1, a2, a3) of  a1 u + a2 u |u| + a3 u^3,  u = -dy / OFFSET_DROP_SCALE
+    # (u = 1 for a 40 cm drop). Added to that step's nominal law value (CONVENTIONS.md).
+    r_vp_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)      # on |r_vp| [m]
+    theta_vp_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad]
+    theta_td_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad]
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
-    ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world'
+    ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world' | 'signed'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
     theta_bar_window: str = "step"      # k_theta_bar mean over: 'step' (apex-apex) | 'stance'
     theta_vp_window: str = "stance"     # VP-angle law mean over: 'stance' | 'step'
@@ -142,14 +167,15 @@ class ControllerParams:
     def __post_init__(self):
         _check("vp_type", self.vp_type, choices={"vp_a", "vp_b"})
         for n in ("r_vp", "theta_vp", "theta_td", "xdot_des", "theta_des", "k_y", "k_xdot0",
-                  "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp", "r_vp_offset",
-                  "theta_vp_offset", "theta_td_offset"):
+                  "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp"):
             _check(n, getattr(self, n))
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
-        _check("i_sd", self.i_sd, integer=True, lo=-1)
+        for n in OFFSETS:
+            object.__setattr__(self, n, _coefficients(n, getattr(self, n)))
         if self.r_vp == 0.0:
             raise ParameterError("parameter 'r_vp' = 0.0: the VP must not sit on the CoM")
-        _check("ky_reference", self.ky_reference, choices={"ground_next", "ground_last", "world"})
+        _check("ky_reference", self.ky_reference, choices={"ground_next", "ground_last", "world",
+                                                           "signed"})
         _check("r_vp_law", self.r_vp_law, choices={"magnitude", "literal"})
         _check("theta_bar_window", self.theta_bar_window, choices={"step", "stance"})
         _check("theta_vp_window", self.theta_vp_window, choices={"step", "stance"})
@@ -216,5 +242,5 @@ def from_mapping(cls, data: dict, where: str = ""):
 
 
 __all__ = ["ParameterError", "ModelParams", "SimParams", "ApexState", "ControllerParams",
-           "DampingSchedule",
+           "DampingSchedule", "OFFSET_DROP_SCALE", "OFFSETS", "offset_value",
            "pack_params", "from_mapping", "asdict", "replace"]

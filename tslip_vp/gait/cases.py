@@ -1,7 +1,8 @@
 """The paper's cases: 32 single step-downs and 16 downhill runs, as scenarios.
 
 A case starts on its level gait (config/gaits.yaml). Step-down: the ground
-drops by h at step I_SD (the controller's offsets act at that apex). Downhill:
+drops by h at step I_SD; the controller perceives it at that apex (the APEX
+event carries the new ground) and adds its step offsets there. Downhill:
 from step I_SD on the ground drops by h at every apex and the leg damping
 ramps from the level value to the downhill gait's over RAMP_STEPS steps.
 
@@ -20,8 +21,8 @@ import numpy as np
 
 from ..core.engine import Engine, Scenario
 from ..core.metrics import StepResult
-from ..core.params import (ApexState, ControllerParams, DampingSchedule, ModelParams,
-                           SimParams)
+from ..core.params import (OFFSET_DROP_SCALE, OFFSETS, ApexState, ControllerParams,
+                           DampingSchedule, ModelParams, SimParams)
 from ..core.terrain import Terrain
 from .library import DROPS, R_VP, SPEEDS, gait_key
 
@@ -32,6 +33,8 @@ RAMP_STEPS = 5              # downhill: damping ramp length
 SPEED_TOL = 0.01            # relative
 PITCH_TOL = math.radians(1.0)
 
+# a case's gains; the offsets are tuned as their value at the case's drop (the paper's
+# r'_vp, theta'_vp) and shipped as offset functions proportional to the perceived drop
 STEP_DOWN_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp",
                    "r_vp_offset", "theta_vp_offset")
 DOWNHILL_GAINS = STEP_DOWN_GAINS[:7]
@@ -97,6 +100,12 @@ def target_record(case: Case, lib: dict) -> dict:
     return rec
 
 
+def offset_function(value: float, drop: float) -> tuple:
+    """The offset function (coefficients) proportional to the perceived drop that equals
+    `value` at a drop of `drop` metres (> 0)."""
+    return (value * OFFSET_DROP_SCALE / drop, 0.0, 0.0)
+
+
 def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> ControllerParams:
     lv = level_record(case, lib)
     theta_des = lv["mean_theta_step"]
@@ -105,11 +114,11 @@ def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> Controller
     theta_vp_des = lv["theta_vp"] - k_tvp * (theta_des - lv["mean_theta_stance"])
     # the radius of the gait the run settles on (downhill at 3 m/s, 40 cm: -0.25 m)
     r_vp = target_record(case, lib)["r_vp"]
+    laws = {k: float(v) for k, v in gains.items() if k != "c_boost" and k not in OFFSETS}
+    offsets = {k: offset_function(float(gains[k]), case.height) for k in OFFSETS if k in gains}
     return ControllerParams(
         vp_type=case.vp_type, r_vp=r_vp, theta_vp=theta_vp_des,
-        theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des,
-        i_sd=I_SD if case.kind == "step_down" else -1,
-        **{k: float(v) for k, v in gains.items() if k != "c_boost"})
+        theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des, **laws, **offsets)
 
 
 def scenario_for(case: Case, lib: dict, gains: Dict[str, float],

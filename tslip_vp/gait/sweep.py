@@ -3,7 +3,8 @@
 Each case's parameter file (config/cases/<case>.yaml, what the nodes load) is
 simulated with the sampled hip law; runs go to a local process pool or, given a
 scheduler address, to a Dask cluster: the same function either way, so the
-table is the same. The table (Markdown + CSV) and figures go to `out`.
+table is the same. The table (Markdown + CSV) goes to `out`; the figures are drawn
+from the returned rows by analysis/paper_figures.py (gait/ never imports analysis/).
 """
 from __future__ import annotations
 
@@ -158,14 +159,12 @@ def write_table(rows: List[dict], out: Path) -> None:
 
 
 def reproduce(out: Path, case_names: Optional[Sequence[str]] = None, workers: Optional[int] = None,
-              scheduler: Optional[str] = None, progress=print, figures: bool = True) -> List[dict]:
-    """Run both sweeps, write the table (Markdown, CSV) and the figures; return the rows."""
+              scheduler: Optional[str] = None, progress=print):
+    """Run both sweeps and write the table (Markdown, CSV); return (rows, runs by case).
+    The figures are analysis/paper_figures.py's, drawn from these."""
     from .cases import case_by_name
     names = list(case_names or [c.name for c in all_cases()])
     runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress)
     rows = [row_of(case_by_name(r["case"]), r) for r in runs]
     write_table(rows, Path(out))
-    if figures:
-        from ..analysis.paper_figures import all_figures
-        all_figures(rows, {r["case"]: r for r in runs}, Path(out), PAPER)
-    return rows
+    return rows, {r["case"]: r for r in runs}
