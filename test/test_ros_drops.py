@@ -79,6 +79,13 @@ def test_a_drop_only_the_terrain_knows_gets_its_offsets_over_dds(tmp_path):
     for i in range(DROP_STEP):
         assert (by_step[i].r_vp, by_step[i].theta_vp) == (law[i].r_vp, law[i].theta_vp)
     assert m.r_vp != law[DROP_STEP].r_vp and m.theta_vp != law[DROP_STEP].theta_vp
+    # eq. 4b by hand at every apex: the theta_vp offset at the drop's apex and at no other
+    res = {r.step: r for r in ref.results}
+    for i in range(1, n_steps):
+        dy_i = heights[min(i, len(heights) - 1)] - heights[min(i - 1, len(heights) - 1)]
+        law_vp = cp.theta_vp + cp.k_theta_vp * (cp.theta_des - res[i - 1].mean_theta_stance)
+        assert by_step[i].theta_vp == pytest.approx(
+            law_vp + offset_value(cp.theta_vp_offset, dy_i), abs=1e-15), i
     # ... scaled by the perceived height: 15 cm gets 3/4 of the offset tuned at 20 cm
     a1 = cp.r_vp_offset[0]
     assert abs(m.r_vp) - abs(law[DROP_STEP].r_vp) == pytest.approx(a1 * 0.15 / 0.4, abs=1e-15)
