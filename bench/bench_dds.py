@@ -12,9 +12,14 @@
    subscribes /clock too) answers every State with a HipTorqueCommand and every
    APEX with a TouchdownCommand; the next tick starts when the answers are in.
    Same types, sizes, counts, QoS and executor; no physics, no conversions.
+   object ping-pong: message objects (rclpy serializes them);
+   bytes ping-pong: the plant side publishes the same messages as CDR bytes
+   encoded before the run, the controller side takes raw bytes, decodes the
+   State with tslip_vp.ros.cdr and answers with encoded bytes (what the nodes do).
 
-Both run in the same invocation, alternating, --repeat times; the best of
-each is compared (ratio = lockstep / ping-pong, target >= 0.8).
+All three run in the same invocation, alternating, --repeat times. Targets
+(issue 11): lockstep >= 1.2x the object ping-pong (stretch 1.5x) and >= 0.9x
+the bytes ping-pong.
 """
 from __future__ import annotations
 
@@ -60,20 +65,61 @@ def _messages(scenario_path):
     return ticks, rate
 
 
+class Spinner:
+    """The receive loop of a ping-pong role: rclpy's executor (--executor), or with
+    --bytes the nodes' own loop (tslip_vp.ros.takeloop: raw takes from one wait set)."""
+
+    def __init__(self, node, args):
+        self.node, self.take = node, args.bytes
+        if self.take:
+            from tslip_vp.ros.takeloop import TakeLoop
+            self.loop = TakeLoop(node)
+        else:
+            from tslip_vp.ros.common import make_executor
+            self.ex = make_executor(args.executor)
+            self.ex.add_node(node)
+
+    def subscribe(self, msg_type, topic, callback, qos, raw):
+        if self.take:
+            return self.loop.subscribe(msg_type, topic, qos, lambda data, info: callback(data),
+                                       raw=raw)
+        return self.node.create_subscription(msg_type, topic, callback, qos, raw=raw)
+
+    def spin_once(self, timeout_sec):
+        if self.take:
+            self.loop.spin_once(timeout_sec)
+        else:
+            self.ex.spin_once(timeout_sec=timeout_sec)
+
+    def shutdown(self):
+        if self.take:
+            self.loop.destroy()
+        else:
+            self.ex.shutdown()
+
+
 def role_ping(args):
     import rclpy
+    from tslip_vp.ros import cdr
     from rclpy.node import Node
     from rosgraph_msgs.msg import Clock
     from tslip_vp_msgs.msg import (ContactEvent, HipTorqueCommand, State, StepSummary,
                                    TouchdownCommand)
     from tslip_vp.ros import topics as T
-    from tslip_vp.ros.common import make_executor
     from tslip_vp.ros.convert import tick_stamp
     ticks, rate = _messages(args.scenario)
+    raw = args.bytes
+    if raw:     # the same messages as CDR bytes, encoded before the run (publish_raw)
+        enc = lambda m: cdr.codec(type(m)).encode(m)
+        ticks = [([enc(c) for c in cs], [enc(s) for s in ss], enc(st), apex)
+                 for cs, ss, st, apex in ticks]
+        clock_codec = cdr.codec(Clock)
+        hip_tick = cdr.codec(HipTorqueCommand).index("tick")
+        td_tick = cdr.codec(TouchdownCommand).index("tick")
+        unpack_hip, unpack_td = cdr.codec(HipTorqueCommand).unpack, cdr.codec(TouchdownCommand).unpack
     rclpy.init()
     node = Node("plant")
-    ex = make_executor(args.executor)
-    ex.add_node(node)
+    ex = Spinner(node, args)
     pub_clock = node.create_publisher(Clock, T.CLOCK, T.CLOCK_QOS)
     pub_state = node.create_publisher(State, T.STATE, T.STREAM_QOS)
     pub_contact = node.create_publisher(ContactEvent, T.CONTACT, T.STREAM_QOS)
@@ -89,7 +135,8 @@ def role_ping(args):
         for s in summaries:
             pub_summary.publish(s)
         tick_stamp(clock.clock, k, rate)
-        pub_clock.publish(clock)
+        pub_clock.publish(clock_codec.pack((clock.clock.sec, clock.clock.nanosec)) if raw
+                          else clock)
         pub_state.publish(state)
 
     def maybe_next():
@@ -103,15 +150,15 @@ def role_ping(args):
             send(k + 1)
 
     def on_hip(m):
-        got["hip"] = m.tick
+        got["hip"] = unpack_hip(m)[hip_tick] if raw else m.tick
         maybe_next()
 
     def on_td(m):
-        got["td"] = m.tick
+        got["td"] = unpack_td(m)[td_tick] if raw else m.tick
         maybe_next()
 
-    sub_hip = node.create_subscription(HipTorqueCommand, T.HIP_TORQUE, on_hip, T.COMMAND_QOS)
-    sub_td = node.create_subscription(TouchdownCommand, T.TOUCHDOWN, on_td, T.COMMAND_QOS)
+    sub_hip = ex.subscribe(HipTorqueCommand, T.HIP_TORQUE, on_hip, T.COMMAND_QOS, raw)
+    sub_td = ex.subscribe(TouchdownCommand, T.TOUCHDOWN, on_td, T.COMMAND_QOS, raw)
     while (pub_state.get_subscription_count() < 1 or pub_contact.get_subscription_count() < 1
            or sub_hip.get_publisher_count() < 1 or sub_td.get_publisher_count() < 1):
         ex.spin_once(timeout_sec=0.05)
@@ -134,37 +181,63 @@ def role_pong(args):
     from rclpy.parameter import Parameter
     from tslip_vp_msgs.msg import ContactEvent, HipTorqueCommand, State, TouchdownCommand
     from tslip_vp.ros import topics as T
-    from tslip_vp.ros.common import make_executor
     rclpy.init()
     node = Node("controller", parameter_overrides=[Parameter("use_sim_time", value=True)])
-    ex = make_executor(args.executor)
-    ex.add_node(node)
+    ex = Spinner(node, args)
     pub_hip = node.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
     pub_td = node.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
     hip, td = HipTorqueCommand(), TouchdownCommand()
     td.theta_td, td.r_vp, td.vp_frame = 1.17, -0.3, 1
     st = {"last": time.monotonic(), "started": False, "c0": 0.0, "c1": 0.0}
 
+    raw = args.bytes
+    if raw:     # take CDR bytes, decode them, answer with encoded bytes (publish_raw)
+        from tslip_vp.ros import cdr
+        cs, cc = cdr.codec(State), cdr.codec(ContactEvent)
+        ch, ct = cdr.codec(HipTorqueCommand), cdr.codec(TouchdownCommand)
+        i_tick, i_tau, i_ctype = cs.index("tick"), cs.index("hip_torque"), cc.index("type")
+        i_ctick, i_cstep = cc.index("tick"), cc.index("step")
+        i_csec, i_cnsec = cc.index("header.stamp.sec"), cc.index("header.stamp.nanosec")
+        tdv = list(ct.from_msg(td))
+
+    def send_td(sec, nsec, tick, step):
+        if raw:
+            tdv[ct.index("header.stamp.sec")], tdv[ct.index("header.stamp.nanosec")] = sec, nsec
+            tdv[ct.index("tick")], tdv[ct.index("step")] = tick, step
+            pub_td.publish(ct.pack(tdv))
+        else:
+            td.header.stamp.sec, td.header.stamp.nanosec = sec, nsec
+            td.tick, td.step = tick, step
+            pub_td.publish(td)
+
     def on_state(m):
         if not st["started"]:
             st["c0"] = time.process_time()
-        hip.header.stamp = m.header.stamp
-        hip.tick = m.tick
-        hip.torque = m.hip_torque
-        if m.tick == 0:        # tick 0 gets the step-0 touch-down command too
-            td.tick, td.step = 0, 0
-            pub_td.publish(td)
-        pub_hip.publish(hip)
+        if raw:
+            v = cs.unpack(m)
+            tick = v[i_tick]
+            if tick == 0:      # tick 0 gets the step-0 touch-down command too
+                send_td(v[0], v[1], 0, 0)
+            pub_hip.publish(ch.pack((v[0], v[1], "", 0, 0, tick, v[i_tau])))
+        else:
+            hip.header.stamp = m.header.stamp
+            hip.tick = m.tick
+            hip.torque = m.hip_torque
+            if m.tick == 0:
+                send_td(m.header.stamp.sec, m.header.stamp.nanosec, 0, 0)
+            pub_hip.publish(hip)
         st["last"], st["started"], st["c1"] = time.monotonic(), True, time.process_time()
 
     def on_contact(m):
-        if m.type == ContactEvent.APEX:
-            td.header.stamp = m.header.stamp
-            td.tick, td.step = m.tick, m.step
-            pub_td.publish(td)
+        if raw:
+            v = cc.unpack(m)
+            if v[i_ctype] == ContactEvent.APEX:
+                send_td(v[i_csec], v[i_cnsec], v[i_ctick], v[i_cstep])
+        elif m.type == ContactEvent.APEX:
+            send_td(m.header.stamp.sec, m.header.stamp.nanosec, m.tick, m.step)
 
-    node.create_subscription(State, T.STATE, on_state, T.STREAM_QOS)
-    node.create_subscription(ContactEvent, T.CONTACT, on_contact, T.STREAM_QOS)
+    ex.subscribe(State, T.STATE, on_state, T.STREAM_QOS, raw)
+    ex.subscribe(ContactEvent, T.CONTACT, on_contact, T.STREAM_QOS, raw)
     t0 = time.monotonic()
     while True:
         ex.spin_once(timeout_sec=0.1)
@@ -209,11 +282,11 @@ def _cpu_from_log(text):
     return float(m[-1]) if m else float("nan")
 
 
-def run_pingpong(scenario_path, executor, env):
+def run_pingpong(scenario_path, executor, env, raw=False):
     import subprocess
     from tslip_vp.ros.launch import NodeProcess, stop_all
     base = [sys.executable, str(Path(__file__).resolve()), "--scenario", str(scenario_path),
-            "--executor", executor, "--role"]
+            "--executor", executor] + (["--bytes"] if raw else []) + ["--role"]
     pong = NodeProcess("pong", base + ["pong"], env=env, stdout=subprocess.PIPE,
                        stderr=subprocess_devnull())
     ping = NodeProcess("ping", base + ["ping"], env=env, stdout=subprocess.PIPE,
@@ -239,6 +312,7 @@ def main():
     ap.add_argument("--executor", choices=["events", "single"], default="events")
     ap.add_argument("--role", choices=["ping", "pong"])
     ap.add_argument("--scenario")
+    ap.add_argument("--bytes", action="store_true", help="ping-pong roles: CDR bytes (raw)")
     args = ap.parse_args()
     if args.role == "ping":
         return role_ping(args)
@@ -257,33 +331,34 @@ def main():
                                            "ROS_LOG_DIR")})
     sc = load_scenario(REPO / "config" / "default.yaml")
     path = write_scenario(dataclasses.replace(sc, n_steps=args.steps), Path(tmp) / "bench.yaml")
-    lock, pp, cpu_l, cpu_p = [], [], [], []
+    kinds = ("lockstep", "object ping-pong", "bytes ping-pong")
+    rate = {k: [] for k in kinds}
+    cpu = {k: [] for k in kinds}
     for i in range(args.repeat):
-        t, w, cl = run_lockstep(path, tmp, args.executor, env)
-        lock.append(t / w)
-        t2, w2, cp = run_pingpong(path, args.executor, env)
-        pp.append(t2 / w2)
-        cpu_l.append({n: 1e6 * v / t for n, v in cl.items()})
-        cpu_p.append({n: 1e6 * v / t2 for n, v in cp.items()})
-        print(f"run {i + 1}: lockstep {t} ticks in {w:.3f} s = {t / w:7.0f} ticks/s "
-              f"(cpu/tick: plant {cpu_l[-1]['plant']:.0f} us, controller "
-              f"{cpu_l[-1]['controller']:.0f} us)   ping-pong {t2} rounds in {w2:.3f} s = "
-              f"{t2 / w2:7.0f} round trips/s (cpu/round: ping {cpu_p[-1]['plant']:.0f} us, "
-              f"pong {cpu_p[-1]['controller']:.0f} us)", flush=True)
-    best_l, best_p = max(lock), max(pp)
-    med = lambda rows, n: statistics.median(r[n] for r in rows)
+        line = []
+        for kind in kinds:
+            if kind == "lockstep":
+                t, w, c = run_lockstep(path, tmp, args.executor, env)
+            else:
+                t, w, c = run_pingpong(path, args.executor, env, raw=kind.startswith("bytes"))
+            rate[kind].append(t / w)
+            cpu[kind].append({n: 1e6 * v / t for n, v in c.items()})
+            line.append(f"{kind} {t} ticks in {w:.3f} s = {t / w:5.0f}/s (cpu/tick "
+                        f"{cpu[kind][-1]['plant']:.0f} + {cpu[kind][-1]['controller']:.0f} us)")
+        print(f"run {i + 1}: " + ";  ".join(line), flush=True)
+    med = statistics.median
+    load = os.getloadavg()
     print(f"\nexecutor {args.executor}, {args.steps} steps of the default scenario, "
-          f"{os.cpu_count()} cores")
-    print(f"wall per tick (median): lockstep {1e6 / statistics.median(lock):.0f} us, "
-          f"ping-pong {1e6 / statistics.median(pp):.0f} us")
-    print(f"cpu per tick (median): plant {med(cpu_l, 'plant'):.0f} us vs ping "
-          f"{med(cpu_p, 'plant'):.0f} us; controller {med(cpu_l, 'controller'):.0f} us vs pong "
-          f"{med(cpu_p, 'controller'):.0f} us")
-    print(f"lockstep over DDS : best {best_l:7.0f} ticks/s   (median {statistics.median(lock):7.0f})")
-    print(f"raw rclpy ping-pong: best {best_p:7.0f} round trips/s (median {statistics.median(pp):7.0f})")
-    print(f"ratio lockstep / ping-pong: {best_l / best_p:.2f} (best), "
-          f"{statistics.median(lock) / statistics.median(pp):.2f} (median); target >= 0.8")
-
+          f"{os.cpu_count()} cores, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}")
+    for kind in kinds:
+        print(f"{kind:17s}: best {max(rate[kind]):6.0f}/s, median {med(rate[kind]):6.0f}/s "
+              f"({1e6 / med(rate[kind]):4.0f} us/tick); cpu/tick (median): plant side "
+              f"{med(r['plant'] for r in cpu[kind]):4.0f} us, controller side "
+              f"{med(r['controller'] for r in cpu[kind]):4.0f} us")
+    best, mid = {k: max(v) for k, v in rate.items()}, {k: med(v) for k, v in rate.items()}
+    for base, target in (("object ping-pong", "1.2 (stretch 1.5)"), ("bytes ping-pong", "0.9")):
+        print(f"ratio lockstep / {base}: {best['lockstep'] / best[base]:.2f} (best), "
+              f"{mid['lockstep'] / mid[base]:.2f} (median); target >= {target}")
 
 if __name__ == "__main__":
     sys.exit(main())
