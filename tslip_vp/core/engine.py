@@ -29,6 +29,11 @@ class CommandRefused(ValueError):
     """A command the plant will not integrate (NaN/inf, beyond the torque limit, wrong time)."""
 
 
+class CommandTooLate(CommandRefused):
+    """A touch-down command that can no longer act: its foot has touched down, or its angle
+    would put the foot below the ground."""
+
+
 @dataclass(frozen=True)
 class Event:
     type: int                  # layout.EV_*
@@ -130,6 +135,27 @@ class Plant:
         if not self.awaiting_command:
             raise CommandRefused(f"no touch-down command is due (step {self.step})")
         self.validate_command(c)
+        self._set_command(c)
+
+    def replace_command(self, c: Command):
+        """Put a touch-down command in force during the flight it is for, after another one
+        was applied (realtime: the previous step's command was held at the apex tick and this
+        step's own one arrives later). Until touch-down the angle only decides where the foot
+        meets the ground, so the touch-down and all after it are those of a command applied
+        at the apex. CommandTooLate after the touch-down, or if the foot of the new angle is
+        not above the ground now (applying it would be a trip, not a touch-down)."""
+        self.validate_command(c)
+        S = self.S
+        if self.awaiting_command or self.done or S[L.PHASE] > 0.5 or S[L.DESC] < 0.5:
+            raise CommandTooLate(f"touch-down command for step {c.step} arrived after the "
+                                 f"touch-down (tick {self.k})")
+        probe = S.copy()
+        probe[L.THTD] = c.theta_td
+        # the kernel's own touch-down event function (foot height above the ground)
+        clearance = K._flight_g(0, probe, self.P, 0.0)
+        if not clearance > 0.0:
+            raise CommandTooLate(f"touch-down command theta_td = {c.theta_td!r} would put the "
+                                 f"foot {-clearance:.4f} m below the ground (tick {self.k})")
         self._set_command(c)
 
     def validate_torque(self, tau: float):

@@ -1,0 +1,209 @@
+"""The realtime rules of the plant node, without ROS (msg_defs/.../CONTRACT.md, "Realtime").
+
+The plant node in `transport.mode: realtime` integrates one tick per control period
+of the wall clock with whatever commands have arrived. What it does with each command
+and at each tick is here, on a core Plant and plain numbers, so a scripted controller
+and a simulated clock can drive it deterministically (test/test_realtime_rules.py);
+the node only converts messages, publishes and waits.
+
+- Hip torque: the command for tick k if it arrived before tick k is integrated;
+  else the newest valid one received (by tick) while at most `hold_timeout` old in
+  simulation time; else zero. A tick without its own command counts as missing; a
+  command arriving after its tick counts as late (and is held if it is the newest).
+- Touch-down command (a leg controller takes an angle at any time of the flight):
+  one that arrives while the plant awaits it is applied at once; if the apex tick
+  is integrated before it arrives, the previous step's command is held (re-issued
+  for the new step) and the step's own command is still applied when it arrives,
+  as long as the foot has not touched down and the new angle does not put the
+  foot below the ground (the touch-down is then exactly the one of a command
+  applied at the apex). Otherwise it is refused as too late, never a trip. A
+  touch-down made with the held command counts as missing.
+- Pacing: tick k starts at its deadline; one that starts more than a period late is
+  an overrun (counted, the largest delay kept) and the schedule restarts from it
+  (the simulated world pauses while the plant cannot run, rather than catching up in
+  a burst that no controller could answer).
+- Latency (state k published -> hip torque k received) goes into a histogram:
+  bounded memory however long the run.
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, List, NamedTuple, Optional
+
+from ..core import layout as L
+from ..core.apex import Command
+from ..core.engine import CommandRefused, CommandTooLate, Event, Plant
+
+
+class Refusal(NamedTuple):
+    cause: str          # INVALID | NOT_DUE | TOO_LATE (CommandRefusal constants)
+    reason: str
+
+
+class LatencyHistogram:
+    """Log-spaced bins (`per_decade` per factor 10) from `lo` to `hi` seconds: quantiles to
+    within one bin (2.3 % at 100 per decade), the exact maximum, fixed memory."""
+
+    def __init__(self, lo: float = 1e-6, hi: float = 100.0, per_decade: int = 100):
+        self.lo, self.per_decade = lo, per_decade
+        self._scale = per_decade / math.log(10.0)
+        self.n_bins = int(math.ceil(math.log10(hi / lo) * per_decade)) + 1
+        self.counts = [0] * self.n_bins
+        self.count = 0
+        self.max = 0.0
+
+    def add(self, x: float):
+        if x > self.max:
+            self.max = x
+        self.count += 1
+        i = int(math.log(x / self.lo) * self._scale) + 1 if x > self.lo else 0
+        self.counts[i if i < self.n_bins else self.n_bins - 1] += 1
+
+    def upper(self, i: int) -> float:
+        """Upper edge of bin i (bin 0: everything up to lo)."""
+        return self.lo * 10.0 ** (i / self.per_decade)
+
+    def quantile(self, q: float) -> float:
+        """The q-quantile, as the upper edge of its bin (never above the maximum); 0 if empty."""
+        if not self.count:
+            return 0.0
+        rank = max(1, int(math.ceil(q * self.count)))
+        seen = 0
+        for i, c in enumerate(self.counts):
+            seen += c
+            if seen >= rank:
+                return min(self.upper(i), self.max)
+        return self.max
+
+
+class Pacer:
+    """Deadlines of the realtime ticks; counts overruns (a tick started more than one period
+    after its deadline) and restarts the schedule after one."""
+
+    def __init__(self, period: float, start: float):
+        self.period = period
+        self.deadline = start
+        self.overruns = 0
+        self.overrun_max = 0.0
+
+    def wait(self, now: float) -> float:
+        """Seconds until the next tick is due (<= 0: due now)."""
+        return self.deadline - now
+
+    def started(self, now: float):
+        """A tick starts now (at or after its deadline): account for it, set the next deadline."""
+        late = now - self.deadline
+        if late > self.period:
+            self.overruns += 1
+            if late > self.overrun_max:
+                self.overrun_max = late
+            self.deadline = now + self.period
+        else:
+            self.deadline += self.period
+
+
+class RealtimeRules:
+    """A core Plant run by the realtime rules above; feed it commands and call tick()."""
+
+    SENT_RING = 4096     # ticks whose publication time is kept for the latency
+
+    def __init__(self, plant: Plant, rate: float, hold_timeout: float):
+        self.plant, self.rate, self.hold_timeout = plant, rate, hold_timeout
+        self.hip: Dict[int, float] = {}       # tick (not integrated yet) -> torque
+        self.held_tau, self.held_tick = 0.0, -1
+        self.command: Optional[Command] = None     # the touch-down command in force
+        self.holding = False     # this step flies on the previous step's command
+        self.hip_late = self.hip_missing = 0
+        self.td_too_late = self.td_missing = 0
+        self.latency = LatencyHistogram()
+        self._sent_tick = [-1] * self.SENT_RING
+        self._sent_wall = [0.0] * self.SENT_RING
+
+    # -- inputs ---------------------------------------------------------------------
+    def sent(self, tick: int, wall: float):
+        """State `tick` was published at `wall` (for the latency of its hip torque)."""
+        j = tick % self.SENT_RING
+        self._sent_tick[j], self._sent_wall[j] = tick, wall
+
+    def on_hip(self, tick: int, tau: float, wall: float) -> Optional[Refusal]:
+        """A hip torque for `tick` arrived at `wall`; a Refusal if it is not taken."""
+        p = self.plant
+        try:
+            p.validate_torque(tau)
+        except CommandRefused as e:
+            return Refusal("INVALID", str(e))
+        k = p.k
+        if tick > k:
+            return Refusal("NOT_DUE", f"hip torque for tick {tick}: the plant is at tick {k}")
+        j = tick % self.SENT_RING
+        if self._sent_tick[j] == tick:
+            self.latency.add(wall - self._sent_wall[j])
+        if tick < k:
+            self.hip_late += 1
+            if tick > self.held_tick:
+                self.held_tau, self.held_tick = tau, tick
+            return None
+        if tick in self.hip:
+            return Refusal("NOT_DUE", f"a hip torque for tick {tick} was received already")
+        self.hip[tick] = tau
+        return None
+
+    def on_touchdown(self, c: Command, tick: int) -> Optional[Refusal]:
+        """A touch-down command answering state `tick` arrived; applied at once if it can act."""
+        p = self.plant
+        k = p.k
+        if tick > k:
+            return Refusal("NOT_DUE", f"touch-down command for tick {tick}: the plant is at tick {k}")
+        if c.step < p.step:
+            self.td_too_late += 1
+            return Refusal("TOO_LATE", f"touch-down command for step {c.step} arrived in step "
+                                       f"{p.step}")
+        if c.step > p.step or not (p.awaiting_command or self.holding):
+            return Refusal("NOT_DUE", f"no touch-down command is due for step {c.step} "
+                                      f"(the plant is at step {p.step}, tick {k})")
+        try:
+            if p.awaiting_command:
+                p.apply_command(c)
+            else:
+                p.replace_command(c)
+        except CommandTooLate as e:
+            self.td_too_late += 1
+            return Refusal("TOO_LATE", str(e))
+        except CommandRefused as e:
+            return Refusal("INVALID", str(e))
+        self.command, self.holding = c, False
+        return None
+
+    # -- the tick -----------------------------------------------------------------------
+    def ready(self) -> bool:
+        """Whether tick() can run (at step 0 there is no previous command to hold)."""
+        return not self.plant.awaiting_command or self.command is not None
+
+    def tick(self) -> List[Event]:
+        """Integrate the plant's tick k -> k+1 now, with what has arrived."""
+        p = self.plant
+        k = p.k
+        if p.awaiting_command:
+            if self.command is None:
+                raise CommandRefused(f"no touch-down command for step {p.step} to hold")
+            last = self.command
+            p.apply_command(Command(p.step, last.theta_td, last.r_vp, last.theta_vp,
+                                    last.vp_frame))
+            self.holding = True
+        tau = self.hip.pop(k, None)
+        if tau is not None:
+            self.held_tau, self.held_tick = tau, k
+        else:
+            self.hip_missing += 1
+            fresh = self.held_tick >= 0 and (k - self.held_tick) / self.rate <= self.hold_timeout
+            tau = self.held_tau if fresh else 0.0
+        if self.hip:
+            for old in [t for t in self.hip if t <= k]:
+                del self.hip[old]
+        events = p.tick(tau)
+        for ev in events:
+            if ev.type == L.EV_TOUCHDOWN and self.holding:
+                self.td_missing += 1
+            elif ev.type == L.EV_APEX:
+                self.holding = False
+        return events
