@@ -34,10 +34,14 @@ SUMMARY_INTS = ("step", "valid", "takeoff_reason")
 SUMMARY_FLOATS = [f for f in FIELDS if f not in SUMMARY_INTS]
 
 
+def tick_time(tick: int, rate: float) -> tuple:
+    """(sec, nanosec) of tick k: simulation time k / rate, in integer nanoseconds."""
+    return divmod(int(round(tick * 1e9 / rate)), 1_000_000_000)
+
+
 def tick_stamp(stamp, tick: int, rate: float):
-    """Header stamp for tick k: simulation time k / rate, in integer nanoseconds."""
-    ns = int(round(tick * 1e9 / rate))
-    stamp.sec, stamp.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+    """Header stamp for tick k (tick_time)."""
+    stamp.sec, stamp.nanosec = tick_time(tick, rate)
     return stamp
 
 

@@ -1,0 +1,69 @@
+"""tslip_vp.ros.wire: the hot messages as bytes equal the object path (convert.py + rclpy)."""
+import dataclasses
+
+import numpy as np
+from rclpy.serialization import deserialize_message, serialize_message
+from rosgraph_msgs.msg import Clock
+
+from tslip_vp_msgs.msg import HipTorqueCommand, State, TouchdownCommand
+
+from ros_harness import DEFAULT
+
+
+def _rows(n_steps=2):
+    from tslip_vp.config import load_scenario
+    from tslip_vp.core.engine import Engine
+    sc = dataclasses.replace(load_scenario(DEFAULT), n_steps=n_steps)
+    blocks = []
+    Engine(sc, on_ticks=blocks.append).run()
+    return sc, np.concatenate(blocks)
+
+
+def _same_but_padding(ours: bytes, msg) -> bool:
+    """Equal to rclpy's serialization, or differing only where rclpy's own bytes are padding."""
+    from tslip_vp.ros import cdr
+    theirs = bytes(serialize_message(msg))
+    c = cdr.codec(type(msg))
+    return len(ours) == len(theirs) and c.unpack(ours) == c.unpack(theirs) and \
+        all(a == b or a == 0 for a, b in zip(ours, theirs))
+
+
+def test_state_bytes_equal_the_message_path_and_decode_bit_exact():
+    from tslip_vp.ros import cdr
+    from tslip_vp.ros.convert import obs_to_state, state_to_obs
+    from tslip_vp.ros.wire import StateWire
+    sc, rows = _rows()
+    rate = sc.sim.control_rate
+    w = StateWire(run_id=2**63 - 5, rate=rate)
+    for k in list(range(0, len(rows), 37)) + [len(rows) - 1]:
+        m = obs_to_state(rows[k], k, rate)
+        m.run_id = 2**63 - 5
+        data = w.encode(rows[k], k)
+        assert data == cdr.codec(State).encode(m)
+        assert _same_but_padding(data, m)
+        run_id, tick, stamp, obs = w.decode(data)
+        assert (run_id, tick, stamp) == (m.run_id, k, (m.header.stamp.sec, m.header.stamp.nanosec))
+        ref = state_to_obs(deserialize_message(data, State))
+        assert obs.view(np.uint64).tolist() == ref.view(np.uint64).tolist()
+        assert obs.view(np.uint64).tolist() == rows[k].view(np.uint64).tolist()
+
+
+def test_command_and_clock_bytes_equal_the_message_path():
+    from tslip_vp.core.apex import Command
+    from tslip_vp.ros.convert import command_to_touchdown, hip_torque_msg, tick_stamp
+    from tslip_vp.ros.wire import ClockWire, HipWire, TouchdownWire
+    from builtin_interfaces.msg import Time
+    for k in (0, 1, 999, 1000, 123456789):
+        stamp = tick_stamp(Time(), k, 1000.0)
+        h = HipWire(7, 2**62 + 3)
+        data = h.encode(k, (stamp.sec, stamp.nanosec), -12.25)
+        assert _same_but_padding(data, hip_torque_msg(k, -12.25, stamp, 7, 2**62 + 3))
+        assert h.decode(data) == (7, 2**62 + 3, k, -12.25)
+        c = Command(step=k % 50, theta_td=1.17, r_vp=-0.3, theta_vp=0.02, vp_frame=1)
+        t = TouchdownWire(7, 9)
+        data = t.encode(c, k, (stamp.sec, stamp.nanosec), 10.5)
+        assert _same_but_padding(data, command_to_touchdown(c, k, stamp, 7, 9, 10.5))
+        assert t.decode(data) == (7, 9, k, c, 10.5)
+        clock = Clock()
+        tick_stamp(clock.clock, k, 1000.0)
+        assert _same_but_padding(ClockWire(1000.0).encode(k), clock)

@@ -1,0 +1,164 @@
+"""The per-tick messages as CDR bytes: core values <-> bytes, the fast twin of convert.py.
+
+The plant and controller publish and take State, Clock, HipTorqueCommand and
+TouchdownCommand as serialized CDR (tslip_vp.ros.cdr) instead of message objects.
+Each encoder gives exactly the bytes the object path (convert.py, then rclpy's
+serialization) gives, padding aside, and each decoder the same values, float bits
+included (test/test_ros_wire.py). A field these classes do not know (a later
+contract revision) keeps the default of a fresh message object, as in convert.py.
+"""
+from __future__ import annotations
+
+import operator
+from typing import Dict, Tuple
+
+import numpy as np
+
+from ..core import layout as L
+from ..core.apex import Command
+from . import cdr
+from .convert import FRAME_ID, STATE_FLOATS, tick_time
+
+
+class _Layout:
+    """A codec, a value template with every leaf's default, and named leaf positions."""
+
+    def __init__(self, type_name: str, names: Tuple[str, ...]):
+        self.codec = c = cdr.codec(type_name)
+        self.template = list(c.from_msg(c.msg_class()))
+        self.pack, self.unpack = c.pack, c.unpack
+        self.i: Dict[str, int] = {n: c.index(n) for n in names}
+
+
+class StateWire:
+    """State k from an observation array (layout.O_*), and back."""
+
+    def __init__(self, run_id: int = 0, rate: float = 1000.0):
+        self.rate = rate
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/State", (
+            "header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "run_id", "tick",
+            "step", "phase") + tuple(n for n, _ in STATE_FLOATS))
+        self._v = lay.template
+        self._v[lay.i["header.frame_id"]] = FRAME_ID
+        i = lay.i
+        self._i_sec, self._i_nsec, self._i_tick = (i["header.stamp.sec"],
+                                                   i["header.stamp.nanosec"], i["tick"])
+        self._i_step, self._i_phase, self._i_run = i["step"], i["phase"], i["run_id"]
+        leaves = [i[n] for n, _ in STATE_FLOATS]
+        self._obs_idx = [o for _, o in STATE_FLOATS]
+        self._get = operator.itemgetter(*self._obs_idx)
+        # the float fields are one run of leaves in State.msg: one slice; else one by one
+        run = leaves == list(range(leaves[0], leaves[0] + len(leaves)))
+        self._slice = slice(leaves[0], leaves[-1] + 1) if run else None
+        self._leaves = leaves
+        self._obs_idx_arr = np.array(self._obs_idx)
+        self.run_id = run_id
+
+    @property
+    def run_id(self) -> int:
+        return self._v[self._i_run]
+
+    @run_id.setter
+    def run_id(self, value: int):
+        self._v[self._i_run] = value
+
+    def encode(self, obs, tick: int) -> bytes:
+        v = self._v
+        o = obs.tolist() if isinstance(obs, np.ndarray) else obs
+        v[self._i_sec], v[self._i_nsec] = tick_time(tick, self.rate)
+        v[self._i_tick] = tick
+        v[self._i_step] = int(o[L.O_STEP])
+        v[self._i_phase] = int(o[L.O_PHASE])
+        if self._slice is not None:
+            v[self._slice] = self._get(o)
+        else:
+            for leaf, value in zip(self._leaves, self._get(o)):
+                v[leaf] = value
+        return self._lay.pack(v)
+
+    def decode(self, data: bytes):
+        """(run_id, tick, (sec, nanosec), obs) of a State's bytes."""
+        v = self._lay.unpack(data)
+        obs = np.empty(L.N_O)
+        if self._slice is not None:
+            obs[self._obs_idx_arr] = v[self._slice]
+        else:
+            obs[self._obs_idx_arr] = [v[leaf] for leaf in self._leaves]
+        obs[L.O_STEP] = v[self._i_step]
+        obs[L.O_PHASE] = v[self._i_phase]
+        return v[self._i_run], v[self._i_tick], (v[self._i_sec], v[self._i_nsec]), obs
+
+
+class ClockWire:
+    """rosgraph_msgs/Clock of tick k."""
+
+    def __init__(self, rate: float = 1000.0):
+        self.rate = rate
+        lay = _Layout("rosgraph_msgs/msg/Clock", ("clock.sec", "clock.nanosec"))
+        if lay.i != {"clock.sec": 0, "clock.nanosec": 1} or len(lay.template) != 2:
+            raise cdr.CodecError("rosgraph_msgs/msg/Clock is not (clock.sec, clock.nanosec)")
+        self._pack = lay.pack
+
+    def encode(self, tick: int) -> bytes:
+        return self._pack(tick_time(tick, self.rate))
+
+
+class HipWire:
+    """HipTorqueCommand: (run_id, controller_id, tick, torque) <-> bytes."""
+
+    def __init__(self, run_id: int = 0, controller_id: int = 0):
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/HipTorqueCommand", (
+            "header.stamp.sec", "header.stamp.nanosec", "run_id", "controller_id", "tick",
+            "torque"))
+        i = lay.i
+        self._v = lay.template
+        self._i_sec, self._i_nsec = i["header.stamp.sec"], i["header.stamp.nanosec"]
+        self._i_run, self._i_ctrl, self._i_tick, self._i_tau = (i["run_id"], i["controller_id"],
+                                                                i["tick"], i["torque"])
+        self.set_ids(run_id, controller_id)
+
+    def set_ids(self, run_id: int, controller_id: int):
+        self._v[self._i_run], self._v[self._i_ctrl] = run_id, controller_id
+
+    def encode(self, tick: int, stamp: tuple, torque: float) -> bytes:
+        v = self._v
+        v[self._i_sec], v[self._i_nsec] = stamp
+        v[self._i_tick] = tick
+        v[self._i_tau] = torque
+        return self._lay.pack(v)
+
+    def decode(self, data: bytes):
+        v = self._lay.unpack(data)
+        return v[self._i_run], v[self._i_ctrl], v[self._i_tick], v[self._i_tau]
+
+
+class TouchdownWire:
+    """TouchdownCommand: (run_id, controller_id, tick, Command, leg_damping) <-> bytes."""
+
+    FIELDS = ("step", "theta_td", "r_vp", "theta_vp", "vp_frame")
+
+    def __init__(self, run_id: int = 0, controller_id: int = 0):
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/TouchdownCommand", (
+            "header.stamp.sec", "header.stamp.nanosec", "run_id", "controller_id", "tick",
+            "leg_damping") + self.FIELDS)
+        self._v = lay.template
+        self._i = lay.i
+        self.set_ids(run_id, controller_id)
+
+    def set_ids(self, run_id: int, controller_id: int):
+        self._v[self._i["run_id"]], self._v[self._i["controller_id"]] = run_id, controller_id
+
+    def encode(self, c: Command, tick: int, stamp: tuple, leg_damping: float) -> bytes:
+        v, i = self._v, self._i
+        v[i["header.stamp.sec"]], v[i["header.stamp.nanosec"]] = stamp
+        v[i["tick"]], v[i["leg_damping"]] = tick, float(leg_damping)
+        v[i["step"]], v[i["vp_frame"]] = int(c.step), int(c.vp_frame)
+        v[i["theta_td"]], v[i["r_vp"]], v[i["theta_vp"]] = (float(c.theta_td), float(c.r_vp),
+                                                            float(c.theta_vp))
+        return self._lay.pack(v)
+
+    def decode(self, data: bytes):
+        v, i = self._lay.unpack(data), self._i
+        c = Command(step=v[i["step"]], theta_td=v[i["theta_td"]], r_vp=v[i["r_vp"]],
+                    theta_vp=v[i["theta_vp"]], vp_frame=v[i["vp_frame"]])
+        return v[i["run_id"]], v[i["controller_id"]], v[i["tick"]], c, v[i["leg_damping"]]
