@@ -251,29 +251,36 @@ def role_pong(args):
 
 
 # -- the driver ------------------------------------------------------------------------------
-def run_lockstep(scenario_path, tmp, executor, env):
+def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0, prefix=()):
+    """Plant and controller node processes on a scenario, watched by a monitor in this
+    process: (the final EpisodeStatus, {node: cpu seconds from its summary line}).
+    prefix: a command put before each node's (e.g. chrt or nice)."""
     from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args, stop_all
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
-    pf = params_file_for(scenario_path, tmp, "", plant={"transport.executor": executor},
-                         controller={"transport.executor": executor})
+    pf = params_file_for(scenario_path, tmp, "", plant=plant, controller=controller)
     spin = BackgroundSpin(int(env["ROS_DOMAIN_ID"]))
     mon = spin.add(EpisodeMonitor("bench_monitor", context=spin.context))
     spin.start()
     procs = []
     logs = {n: Path(tmp) / f"{n}.log" for n in ("plant", "controller")}
     try:
-        procs = [NodeProcess(n, executable(n) + ros_args(pf), env=env, stdout=subprocess_devnull(),
-                             stderr=open(logs[n], "w")) for n in ("plant", "controller")]
-        assert mon.wait_for(lambda: mon.final is not None, 600), "lockstep run did not end"
-        f = mon.final
-        assert f.status == "completed", f.reason
+        procs = [NodeProcess(n, list(prefix) + executable(n) + ros_args(pf), env=env,
+                             stdout=subprocess_devnull(), stderr=open(logs[n], "w"))
+                 for n in ("plant", "controller")]
+        assert mon.wait_for(lambda: mon.final is not None, timeout), "the run did not end"
         for p in procs:
             p.wait(30)
-        cpu = {n: _cpu_from_log(logs[n].read_text()) for n in logs}
-        return f.ticks, f.wall_time, cpu
+        return mon.final, {n: _cpu_from_log(logs[n].read_text()) for n in logs}
     finally:
         stop_all(procs)
         spin.close()
+
+
+def run_lockstep(scenario_path, tmp, executor, env):
+    f, cpu = run_pair(scenario_path, tmp, env, plant={"transport.executor": executor},
+                      controller={"transport.executor": executor})
+    assert f.status == "completed", f.reason
+    return f.ticks, f.wall_time, cpu
 
 
 def _cpu_from_log(text):
