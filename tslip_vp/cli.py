@@ -124,6 +124,101 @@ def _cmd_reproduce(args) -> int:
     return 0 if ok == len(rows) else 1
 
 
+def _numbers(kind):
+    """An argparse type: '1,5,10', '1-30' or '5-45:5' (inclusive ranges) -> a tuple."""
+    def parse(text):
+        out = []
+        try:
+            for part in text.split(","):
+                if "-" not in part[1:]:           # a number (maybe negative)
+                    out.append(kind(part))
+                    continue
+                span, _, step = part.partition(":")
+                i = span.index("-", 1)
+                a, b, st = kind(span[:i]), kind(span[i + 1:]), kind(step or 1)
+                out += [kind(round(a + k * st, 9)) for k in range(int(round((b - a) / st)) + 1)]
+        except (ValueError, ZeroDivisionError):
+            raise argparse.ArgumentTypeError(f"{text!r} is not a list like 1,5,10 or 1-30 or 5-45:5")
+        return tuple(out)
+    return parse
+
+
+def _cmd_robustness(args) -> int:
+    """The robustness benchmark (tslip_vp/gait/robustness.py): table, summary, figures."""
+    import dataclasses
+    from .gait import robustness as R
+    out = Path(args.out)
+    if args.scenario_of is not None:
+        from .config import write_scenario
+        try:
+            sc, row = R.row_scenario(out, args.scenario_of)
+        except (OSError, IndexError, KeyError) as e:
+            print(f"tslip-vp robustness: {e}", file=sys.stderr)
+            return 2
+        path = Path(args.write or out / f"robustness_row_{args.scenario_of}.yaml")
+        write_scenario(sc, path, header=(
+            f"# row {args.scenario_of} of {out / R.TABLE}: {row['vp']} {row['speed']:g} m/s, "
+            f"{row['kind']} {100 * row['drop']:g} cm at step {row['step']}"
+            + (f", again {row['gap']} steps later" if row["gap"] else "")
+            + (" (misperception not in the file)" if row["kind"] == "misperceived" else "")
+            + f"; recovered: {row['recovered']}; gains {row['gains']}\n"))
+        if row["kind"] == "misperceived":
+            print("note: simulate perceives the drop exactly; the row's misperception is not in "
+                  "the file", file=sys.stderr)
+        print(f"written {path}: ./tslip-vp simulate {path}")
+        return 0
+    grid = R.QUICK if args.quick else R.Grid()
+    cm = lambda v: None if v is None else tuple(round(x / 100.0, 6) for x in v)
+    over = {"vps": args.vp and tuple(args.vp), "speeds": args.speeds, "drops": cm(args.drops),
+            "steps": args.steps, "double_steps": args.double_steps, "gaps": args.gaps,
+            "step_ups": cm(args.step_ups), "errors": cm(args.errors), "aux_steps": args.aux_steps,
+            "seeds": args.seeds, "kinds": args.kinds and tuple(args.kinds)}
+    grid = dataclasses.replace(grid, **{k: v for k, v in over.items() if v is not None})
+    try:
+        rows, meta = R.benchmark(out, grid, gains=args.gains, workers=args.workers,
+                                 scheduler=args.scheduler, progress=lambda m: print(m, flush=True))
+    except (FileNotFoundError, KeyError) as e:
+        print(f"tslip-vp robustness: {e}", file=sys.stderr)
+        return 2
+    if not args.no_figures:
+        from .analysis.robustness_figures import all_figures
+        all_figures(rows, out)
+    print((out / R.SUMMARY).read_text())
+    print(f"table {out / R.TABLE}, summary {out / R.SUMMARY}, figures robustness_*.png in {out}; "
+          f"{meta['wall_s']:.0f} s")
+    return 0
+
+
+def _add_robustness_command(sub):
+    from .gait.robustness import KINDS
+    from .gait.tuner import CASES_DIR
+    p = sub.add_parser("robustness", help="the robustness benchmark: drops at any step, double "
+                       "drops, step-ups, misperceived drops, random terrain -> table + figures")
+    p.add_argument("--out", default="results/robustness", help="output folder (default results/robustness)")
+    p.add_argument("--gains", default=str(CASES_DIR), help="gain files: a scenario file or a folder "
+                   "of them, the nearest by speed then drop height is used (default config/cases)")
+    p.add_argument("--quick", action="store_true", help="a small grid (a few hundred runs)")
+    p.add_argument("--vp", nargs="+", choices=["vp_a", "vp_b"])
+    p.add_argument("--kinds", nargs="+", choices=list(KINDS))
+    p.add_argument("--speeds", type=_numbers(float), help="m/s, e.g. 2,3.5,5")
+    p.add_argument("--drops", type=_numbers(int), help="cm, e.g. 5-45:5")
+    p.add_argument("--steps", type=_numbers(int), help="apex of a single drop, e.g. 1-30")
+    p.add_argument("--double-steps", type=_numbers(int), help="apex of a double drop's first")
+    p.add_argument("--gaps", type=_numbers(int), help="steps between a double drop's two")
+    p.add_argument("--step-ups", type=_numbers(int), help="cm, e.g. 1-10")
+    p.add_argument("--errors", type=_numbers(int), help="cm, perceived minus true drop, e.g. -5,-2,2,5")
+    p.add_argument("--aux-steps", type=_numbers(int), help="apex of step-ups and misperceived drops")
+    p.add_argument("--seeds", type=int, help="random terrain sequences per VP type and speed")
+    p.add_argument("--workers", type=int, help="local processes (default: one per core)")
+    p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
+    p.add_argument("--no-figures", action="store_true")
+    p.add_argument("--scenario-of", type=int, metavar="ROW",
+                   help="write the scenario of row ROW of the table in --out (for ./tslip-vp "
+                   "simulate) and exit")
+    p.add_argument("--write", metavar="FILE", help="with --scenario-of: the file to write")
+    p.set_defaults(func=_cmd_robustness)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tslip-vp",
                                      description="TSLIP + virtual point running biped simulation.")
@@ -166,6 +261,8 @@ def main(argv=None) -> int:
     p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     p.add_argument("--no-figures", action="store_true")
     p.set_defaults(func=_cmd_reproduce)
+
+    _add_robustness_command(sub)
 
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

@@ -106,19 +106,23 @@ def offset_function(value: float, drop: float) -> tuple:
     return (value * OFFSET_DROP_SCALE / drop, 0.0, 0.0)
 
 
-def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> ControllerParams:
-    lv = level_record(case, lib)
-    theta_des = lv["mean_theta_step"]
-    k_tvp = gains.get("k_theta_vp", 0.0)
+def on_gait(cp: ControllerParams, rec: dict, r_vp: Optional[float] = None) -> ControllerParams:
+    """cp's gains on the gait `rec` (a library record): the targets and the step-0 command
+    are the gait's; r_vp, if given, is the radius of the gait the run settles on."""
+    theta_des = rec["mean_theta_step"]
     # the VP-angle law holds theta_vp at the gait's value when the stance mean is the gait's
-    theta_vp_des = lv["theta_vp"] - k_tvp * (theta_des - lv["mean_theta_stance"])
-    # the radius of the gait the run settles on (downhill at 3 m/s, 40 cm: -0.25 m)
-    r_vp = target_record(case, lib)["r_vp"]
+    theta_vp_des = rec["theta_vp"] - cp.k_theta_vp * (theta_des - rec["mean_theta_stance"])
+    return dataclasses.replace(cp, vp_type=rec["vp_type"], r_vp=rec["r_vp"] if r_vp is None else r_vp,
+                               theta_vp=theta_vp_des, theta_td=rec["theta_td"],
+                               xdot_des=rec["speed"], theta_des=theta_des)
+
+
+def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> ControllerParams:
     laws = {k: float(v) for k, v in gains.items() if k != "c_boost" and k not in OFFSETS}
     offsets = {k: offset_function(float(gains[k]), case.height) for k in OFFSETS if k in gains}
-    return ControllerParams(
-        vp_type=case.vp_type, r_vp=r_vp, theta_vp=theta_vp_des,
-        theta_td=lv["theta_td"], xdot_des=case.speed, theta_des=theta_des, **laws, **offsets)
+    # the radius of the gait the run settles on (downhill at 3 m/s, 40 cm: -0.25 m)
+    return on_gait(ControllerParams(vp_type=case.vp_type, **laws, **offsets),
+                   level_record(case, lib), r_vp=target_record(case, lib)["r_vp"])
 
 
 def scenario_for(case: Case, lib: dict, gains: Dict[str, float],

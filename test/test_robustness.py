@@ -1,0 +1,115 @@
+"""`./tslip-vp robustness` on a small grid: it writes the table, the summary and the figures,
+and its recovered flags agree with an independent rerun of its rows through
+`./tslip-vp simulate` (judged here from simulate's per-step CSV, not by the tool's code)."""
+import csv
+import math
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from tslip_vp.gait import robustness as R
+from tslip_vp.gait.cases import HOLD_FOR, RECOVER_WITHIN
+
+
+def cli(*args, timeout=600):
+    p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", *args], capture_output=True,
+                       text=True, timeout=timeout)
+    return p
+
+
+def judged_by_simulate(tmp_path, out, index):
+    """Rerun row `index` with `./tslip-vp simulate` and judge it from the CSV alone."""
+    scen = tmp_path / f"row{index}.yaml"
+    p = cli("robustness", "--out", str(out), "--scenario-of", str(index), "--write", str(scen))
+    assert p.returncode == 0, p.stdout + p.stderr
+    doc = yaml.safe_load(scen.read_text())
+    ctrl = doc["controller"]["ros__parameters"]
+    heights = doc["plant"]["ros__parameters"]["terrain"]["heights"]
+    n_steps = doc["plant"]["ros__parameters"]["n_steps"]
+    last = max(i for i in range(1, len(heights)) if heights[i] != heights[i - 1])
+    assert n_steps == last + RECOVER_WITHIN + HOLD_FOR
+    steps = tmp_path / f"row{index}.csv"
+    p = cli("simulate", str(scen), "--every", "1000", "--csv", str(steps))
+    rows = list(csv.DictReader(open(steps)))
+    if p.returncode != 0:                       # a fall: never recovered
+        assert "completed" not in p.stdout.splitlines()[-1]
+        return False
+    assert len(rows) == n_steps
+    v, th = ctrl["xdot_des"], ctrl["theta_des"]
+    late = rows[last + RECOVER_WITHIN:]
+    return all(abs(float(r["apex_x_dot"]) - v) <= 0.01 * v
+               and abs(float(r["mean_theta_step"]) - th) <= math.radians(1.0) for r in late)
+
+
+def test_robustness_writes_table_and_figures_and_agrees_with_simulate(tmp_path):
+    out = tmp_path / "rob"
+    p = cli("robustness", "--out", str(out), "--vp", "vp_b", "--speeds", "3.5,5",
+            "--drops", "10,25", "--steps", "4", "--kinds", "single", "double",
+            "--double-steps", "2", "--gaps", "10", "--workers", "2")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "solved the level gait vp_b_3.5" in p.stdout          # a speed the library lacks
+    assert "[8/8] runs" in p.stdout                               # progress, to the end
+    rows = list(csv.DictReader(open(out / "robustness.csv")))
+    assert len(rows) == 8
+    for col in ("vp", "speed", "drop", "step", "kind", "recovered", "steps_to_recover", "fall_step"):
+        assert col in rows[0]
+    assert {r["kind"] for r in rows} == {"single", "double"}
+    summary = (out / "robustness.md").read_text()
+    assert "| single |" in summary and "| double |" in summary
+    for fig in ("robustness_recovered.png", "robustness_largest_drop.png",
+                "robustness_steps_to_recover.png"):
+        assert (out / fig).stat().st_size > 10_000, fig
+    recovered = [i for i, r in enumerate(rows) if r["recovered"] == "True"]
+    failed = [i for i, r in enumerate(rows) if r["recovered"] == "False"]
+    assert recovered and failed, [(r["speed"], r["drop"], r["kind"], r["status"]) for r in rows]
+    # rows of both speeds (one solved here), recovered and failed, single and double, rerun
+    # from scratch through the simulate command
+    check = [i for i, r in enumerate(rows) if r["kind"] == "single"] + [len(rows) - 1]
+    assert {rows[i]["recovered"] for i in check} == {"True", "False"}
+    for i in check:
+        assert judged_by_simulate(tmp_path, out, i) == (rows[i]["recovered"] == "True"), rows[i]
+    # the recovered run took as many steps as its scenario; steps_to_recover is inside it
+    r = rows[recovered[0]]
+    assert int(r["fall_step"]) == -1 and 0 <= int(r["steps_to_recover"]) <= RECOVER_WITHIN
+
+
+def test_a_row_that_runs_the_library_speed_uses_the_case_file_as_it_is(tmp_path):
+    """At a case's own speed and height the benchmark runs exactly the shipped case file's
+    controller and gait (re-targeting changes nothing there)."""
+    from tslip_vp.config import load_scenario
+    from tslip_vp.gait.library import gait_key, load_library
+    files = R.load_gain_files()
+    g = R.nearest_gains(files, "vp_b", 4.0, 0.2)
+    assert g.name == "sd_vp_b_4ms_20cm"
+    assert R.nearest_gains(files, "vp_b", 3.5, 0.25).name == "sd_vp_b_3ms_30cm"   # ties: lower speed, larger drop
+    case = load_scenario(R.CASES_DIR / "sd_vp_b_4ms_20cm.yaml")
+    spec = R.Spec("vp_b", 4.0, "single", 0.2, 3)
+    sc = R.scenario_of(spec, load_library()[gait_key("vp_b", 4.0)], g.controller)
+    assert sc.controller == case.controller
+    assert (sc.initial, sc.model) == (case.initial, case.model)
+    assert [sc.terrain.ground(i) for i in range(8)] == [case.terrain.ground(i) for i in range(8)]
+
+
+def test_random_terrain_is_seeded_and_in_range():
+    a, b = R.random_terrain(3), R.random_terrain(3)
+    assert a == b and a != R.random_terrain(4)
+    steps = [i for i in range(1, len(a)) if a[i] != a[i - 1]]
+    gaps = [j - i for i, j in zip(steps, steps[1:])]
+    assert min(gaps) >= 8 and max(gaps) <= 30 and steps[0] <= 30
+    assert all(0.0 < a[i - 1] - a[i] <= 0.2 for i in steps)
+
+
+def test_grid_kinds_and_their_terrain():
+    g = R.Grid(vps=("vp_a",), speeds=(3.0,), drops=(0.2,), steps=(5,), double_steps=(2,),
+               gaps=(10,), step_ups=(0.03,), errors=(0.02,), error_drops=(0.2,), aux_steps=(4,),
+               seeds=2)
+    specs = g.specs()
+    assert sorted({s.kind for s in specs}) == sorted(R.KINDS)
+    dbl = next(s for s in specs if s.kind == "double")
+    t = dbl.heights()
+    assert t[1] == 0.0 and t[2] == -0.2 and t[11] == -0.2 and t[12] == -0.4
+    assert dbl.n_steps == 12 + RECOVER_WITHIN + HOLD_FOR
+    up = next(s for s in specs if s.kind == "step_up")
+    assert up.heights()[-1] == pytest.approx(0.03)

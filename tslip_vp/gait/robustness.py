@@ -1,0 +1,535 @@
+"""Robustness benchmark: a controller on ground drops it was not tuned for.
+
+A run starts on the level periodic gait of its VP type and speed (config/gaits.yaml,
+or solved here for a speed the library does not hold) and meets one of:
+
+- `single`: the ground drops by `drop` at apex `step`;
+- `double`: the same drop again `gap` steps later;
+- `step_up`: the ground rises by |drop| at apex `step` (`drop` < 0);
+- `misperceived`: a single drop whose height the controller perceives off by `error`
+  (the APEX events carry ground + error from the drop on);
+- `random`: seeded drops of 0-20 cm at random intervals of 8-30 steps, RANDOM_STEPS
+  steps (survival, no recovery target).
+
+Recovered (the project's criterion, cases.py): from RECOVER_WITHIN steps after the last
+drop on, for HOLD_FOR steps, the apex speed is within 1 % and the mean trunk pitch within
+1 deg of the run's level gait. A run off target after that point is stopped there.
+
+The controller comes from gain files: scenario files whose controller section is used,
+re-targeted to the run's gait (cases.on_gait). Default: the shipped step-down case files,
+the nearest by speed, then by drop height (today's per-case gains); a file without a
+tuned height (a per-speed gain set) serves every drop. Runs are grouped by (VP, speed)
+into chunks; chunks go to a local process pool or a Dask scheduler, the same function
+either way, so the table is the same.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..core.engine import Controller, Engine, Plant, Scenario
+from ..core.params import ApexState, ControllerParams, ModelParams, SimParams
+from ..core.terrain import Terrain
+from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
+from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
+from .tuner import CASES_DIR
+
+KINDS = ("single", "double", "step_up", "misperceived", "random")
+RANDOM_STEPS = 2000
+RANDOM_DROPS = (0.0, 0.20)          # m, uniform
+RANDOM_INTERVALS = (8, 30)          # steps, uniform (inclusive)
+RANDOM_HEIGHT = 0.10                # the drop height that picks a gain file for random terrain
+COLUMNS = ["vp", "speed", "drop", "step", "kind", "gap", "error", "seed", "recovered",
+           "steps_to_recover", "fall_step", "status", "reason", "steps_run", "worst_late", "gains"]
+
+
+def _cm(values) -> Tuple[float, ...]:
+    return tuple(round(v / 100.0, 6) for v in values)
+
+
+@dataclass(frozen=True)
+class Grid:
+    """What `./tslip-vp robustness` runs. Heights in m (> 0: down), steps are apex indices."""
+    vps: Tuple[str, ...] = ("vp_a", "vp_b")
+    speeds: Tuple[float, ...] = (2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0)
+    drops: Tuple[float, ...] = _cm(range(5, 50, 5))
+    steps: Tuple[int, ...] = tuple(range(1, 31))          # single drops
+    double_steps: Tuple[int, ...] = (1, 10, 20, 30)       # first of the two drops
+    gaps: Tuple[int, ...] = (10, 20, 30, 40)
+    step_ups: Tuple[float, ...] = _cm(range(1, 11))
+    errors: Tuple[float, ...] = _cm((-5, -2, 2, 5))       # perceived minus true drop height
+    error_drops: Tuple[float, ...] = _cm((10, 20, 30, 40))
+    aux_steps: Tuple[int, ...] = (1, 15, 30)              # step_up and misperceived
+    seeds: int = 100                                      # random sequences per VP and speed
+    kinds: Tuple[str, ...] = KINDS
+
+    def specs(self) -> List["Spec"]:
+        out = []
+        for vp in self.vps:
+            for v in self.speeds:
+                if "single" in self.kinds:
+                    out += [Spec(vp, v, "single", d, s) for d in self.drops for s in self.steps]
+                if "double" in self.kinds:
+                    out += [Spec(vp, v, "double", d, s, gap=g) for d in self.drops
+                            for s in self.double_steps for g in self.gaps]
+                if "step_up" in self.kinds:
+                    out += [Spec(vp, v, "step_up", -h, s) for h in self.step_ups
+                            for s in self.aux_steps]
+                if "misperceived" in self.kinds:
+                    out += [Spec(vp, v, "misperceived", d, s, error=e) for d in self.error_drops
+                            for e in self.errors for s in self.aux_steps]
+                if "random" in self.kinds:
+                    out += [Spec(vp, v, "random", 0.0, 0, seed=k) for k in range(self.seeds)]
+        return out
+
+
+QUICK = Grid(speeds=(2.0, 3.5, 5.0), drops=_cm((10, 25, 40)), steps=(1, 12, 30),
+             double_steps=(5,), gaps=(10, 40), step_ups=_cm((1, 3)), errors=_cm((-5, 5)),
+             error_drops=_cm((10, 40)), aux_steps=(7,), seeds=4)
+
+
+@dataclass(frozen=True)
+class Spec:
+    """One run of the benchmark."""
+    vp: str
+    speed: float
+    kind: str
+    drop: float                 # m, > 0 down (< 0: a step-up)
+    step: int                   # apex of the (first) ground change
+    gap: int = 0                # double: steps between the two drops
+    error: float = 0.0          # misperceived: perceived minus true height of the drop [m]
+    seed: int = -1              # random: the sequence's seed
+
+    def heights(self) -> Tuple[float, ...]:
+        """Ground of steps 0, 1, ... (the last one holds)."""
+        if self.kind == "random":
+            return random_terrain(self.seed)
+        if self.kind == "double":
+            return (0.0,) * self.step + (-self.drop,) * self.gap + (-2 * self.drop,)
+        return (0.0,) * self.step + (-self.drop,)
+
+    @property
+    def last_change(self) -> int:
+        return self.step + self.gap
+
+    @property
+    def n_steps(self) -> int:
+        if self.kind == "random":
+            return RANDOM_STEPS
+        return self.last_change + RECOVER_WITHIN + HOLD_FOR
+
+    @property
+    def gain_height(self) -> float:
+        """The drop height by which a gain file is chosen."""
+        return RANDOM_HEIGHT if self.kind == "random" else abs(self.drop)
+
+
+def random_terrain(seed: int, n_steps: int = RANDOM_STEPS) -> Tuple[float, ...]:
+    """Seeded ground heights: a drop of U(0, 20 cm) after every U{8..30} steps."""
+    rng = np.random.default_rng([20260, seed])
+    heights, g, i = [], 0.0, 0
+    nxt = int(rng.integers(RANDOM_INTERVALS[0], RANDOM_INTERVALS[1] + 1))
+    while i < n_steps + 1:
+        if i == nxt:
+            g -= float(rng.uniform(*RANDOM_DROPS))
+            nxt += int(rng.integers(RANDOM_INTERVALS[0], RANDOM_INTERVALS[1] + 1))
+        heights.append(g)
+        i += 1
+    return tuple(heights)
+
+
+# -- the controller: gain files ----------------------------------------------------------
+@dataclass(frozen=True)
+class GainFile:
+    name: str
+    vp: str
+    speed: float
+    height: Optional[float]     # the drop it was tuned at; None: serves every drop
+    controller: ControllerParams
+
+
+def load_gain_files(where=CASES_DIR) -> List[GainFile]:
+    """Gain files: one scenario file or a folder of them. Downhill files are left out
+    (their gains are for a ground that drops at every step)."""
+    from ..config import load_scenario
+    where = Path(where)
+    paths = sorted(where.glob("*.yaml")) if where.is_dir() else [where]
+    out = []
+    for p in paths:
+        sc = load_scenario(p)
+        if sc.terrain.kind == "downhill":
+            continue
+        h = abs(sc.terrain.step_height) if sc.terrain.kind == "step_down" else None
+        out.append(GainFile(p.stem, sc.controller.vp_type, sc.controller.xdot_des, h, sc.controller))
+    if not out:
+        raise FileNotFoundError(f"no gain files (non-downhill scenario files) in {str(where)!r}")
+    return out
+
+
+def nearest_gains(files: Sequence[GainFile], vp: str, speed: float, height: float) -> GainFile:
+    """The nearest by speed, then by tuned height; ties go to the lower speed and the
+    larger height (the file tuned for the larger perturbation)."""
+    mine = [f for f in files if f.vp == vp]
+    if not mine:
+        raise KeyError(f"no gain file for {vp}")
+    return min(mine, key=lambda f: (round(abs(f.speed - speed), 9), f.speed,
+                                    round(abs(f.height - height), 9) if f.height is not None else 0.0,
+                                    -(f.height or 0.0)))
+
+
+# -- gaits ---------------------------------------------------------------------------------
+def gaits_for(vps: Iterable[str], speeds: Iterable[float], lib: Optional[dict] = None,
+              progress=print) -> Dict[str, dict]:
+    """Level gait records for every (VP, speed): the library's, or solved now."""
+    lib = load_library(GAITS_FILE) if lib is None else lib
+    out = {}
+    for vp in vps:
+        for v in speeds:
+            key = gait_key(vp, v)
+            if key in lib:
+                out[key] = lib[key]
+                continue
+            t0 = time.time()
+            g, cond = level_gait(vp, v, SimParams())
+            out[key] = gait_record(g, cond)
+            progress(f"solved the level gait {key}: c = {g.model.c:.0f}, duty "
+                     f"{g.duty_factor:.3f}, residual {g.residual:.1e} ({time.time() - t0:.1f} s)")
+    return out
+
+
+# -- one run -------------------------------------------------------------------------------
+class MisperceivingController(Controller):
+    """A controller whose APEX events carry the ground + `error` from apex `step` on."""
+
+    def __init__(self, cp, d_hip, obs0, step: int, error: float):
+        super().__init__(cp, d_hip, obs0)
+        self._step, self._error = step, error
+
+    def on_apex(self, apex):
+        if apex.step >= self._step:
+            apex = dataclasses.replace(apex, ground=apex.ground + self._error)
+        return super().on_apex(apex)
+
+
+def scenario_of(spec: Spec, gait: dict, gains: ControllerParams) -> Scenario:
+    """The scenario of a run (what `./tslip-vp simulate` reruns; misperception aside)."""
+    return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
+                    terrain=Terrain(kind="sequence", heights=spec.heights()),
+                    initial=ApexState(**gait["initial"]), controller=on_gait(gains, gait),
+                    n_steps=spec.n_steps)
+
+
+def judge(spec: Spec, gait: dict, results, status: str) -> dict:
+    """Recovered / steps to recover / fall step from a run's per-step results and how it
+    ended ('completed', 'stopped' off target, or the plant's 'fall' | 'damping_limit' |
+    'error')."""
+    valid = [r for r in results if r.valid]
+    fell = status in ("fall", "damping_limit", "error")
+    err = np.array([max(abs(r.apex_x_dot - spec.speed) / (SPEED_TOL * spec.speed),
+                        abs(r.mean_theta_step - gait["mean_theta_step"]) / PITCH_TOL)
+                    for r in valid])
+    late = err[spec.last_change + RECOVER_WITHIN:]
+    row = {"fall_step": len(valid) if fell else -1, "steps_run": len(valid),
+           "worst_late": float(late.max()) if len(late) else float("nan")}
+    complete = not fell and len(valid) >= spec.n_steps
+    if spec.kind == "random":
+        row.update(recovered=complete, steps_to_recover=-1)
+    else:
+        ok = complete and bool(len(late)) and float(late.max()) <= 1.0
+        bad = np.nonzero(err[spec.last_change:] > 1.0)[0]
+        row.update(recovered=ok, steps_to_recover=(int(bad[-1] + 1) if len(bad) else 0) if ok else -1)
+    row["status"] = ("recovered" if row["recovered"] else status if fell else
+                     "survived" if spec.kind == "random" else "off_target")
+    return row
+
+
+def run_spec(spec: Spec, gait: dict, gains: GainFile) -> dict:
+    sc = scenario_of(spec, gait, gains.controller)
+    eng = Engine(sc)
+    if spec.kind == "misperceived":
+        # the perceived ground is the true one minus the error in the drop's height
+        eng.controller = MisperceivingController(sc.controller, sc.model.d_hip,
+                                                 Plant.from_scenario(sc).observation(),
+                                                 spec.step, -spec.error)
+    results = []
+    start = spec.last_change + RECOVER_WITHIN
+    tol_v, target_th = SPEED_TOL * spec.speed, gait["mean_theta_step"]
+    status = None
+    for r in eng.steps():
+        results.append(r)
+        if not r.valid:
+            status = eng.plant.status
+            break
+        # past the recovery point a step off target decides the run: stop there
+        if spec.kind != "random" and r.step >= start and (
+                abs(r.apex_x_dot - spec.speed) > tol_v or abs(r.mean_theta_step - target_th) > PITCH_TOL):
+            status = "stopped"
+            break
+    if status is None:
+        status = eng.summary.status
+    row = dataclasses.asdict(spec)
+    row.update(judge(spec, gait, results, status), gains=gains.name,
+               reason=eng.plant.reason if status in ("fall", "damping_limit", "error") else "")
+    return row
+
+
+def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile]) -> List[dict]:
+    """Runs of one (VP, speed); gains: the gain file for each drop height."""
+    return [run_spec(s, gait, gains[s.gain_height]) for s in specs]
+
+
+def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
+           size: int = 24) -> List[tuple]:
+    by: Dict[tuple, List[Spec]] = {}
+    for s in specs:
+        by.setdefault((s.vp, s.speed), []).append(s)
+    out = []
+    for (vp, v), group in by.items():
+        gains = {s.gain_height: nearest_gains(files, vp, v, s.gain_height) for s in group}
+        for j in range(0, len(group), size):
+            out.append((group[j:j + size], gaits[gait_key(vp, v)], gains))
+    return out
+
+
+def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
+             workers: Optional[int] = None, scheduler: Optional[str] = None,
+             progress=print) -> List[dict]:
+    """Every run, on a process pool or a Dask cluster; rows in the order of `specs`."""
+    work = chunks(specs, files, gaits)
+    t0 = time.time()
+    done, rows = 0, {}
+    total = len(specs)
+
+    last = [0.0]
+
+    def report(part):
+        nonlocal done
+        done += len(part)
+        for r in part:
+            rows[_key(r)] = r
+        el = time.time() - t0
+        if done < total and el - last[0] < 10.0:
+            return
+        last[0] = el
+        ok = sum(r["recovered"] for r in rows.values())
+        progress(f"[{done}/{total}] runs, {ok} recovered ({100 * ok / done:.0f} %), "
+                 f"{el:.0f} s" + (f", about {el / done * (total - done):.0f} s left"
+                                  if done < total else ""))
+
+    if scheduler:
+        from distributed import Client, as_completed as dask_completed
+        with Client(scheduler) as client:
+            futs = [client.submit(run_chunk, *w, pure=False) for w in work]
+            for f in dask_completed(futs):
+                report(f.result())
+    else:
+        with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+            futs = [pool.submit(run_chunk, *w) for w in work]
+            for f in as_completed(futs):
+                report(f.result())
+    return [rows[_key(dataclasses.asdict(s))] for s in specs]
+
+
+def _key(r: dict) -> tuple:
+    return tuple(r[k] for k in ("vp", "speed", "kind", "drop", "step", "gap", "error", "seed"))
+
+
+# -- table -----------------------------------------------------------------------------------
+def write_csv(rows: Sequence[dict], path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: r.get(k, "") for k in COLUMNS})
+    return path
+
+
+def read_csv(path: Path) -> List[dict]:
+    ints = {"step", "gap", "seed", "steps_to_recover", "fall_step", "steps_run"}
+    floats = {"speed", "drop", "error", "worst_late"}
+    out = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            for k in ints:
+                r[k] = int(r[k])
+            for k in floats:
+                r[k] = float(r[k])
+            r["recovered"] = r["recovered"] == "True"
+            out.append(r)
+    return out
+
+
+def spec_of(row: dict) -> Spec:
+    return Spec(row["vp"], float(row["speed"]), row["kind"], float(row["drop"]), int(row["step"]),
+                int(row["gap"]), float(row["error"]), int(row["seed"]))
+
+
+def largest_recoverable(rows: Sequence[dict], vp: str, speed: float, kind: str = "single",
+                        fraction: float = 1.0) -> float:
+    """The largest drop up to which every grid drop (from the smallest) recovers in at
+    least `fraction` of its runs; 0 if the smallest does not."""
+    best = 0.0
+    for d in sorted({r["drop"] for r in rows if r["kind"] == kind and r["drop"] > 0}):
+        sel = [r for r in rows if r["vp"] == vp and r["speed"] == speed and r["kind"] == kind
+               and r["drop"] == d]
+        if not sel:
+            continue
+        if np.mean([r["recovered"] for r in sel]) + 1e-12 < fraction:
+            break
+        best = d
+    return best
+
+
+def summary_markdown(rows: Sequence[dict], meta: dict) -> str:
+    """The summary a reader starts from: fractions per VP type and kind, per speed, the
+    largest recoverable drop, step-ups, misperception, random terrain."""
+    def frac(sel):
+        return (f"{sum(r['recovered'] for r in sel)}/{len(sel)} "
+                f"({100 * np.mean([r['recovered'] for r in sel]):.0f} %)") if sel else "-"
+    vps = sorted({r["vp"] for r in rows})
+    speeds = sorted({r["speed"] for r in rows})
+    lines = [f"# Robustness with the gains of {meta['gains']}", "",
+             f"{len(rows)} runs ({meta['wall_s']:.0f} s on {meta['workers']}); recovered: from "
+             f"{RECOVER_WITHIN} steps after the last drop, apex speed within 1 % and mean trunk "
+             f"pitch within 1 deg of the level gait for {HOLD_FOR} steps. Random terrain: "
+             f"{RANDOM_STEPS} steps without a fall. Table: robustness.csv.", "",
+             "| kind | " + " | ".join(v.upper() for v in vps) + " |",
+             "|---|" + "---|" * len(vps)]
+    for kind in KINDS:
+        if any(r["kind"] == kind for r in rows):
+            lines.append(f"| {kind} | " + " | ".join(
+                frac([r for r in rows if r["kind"] == kind and r["vp"] == vp]) for vp in vps) + " |")
+    for kind in ("single", "double"):
+        sub = [r for r in rows if r["kind"] == kind]
+        if not sub:
+            continue
+        drops = sorted({r["drop"] for r in sub})
+        lines += ["", f"**{kind} drops: recovered fraction by speed and drop** "
+                  f"(largest drop recovered at every step, from the smallest: last column)", "",
+                  "| VP | speed | " + " | ".join(f"{100 * d:.0f} cm" for d in drops) + " | largest |",
+                  "|---|---|" + "---|" * (len(drops) + 1)]
+        for vp in vps:
+            for v in speeds:
+                cells = []
+                for d in drops:
+                    sel = [r for r in sub if r["vp"] == vp and r["speed"] == v and r["drop"] == d]
+                    cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
+                big = largest_recoverable(rows, vp, v, kind)
+                lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells)
+                             + f" | {100 * big:.0f} cm |")
+    up = [r for r in rows if r["kind"] == "step_up"]
+    if up:
+        hs = sorted({-r["drop"] for r in up})
+        lines += ["", "**Step-ups: recovered fraction** (the foot clears the new ground at "
+                  "apex by only 0.6-3.3 cm; a higher step trips)", "",
+                  "| VP | speed | " + " | ".join(f"{100 * h:.0f} cm" for h in hs) + " |",
+                  "|---|---|" + "---|" * len(hs)]
+        for vp in vps:
+            for v in speeds:
+                cells = []
+                for h in hs:
+                    sel = [r for r in up if r["vp"] == vp and r["speed"] == v and -r["drop"] == h]
+                    cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
+                lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells) + " |")
+    mis = [r for r in rows if r["kind"] == "misperceived"]
+    if mis:
+        errs = sorted({r["error"] for r in mis})
+        lines += ["", "**Misperceived drops: recovered fraction by perception error** "
+                  "(perceived minus true drop height; the same drops perceived exactly: "
+                  "the single-drop rows)", "",
+                  "| VP | " + " | ".join(f"{100 * e:+.0f} cm" for e in errs) + " | exact |",
+                  "|---|" + "---|" * (len(errs) + 1)]
+        for vp in vps:
+            ds = {r["drop"] for r in mis if r["vp"] == vp}
+            exact = [r for r in rows if r["kind"] == "single" and r["vp"] == vp and r["drop"] in ds]
+            lines.append(f"| {vp.upper()} | " + " | ".join(
+                frac([r for r in mis if r["vp"] == vp and r["error"] == e]) for e in errs)
+                + f" | {frac(exact)} |")
+    rnd = [r for r in rows if r["kind"] == "random"]
+    if rnd:
+        lines += ["", f"**Random terrain** (drops U(0, 20 cm) every U{{8..30}} steps, "
+                  f"{RANDOM_STEPS} steps): sequences without a fall", "",
+                  "| VP | " + " | ".join(f"{v:g} m/s" for v in speeds) + " |",
+                  "|---|" + "---|" * len(speeds)]
+        for vp in vps:
+            lines.append(f"| {vp.upper()} | " + " | ".join(
+                frac([r for r in rnd if r["vp"] == vp and r["speed"] == v]) for v in speeds) + " |")
+    lines += ["", "Gain files used (nearest by speed, then drop height):", ""]
+    used = sorted({(r["vp"], r["speed"], r["gains"]) for r in rows if r["kind"] != "random"})
+    for vp in vps:
+        for v in speeds:
+            names = sorted({g for p, s, g in used if p == vp and s == v})
+            if names:
+                lines.append(f"- {vp.upper()} {v:g} m/s: " + ", ".join(names))
+    return "\n".join(lines) + "\n"
+
+
+# -- the benchmark -----------------------------------------------------------------------------
+TABLE, SUMMARY, META, GAITS = "robustness.csv", "robustness.md", "robustness.json", "robustness_gaits.yaml"
+
+
+def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional[int] = None,
+              scheduler: Optional[str] = None, progress=print) -> Tuple[List[dict], dict]:
+    """Run the grid; write the table, the summary, the gaits and what was run (provenance)
+    to `out`; return (rows, meta). The figures are analysis/robustness_figures.py's."""
+    import json
+    import platform
+    from .. import __version__
+    from ..provenance import git_revision, package_versions
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.time()
+    files = load_gain_files(gains)
+    gaits = gaits_for(grid.vps, grid.speeds, progress=progress)
+    save_library(gaits, out / GAITS, header="# level gaits the robustness runs start from "
+                 "(config/gaits.yaml's, or solved by ./tslip-vp robustness)\n")
+    specs = grid.specs()
+    progress(f"{len(specs)} runs ({', '.join(grid.kinds)}) with gains from {gains}, "
+             f"{'on ' + scheduler if scheduler else f'{workers or os.cpu_count()} local workers'}")
+    rows = run_grid(specs, files, gaits, workers=workers, scheduler=scheduler, progress=progress)
+    meta = {"gains": _shown(gains), "grid": {k: list(v) if isinstance(v, tuple) else v
+                                          for k, v in dataclasses.asdict(grid).items()},
+            "runs": len(rows), "wall_s": time.time() - t0,
+            "workers": scheduler or f"{workers or os.cpu_count()} local processes",
+            "tslip_vp": __version__, "git_revision": git_revision(),
+            "python": platform.python_version(),
+            "packages": {k: v for k, v in package_versions().items() if k in ("numpy", "numba")}}
+    write_csv(rows, out / TABLE)
+    (out / META).write_text(json.dumps(meta, indent=1) + "\n")
+    (out / SUMMARY).write_text(summary_markdown(rows, meta))
+    return rows, meta
+
+
+def _shown(path) -> str:
+    """A path as the user would write it: relative to the repository if inside it."""
+    from .tuner import ROOT
+    p = Path(path).resolve()
+    return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p)
+
+
+def row_scenario(out: Path, index: int) -> Tuple[Scenario, dict]:
+    """The scenario of row `index` of a benchmark's table in `out` (a misperceived row's
+    scenario is its true terrain: simulate perceives it exactly)."""
+    import json
+    import yaml
+    out = Path(out)
+    rows = read_csv(out / TABLE)
+    if not 0 <= index < len(rows):
+        raise IndexError(f"row {index} is not in {out / TABLE} ({len(rows)} rows)")
+    row = rows[index]
+    meta = json.loads((out / META).read_text())
+    gaits = yaml.safe_load((out / GAITS).read_text())
+    from .tuner import ROOT
+    gains = {f.name: f for f in load_gain_files(ROOT / meta["gains"])}[row["gains"]]
+    spec = spec_of(row)
+    return scenario_of(spec, gaits[gait_key(spec.vp, spec.speed)], gains.controller), row
