@@ -405,7 +405,8 @@ class Recorder:
                 if self._written_since_flush:
                     self.writer.flush()
                     self._written_since_flush = 0
-            if self._episode_ended and now - self._last_message_wall >= self.end_grace:
+            if (self._episode_ended and now - self._last_message_wall >= self.end_grace
+                    and not self.loop.take_all()):
                 self.stop_reason = "end of episode"
                 break
             if now - last_graph >= 0.2:
@@ -416,11 +417,19 @@ class Recorder:
                 if self.stop_when_publishers_gone or self._episode_ended:
                     # a message received means a publisher was there, even if the recorder
                     # never saw it in the graph (e.g. it was stopped while they came and went)
-                    if self.publisher_count() == 0 and self.writer.message_count:
+                    if self.publisher_count() == 0 and self._settled():
                         self.stop_reason = ("end of episode" if self._episode_ended
                                             else "every publisher left")
                         break
         return self.stop_reason
+
+    def _settled(self) -> bool:
+        """Before the graph may stop the recording: take every message already received.
+        A publisher that has left the graph had its last messages acknowledged, so they
+        are in the readers, but the loop may not have taken them yet (a busy machine):
+        the final EpisodeStatus among them decides why the recording stops."""
+        self.loop.take_all()
+        return self.writer.message_count > 0
 
     def close(self) -> str:
         """Take what is still queued, close the bag; returns a one-line summary."""
