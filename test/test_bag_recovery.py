@@ -205,3 +205,70 @@ def test_repair_of_a_complete_bag_copies_it_and_refuses_to_overwrite(complete, t
         repair(path, path)
     with pytest.raises(BagError, match="already exists"):
         repair(path, tmp_path / "copy")
+
+
+def stream_counts(mcap_file):
+    """{topic: messages} an independent reader (mcap's own stream reader, front to back,
+    chunk CRCs checked) gets out of a file that may be cut short: up to the first
+    record it cannot read."""
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+    channels, counts = {}, Counter()
+    with open(mcap_file, "rb") as f:
+        try:
+            for rec in StreamReader(f, validate_crcs=True).records:
+                if isinstance(rec, Channel):
+                    channels[rec.id] = rec.topic
+                elif isinstance(rec, Message):
+                    counts[channels[rec.channel_id]] += 1
+        except Exception:   # the cut: whatever came before it is what can be read
+            pass
+    return counts
+
+
+def metadata_counts(bag):
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    per_topic = {t["topic_metadata"]["name"]: t["message_count"]
+                 for t in info["topics_with_message_count"]}
+    assert info["message_count"] == sum(per_topic.values())
+    return per_topic
+
+
+def test_a_killed_bags_metadata_yaml_claims_what_was_flushed(killed):
+    """metadata.yaml of the killed bag: never more than an independent reader gets out of the
+    .mcap, topic by topic, and at most one flush interval less (it follows the flushes)."""
+    bag, _ = killed
+    claimed, readable = metadata_counts(bag), stream_counts(bag / "run_0.mcap")
+    assert set(claimed) == set(readable) == {"/clock", "/tslip/state"}
+    per_interval = int(INTERVAL_S * 1000) + 1      # each topic: 1 kHz of simulation time
+    for topic in claimed:
+        assert readable[topic] - per_interval <= claimed[topic] <= readable[topic], \
+            (topic, claimed[topic], readable[topic])
+
+
+def test_metadata_yaml_never_counts_messages_not_yet_flushed(tmp_path):
+    """A topic added while the open chunk holds unflushed messages: metadata.yaml, as a crash
+    would leave it then (the files as the OS has them), claims no more than is readable."""
+    import shutil
+    w = BagWriter(tmp_path / "run", PROVENANCE, flush_interval_s=INTERVAL_S)
+    w.add_topic("/clock", "rosgraph_msgs/msg/Clock", default_qos(1))
+
+    def clock(t):
+        c = Clock()
+        c.clock.sec, c.clock.nanosec = divmod(t, 1_000_000_000)
+        w.write("/clock", serialize_message(c), t)
+
+    crashes = []
+    for i in range(1200):                     # 1.2 s at 1 kHz: flushes at 0.5 s and 1.0 s
+        clock(i * MS)
+        if i == 300:                          # a topic appears mid-chunk (a late publisher)
+            w.add_topic("/late", "rosgraph_msgs/msg/Clock", default_qos(1))
+        if i in (300, 700, 1199):             # crash-left copies: what a kill -9 leaves
+            shutil.copytree(tmp_path / "run", tmp_path / f"crash_{i}")
+            crashes.append(tmp_path / f"crash_{i}")
+    w.close()
+    for bag in crashes:
+        claimed, readable = metadata_counts(bag), stream_counts(bag / "run_0.mcap")
+        assert all(n <= readable[t] for t, n in claimed.items()), (bag.name, claimed, readable)
+        assert sum(claimed.values()) == sum(readable.values()), (bag.name, claimed, readable)
+    assert metadata_counts(tmp_path / "run") == {"/clock": 1200, "/late": 0}

@@ -41,7 +41,7 @@ def test_the_graph_showing_no_publisher_before_the_final_status_is_taken(tmp_pat
         H.wait_until(lambda: rec.publisher_count() == 0, 30, "the publishers leaving the graph")
         assert rec.writer.message_count == head  # nothing more taken yet
 
-        def late_wait(timeout_s):                # the receive loop takes nothing (late)
+        def late_wait(timeout_s, **_):           # the receive loop takes nothing (late)
             time.sleep(timeout_s)
             return 0
         rec.loop.spin_once = late_wait
@@ -56,3 +56,12 @@ def test_the_graph_showing_no_publisher_before_the_final_status_is_taken(tmp_pat
     got, _ = H.read_rosbags(tmp_path / "run")
     assert sum(len(v) for v in got.values()) == n
     assert got[f"{NS}/episode_status"][-1][1].final
+    # the publishers left before the graph was looked at: each channel still has its
+    # offered QoS as far as the matched reader tells it (a latched topic stays latched,
+    # so a player offers it TRANSIENT_LOCAL again), and the bag says it was inferred
+    from tslip_vp.bag import open_bag
+    topics = open_bag(tmp_path / "run").topics
+    assert all(len(t.qos) == 1 and t.qos[0]["reliability"] == "reliable"
+               for t in topics.values()), {k: t.qos for k, t in topics.items()}
+    assert {k for k, t in topics.items() if t.qos[0]["durability"] == "transient_local"} == \
+        {f"{NS}/episode_status", f"{NS}/step_summary"}

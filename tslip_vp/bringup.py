@@ -87,6 +87,14 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         print(f"bringup: {e}", file=sys.stderr)
         return 2
     n_steps = steps or sc.n_steps
+    if record:
+        # before any node starts: a target that cannot be a new bag is one line, status 2
+        from .bag import BagError, check_new_bag
+        try:
+            check_new_bag(record)
+        except BagError as e:
+            print(f"bringup: --record: {e}", file=sys.stderr)
+            return 2
 
     env = setup_environment(os.environ, domain_id)
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
@@ -120,6 +128,9 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     executor = SingleThreadedExecutor()
     executor.add_node(monitor)
     code = 2
+    recorder = None
+    recorder_lost = None     # why the recording stopped before the end of the run
+    aborted = False          # stopped at once (the recorder failed before tick 0)
     try:
         pp = dict(plant_params or {})
         wait_for = [T.STATE, T.CONTACT, T.STEP_SUMMARY]
@@ -136,7 +147,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             if cmd is None:
                 print("bringup: --record: the recorder node is not available", file=sys.stderr)
                 return 2
-            procs.append(NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out))
+            recorder = NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out)
+            procs.append(recorder)
             wait_for = list(RECORDER_PLANT_WAIT)
             cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
         pp["transport.wait_for"] = wait_for
@@ -170,11 +182,23 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                 print(f"bringup: the controller exited with status {ctrl.returncode}: "
                       "stopping the plant", file=sys.stderr)
                 break
+            if recorder is not None and recorder_lost is None and recorder.poll() is not None:
+                recorder_lost = _exit_text(recorder.returncode)
+                if not (results or any(s.status != "starting" for s in monitor.statuses)):
+                    # before tick 0 (it refused the bag, or failed to start): nothing to save
+                    print(f"bringup: the recorder {recorder_lost} before the run started"
+                          f"{_last_line(child_log, 'recorder: ')}: stopping", file=sys.stderr)
+                    aborted = True
+                    break
+                # RECORDING.md: the run goes on unrecorded; the bag is repaired at the end
+                print(f"bringup: the recorder {recorder_lost} after step "
+                      f"{results[-1].step if results else 0}: the run goes on unrecorded; "
+                      "its bag is repaired at the end", file=sys.stderr, flush=True)
             if timeout is not None and time.monotonic() - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
                 break
         # let the plant finish on its own, collect the last summaries and the final status
-        failed = ctrl.poll() not in (None, 0)
+        failed = ctrl.poll() not in (None, 0) or aborted
         deadline = time.monotonic() + (10.0 if not (stop or failed) else 0.0)
         while plant.poll() is None and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
@@ -203,6 +227,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             if tail:
                 print("bringup: the nodes' last output:\n  " + "\n  ".join(tail), file=sys.stderr)
         code = rc if rc in (0, 1, 2) else 2
+        if recorder is not None and recorder_lost is None and recorder.returncode != 0:
+            recorder_lost = _exit_text(recorder.returncode)
         if final is not None:
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
                   f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
@@ -218,12 +244,9 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         if csv:
             write_csv(results, csv)
             print(f"per-step table written to {csv}", file=out)
-        if record and Path(record).exists():
-            # the table and figures next to the bag (the animation on request)
-            from .analysis.report import make_report
-            rep = make_report(record, gif=gif, out=open(os.devnull, "w"))
-            print(f"bag: {record}; table and figures: {rep['dir']}"
-                  + (f"; animation: {rep['gif']}" if rep.get("gif") else ""), file=out)
+        if recorder is not None:
+            ok = _finish_bag(record, recorder_lost, final, gif, out)
+            code = code if ok else 2
         return code
     finally:
         stop_all(procs, grace=3.0)
@@ -233,6 +256,56 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         monitor.destroy_node()
         shutdown_rclpy()
         tmp.cleanup()
+
+
+def _exit_text(rc: Optional[int]) -> str:
+    if rc is not None and rc < 0:
+        try:
+            return f"was killed ({signal.Signals(-rc).name})"
+        except ValueError:
+            return f"was killed (signal {-rc})"
+    return f"exited with status {rc}"
+
+
+def _last_line(log: Optional[Path], prefix: str) -> str:
+    """': <the last line starting with prefix>' of the nodes' log (--quiet), else ''."""
+    try:
+        lines = [l for l in log.read_text(errors="replace").splitlines() if l.startswith(prefix)]
+    except (OSError, AttributeError):
+        return ""
+    return f" ({lines[-1]})" if lines else ""
+
+
+def _finish_bag(record, lost: Optional[str], final, gif: bool, out) -> bool:
+    """After the run: a bag cut short (its recorder died) is repaired in place and what it
+    holds is said; then the table and figures beside it. False if the recording is not
+    the whole run (bringup then exits 2)."""
+    from .bag import BagError, open_bag, repair_in_place
+    try:
+        bag = open_bag(record)
+        if bag.recovered:
+            print(f"bringup: the bag was not closed (RECOVERED): {repair_in_place(record)}",
+                  file=out)
+            bag = open_bag(record)
+    except BagError as e:
+        print(f"bringup: no usable bag at {record}: {e}", file=sys.stderr)
+        return False
+    if lost is not None:
+        states = next((t.count for n, t in bag.topics.items() if n.endswith("/state")), 0)
+        total = f" of {final.ticks + 1}" if final is not None else ""
+        end = f"{bag.end_ns / 1e9:.3f} s" if bag.end_ns is not None else "nothing"
+        print(f"bringup: the recorder {lost} during the run: the bag holds {bag.message_count} "
+              f"messages, {states}{total} states, up to {end} of simulation time"
+              + (f" (of {final.sim_time:.3f} s)" if final is not None else "")
+              + "; the rest of the run is not recorded", file=out)
+    from .analysis.report import make_report
+    try:
+        rep = make_report(record, gif=gif, out=open(os.devnull, "w"))
+        print(f"bag: {record}; table and figures: {rep['dir']}"
+              + (f"; animation: {rep['gif']}" if rep.get("gif") else ""), file=out)
+    except BagError as e:
+        print(f"bringup: no report of {record}: {e}", file=sys.stderr)
+    return lost is None
 
 
 def add_arguments(p: argparse.ArgumentParser):

@@ -338,3 +338,45 @@ def repair(src, dst) -> str:
             out.write(topic, data, log_time, publish_time)
         written = out.message_count
     return f"{bag.report} Wrote a complete bag with {_n(written, 'message')} to {dst}."
+
+
+def repair_in_place(path) -> str:
+    """Rewrite a cut-short bag folder as a complete bag at its own path (what bringup does
+    after its recorder died). The complete copy is written beside it first (a hidden
+    folder in the same parent) and then swapped in by two renames; the cut-short original
+    is deleted only after that. Returns repair()'s sentence; a complete bag is left as is."""
+    import shutil
+    import tempfile
+
+    bag = open_bag(path)
+    if not bag.recovered:
+        return bag.report
+    if bag.directory is None:
+        raise BagError(f"{bag.path} is a single .mcap file: repair it to a new folder "
+                       "(tslip-vp bag repair SRC DST).")
+    directory = Path(bag.directory)
+    try:
+        work = Path(tempfile.mkdtemp(prefix=f".{directory.name}.repair-", dir=directory.parent))
+    except OSError as e:
+        raise BagError(f"Cannot repair {directory} beside it: {e.strerror}.") from None
+    fixed, cut = work / directory.name, work / "cut"   # the file keeps rosbag2's name
+    try:
+        sentence = repair(directory, fixed)
+        directory.rename(cut)
+        try:
+            fixed.rename(directory)
+        except OSError:
+            cut.rename(directory)
+            raise
+    except OSError as e:
+        shutil.rmtree(fixed, ignore_errors=True)
+        try:
+            work.rmdir()       # not if the original could not be moved back: it is in there
+        except OSError:
+            pass
+        raise BagError(f"Cannot repair {directory} in place: {e.strerror}.") from None
+    except BagError:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+    shutil.rmtree(work, ignore_errors=True)
+    return sentence.replace(str(fixed), str(directory))

@@ -5,7 +5,9 @@ writes it, so `ros2 bag`, Foxglove and rosbags open it without this project.
 Crash safety: the open chunk is closed, written and flushed to the OS whenever
 it spans `flush_interval_s` of log (simulation) time, so a kill -9 loses at
 most that last interval. metadata.yaml is written at open (a killed run still
-has one) and rewritten at close.
+has one), rewritten after every flush with what that flush made durable (topics,
+counts, time range: never more than the .mcap holds, so a tool that reads
+metadata.yaml first is not misled after a crash) and at close.
 """
 
 import os
@@ -31,6 +33,59 @@ def _product_version():
         return "unknown"
 
 
+def refuse_existing(directory) -> None:
+    """BagError unless directory is a new bag's place: absent, or an empty folder.
+    An existing bag is never reused or overwritten."""
+    d = Path(directory)
+    if not d.exists():
+        return
+    if not d.is_dir():
+        raise BagError(f"Cannot record to {d}: it already exists and is a file, not a folder "
+                       "(a bag is a folder).")
+    try:
+        entries = [e.name for e in d.iterdir()]
+    except OSError as e:
+        raise BagError(f"Cannot record to {d}: {e.strerror}.") from None
+    if "metadata.yaml" in entries or any(e.endswith(".mcap") for e in entries):
+        raise BagError(f"Cannot record to {d}: it already exists and holds a bag, which is "
+                       "never overwritten (choose a new name, or remove it).")
+    if entries:
+        raise BagError(f"Cannot record to {d}: it already exists and is a folder that is not "
+                       "empty and holds no bag; choose a new or an "
+                       "empty folder.")
+
+
+def check_new_bag(directory) -> None:
+    """Before anything starts: BagError (one sentence) unless a bag can be recorded at
+    directory: refuse_existing, and the folder can be created and written (tried with a
+    probe file; whatever the try created is removed again)."""
+    d = Path(directory)
+    refuse_existing(d)
+    created = []
+    try:
+        p = d
+        while not p.exists():
+            created.append(p)
+            p = p.parent
+        if not p.is_dir():
+            raise BagError(f"Cannot record to {d}: {p} is a file, not a folder.")
+        for c in reversed(created):
+            c.mkdir()
+        probe = d / ".tslip_vp_write_probe"
+        with open(probe, "wb") as f:
+            f.write(b"probe")
+        probe.unlink()
+    except OSError as e:
+        raise BagError(f"Cannot record to {d}: the folder cannot be created or written "
+                       f"there ({e.strerror}: {e.filename}).") from None
+    finally:
+        for c in created:          # deepest first
+            try:
+                c.rmdir()
+            except OSError:
+                pass
+
+
 class BagWriter:
     """Write one bag directory. Use as a context manager or call close()."""
 
@@ -42,9 +97,7 @@ class BagWriter:
             raise BagError("flush_interval_s must be positive (or None to flush only at close).")
         self._custom_data = encode_provenance(provenance)
         self.directory = Path(path_dir)
-        if self.directory.exists() and (not self.directory.is_dir() or any(self.directory.iterdir())):
-            raise BagError(f"Cannot record to {self.directory}: it already exists and is not "
-                           "an empty folder.")
+        refuse_existing(self.directory)
         # rosbag2 names the single file after the folder.
         self.file_name = f"{self.directory.name}_0.mcap"
         self.path = self.directory / self.file_name
@@ -94,8 +147,7 @@ class BagWriter:
             metadata={"offered_qos_profiles": dump_qos(profiles), "topic_type_hash": digest})
         self._topics[topic] = {"name": topic, "type": type_name, "qos": profiles,
                                "type_hash": digest, "count": 0, "channel": channel}
-        # Refresh the preliminary metadata.yaml so a killed run lists its topics.
-        write_metadata_yaml(self.directory, self._metadata(), self._fsync)
+        # (metadata.yaml lists it from the next flush on: its channel record is in the chunk)
 
     def write(self, topic: str, cdr_bytes, log_time_ns: int, publish_time_ns=None):
         """Append one serialized message; log_time_ns is simulation time in ns."""
@@ -130,6 +182,8 @@ class BagWriter:
         self._mcap.flush()  # finishes the chunk and its message indexes, flushes the stream
         self._sync()
         self._chunk_start = None
+        # after the data: metadata.yaml never claims more than the file holds
+        write_metadata_yaml(self.directory, self._metadata(), self._fsync)
 
     def close(self):
         if self._closed:

@@ -319,14 +319,7 @@ class Recorder:
         elif t["type"] == "rosgraph_msgs/msg/Clock":
             self._last_clock_ns = max(self._last_clock_ns, stamp)
         if not t["added"]:
-            qos = self._offered_qos(topic)
-            deadline = time.monotonic() + 1.0
-            while not qos and time.monotonic() < deadline:
-                # the data came before the graph knew its publisher (a loaded machine):
-                # the channel's QoS is written once, so give discovery a moment
-                time.sleep(0.005)
-                qos = self._offered_qos(topic)
-            self.writer.add_topic(topic, t["type"], qos)
+            self.writer.add_topic(topic, t["type"], self._channel_qos(topic, t))
             t["added"] = True
         self.writer.write(topic, data, stamp, info.get("source_timestamp") or stamp)
         self._check_sequence(t, info.get("publication_sequence_number"))
@@ -372,6 +365,25 @@ class Recorder:
             t["offered"] = profiles
         return t.get("offered", [])
 
+    def _channel_qos(self, topic, t) -> list:
+        """The offered QoS written into the topic's channel, at its first message."""
+        qos = self._offered_qos(topic)
+        deadline = time.monotonic() + 1.0
+        while not qos and t["sub"].get_publisher_count() > 0 and time.monotonic() < deadline:
+            # matched, but the data came before the graph knew its publisher (a loaded
+            # machine): the channel's QoS is written once, so give discovery a moment
+            time.sleep(0.005)
+            qos = self._offered_qos(topic)
+        if qos:
+            return qos
+        # The publisher came and left before the graph was looked at (a late loop). What
+        # the reader matched says what it offered: RELIABLE, and TRANSIENT_LOCAL if the
+        # reader is (a VOLATILE writer never matches such a reader); the rest unknown.
+        t["qos_inferred"] = True
+        from ..bag import default_qos
+        return [default_qos(depth=0, history="unknown",
+                            durability="transient_local" if t["latched"] else "volatile")]
+
     def refresh_offered(self):
         """Remember the publishers' QoS of topics that have had no message yet."""
         for name, t in self._subs.items():
@@ -398,7 +410,8 @@ class Recorder:
                 now = time.monotonic()
                 if now >= drain_until or now - self._last_message_wall >= drain_quiet:
                     break
-            self.loop.spin_once(poll_s)
+            # budget: the graph polls and flushes below keep their pace under a steady stream
+            self.loop.spin_once(poll_s, budget_s=0.1)
             now = time.monotonic()
             if self.wall_flush_interval and now - last_flush >= self.wall_flush_interval:
                 last_flush = now
@@ -441,10 +454,11 @@ class Recorder:
         topics = sum(1 for t in self._subs.values() if t.get("added"))
         lost = self.losses()
         unchecked = sorted(k for k, t in self._subs.items() if t.get("unchecked"))
+        inferred = sorted(k for k, t in self._subs.items() if t.get("qos_inferred"))
         import json
         self.writer.add_metadata("tslip_vp_recorder", {
             "lost": json.dumps(lost, sort_keys=True), "unchecked": json.dumps(unchecked),
-            "stop_reason": self.stop_reason})
+            "qos_inferred": json.dumps(inferred), "stop_reason": self.stop_reason})
         self.writer.close()
         self.loop.destroy()
         line = (f"recorded {n} messages on {topics} topics to {self.bag_path}"

@@ -16,7 +16,7 @@ subscription callback is the handler), so nothing is handled twice or lost.
 from __future__ import annotations
 
 import time
-from typing import Callable, Dict
+from typing import Callable, Dict, Optional
 
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
@@ -55,8 +55,10 @@ class TakeLoop:
             n += self._drain(sub, handler)
         return n
 
-    def spin_once(self, timeout_s: float) -> int:
-        """Wait up to timeout_s for messages; handle all that are ready. Returns their count."""
+    def spin_once(self, timeout_s: float, budget_s: Optional[float] = None) -> int:
+        """Wait up to timeout_s for messages; handle all that are ready (for at most budget_s
+        seconds, if given: a stream that arrives as fast as it is taken would otherwise keep
+        the caller from its other duties). Returns their count."""
         now = time.monotonic()
         if now >= self._next_service:
             self._next_service = now + self._service_period
@@ -73,22 +75,24 @@ class TakeLoop:
             ws.add_subscription(sub.handle)
         ws.wait(int(timeout_s * 1e9))
         ready = set(ws.get_ready_entities("subscription"))
+        until = None if budget_s is None else time.monotonic() + budget_s
         n = 0
         for sub, handler in list(self._subs.items()):
             if sub.handle.pointer in ready:
-                n += self._drain(sub, handler)
+                n += self._drain(sub, handler, until)
         return n
 
     @staticmethod
-    def _drain(sub, handler) -> int:
+    def _drain(sub, handler, until: Optional[float] = None) -> int:
         n = 0
         with sub.handle:
-            while True:
+            while until is None or n % 64 or time.monotonic() < until:
                 got = sub.handle.take_message(sub.msg_type, sub.raw)
                 if got is None:
                     return n
                 handler(got[0], got[1])
                 n += 1
+        return n
 
     def destroy(self):
         self._executor.remove_node(self.node)
