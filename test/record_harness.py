@@ -219,6 +219,17 @@ def wait_until(cond, timeout, what):
         time.sleep(0.02)
 
 
+def flushed_count(bag_dir, topic) -> int:
+    """Messages on topic that a recording bag's metadata.yaml says are flushed (0 if none)."""
+    import yaml
+    try:
+        info = yaml.safe_load((Path(bag_dir) / "metadata.yaml").read_text())
+    except (OSError, yaml.YAMLError):
+        return 0
+    topics = (info or {}).get("rosbag2_bagfile_information", {}).get("topics_with_message_count")
+    return sum(t["message_count"] for t in topics or [] if t["topic_metadata"]["name"] == topic)
+
+
 def subscribers_ready(node_name, namespace, topics, timeout=30.0, context_node=None):
     """Wait until node `node_name` subscribes every topic (graph), for processes we do not own."""
     def ok():

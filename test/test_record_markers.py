@@ -20,7 +20,13 @@ def test_markers_at_the_display_rate_recorded_with_the_run(tmp_path):
         with H.Publishers(NS, topics=topics) as pubs:
             pubs.wait_matched(2, topics=["state", "touchdown"])   # recorder and markers node
             pubs.wait_matched(1)
-            pubs.publish_run(messages)
+            assert messages[-1][0] == "episode_status" and messages[-1][1].final
+            pubs.publish_run(messages[:-1])
+            # the episode ends once the recorder has matched the markers node (it has
+            # recorded an array): it stops when every publisher it knows has left
+            H.wait_until(lambda: H.flushed_count(tmp_path / "run", f"{NS}/markers") > 0, 30,
+                         "the recorder recording marker arrays")
+            pubs.publish_run(messages[-1:])
             pubs.wait_acked()
         assert mk.wait(30) == 0, mk.output()      # the state publisher left: it stops
         assert rec.wait(30) == 0, rec.output()

@@ -223,7 +223,9 @@ class MarkersNode:
             now = time.monotonic()
             if stop_when_publishers_gone and now - last_graph >= 0.2:
                 last_graph = now
-                n = self.node.count_publishers(self.state_sub.topic_name)
+                # matched (data never overtakes it) or in the graph (which may lag the data)
+                n = max(self.state_sub.get_publisher_count(),
+                        self.node.count_publishers(self.state_sub.topic_name))
                 if n:
                     seen = True
                 elif seen or self.received:   # a state taken: its publisher was there

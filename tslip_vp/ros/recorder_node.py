@@ -391,8 +391,11 @@ class Recorder:
                 self._offered_qos(name)
 
     def publisher_count(self) -> int:
-        return sum(self.node.count_publishers(name) for name, t in self._subs.items()
-                   if t.get("sub") is not None)
+        """Publishers of the recorded topics: matched with a reader (DDS discovery, which
+        data never overtakes) or in the graph (which may lag it, but also shows publishers
+        whose QoS the reader does not match)."""
+        return sum(max(t["sub"].get_publisher_count(), self.node.count_publishers(name))
+                   for name, t in self._subs.items() if t.get("sub") is not None)
 
     # -- the loop -----------------------------------------------------------------------
     def run(self, stop_flag, poll_s: float = 0.05, drain_quiet: float = 0.2,
