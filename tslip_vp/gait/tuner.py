@@ -11,7 +11,8 @@ on a local process pool, or on a Dask cluster (`scheduler=` its address).
 
 The result of a case is a ROS parameter file config/cases/<case>.yaml that the
 nodes load as it is, with its provenance (seed, objective, versions, git revision).
-A checkpoint after every generation (runs/tune/<case>.pkl) lets a run resume.
+A checkpoint after every generation (runs/tune/<case>.json: the populations and
+costs so far, plain data) lets a run resume where it stopped.
 """
 from __future__ import annotations
 
@@ -19,7 +20,6 @@ import dataclasses
 import hashlib
 import json
 import os
-import pickle
 import platform
 import subprocess
 import sys
@@ -42,6 +42,7 @@ RUNS_DIR = ROOT / "runs" / "tune"
 SCALE = {"k_y": 0.1, "k_xdot0": 0.03, "k_xdot": 0.08, "k_theta": 0.02, "k_theta_bar": 0.03,
          "k_r": 0.03, "k_theta_vp": 0.03, "r_vp_offset": 0.03, "theta_vp_offset": 0.03,
          "theta_td_offset": 0.02, "c_boost": 1000.0}
+SIGMA0 = 0.3              # CMA-ES initial step size, in search units
 OBJECTIVE = ("cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived); else "
              "mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered: 100 + "
              "worst error after step 50) + steps_to_recover/50, with e = max(|dxdot|/1 %, "
@@ -94,44 +95,124 @@ class CaseTuner:
         g = self.gains(u)
         return evaluate(self.case, self.lib, g, rho=self.rho(g), sim=self.sim).cost
 
-    def run(self, checkpoint: Optional[Path] = None) -> dict:
+    def new_optimiser(self):
+        """CMA-ES drawing from its own RandomState(seed): the same samples as cma's `seed`
+        option (which seeds numpy's global generator), but nothing else in the process
+        (an objective, a library) can shift them, so a replay gives the same populations."""
         import cma
-        state = None
-        if checkpoint is not None and checkpoint.exists():
-            state = pickle.loads(checkpoint.read_bytes())
-            self.log(f"{self.case.name}: resuming at generation {state['gen']}")
-        if state is None:
-            es = cma.CMAEvolutionStrategy(self.x0, 0.3, {
-                "seed": self.seed, "popsize": self.popsize, "verbose": -9, "maxiter": self.generations})
-            state = {"es": es, "gen": 0, "best": (float("inf"), list(self.x0)), "history": []}
-        es = state["es"]
+        rng = np.random.RandomState(self.seed)
+        return cma.CMAEvolutionStrategy(self.x0, SIGMA0, {
+            "randn": rng.randn, "popsize": self.popsize, "verbose": -9})
+
+    def header(self) -> dict:
+        """What a checkpoint must have been written for: the same search, the same start."""
+        return {"format": CHECKPOINT_FORMAT, "case": self.case.name, "names": self.names,
+                "seed": self.seed, "popsize": self.popsize, "sigma0": SIGMA0,
+                "x0": [float(v) for v in self.x0]}
+
+    def run(self, checkpoint: Optional[Path] = None) -> dict:
+        """Tune for up to `generations` generations (fewer if CMA-ES stops or the case is
+        recovered and no longer improving), writing `checkpoint` after every generation.
+
+        Resuming replays the checkpoint's generations through a fresh optimiser (their
+        populations must come out exactly as recorded; their costs are not recomputed),
+        so a resumed run continues as if it had never stopped, to the number of
+        generations asked for now.
+        """
+        es = self.new_optimiser()
+        done: List[dict] = []                  # per generation: population "x", costs "f"
+        best, history = (float("inf"), [float(v) for v in self.x0]), []
+        if checkpoint is not None:
+            old = Path(checkpoint).with_suffix(".pkl")
+            if old.exists() and old != Path(checkpoint):
+                self.log(f"{self.case.name}: ignoring {old} (a pickle checkpoint of an older "
+                         "version: pickle can run code, it is never loaded)")
+            if Path(checkpoint).exists():
+                done = read_checkpoint(Path(checkpoint), self.header())
+                self.log(f"{self.case.name}: resuming after generation {len(done)}")
+        replay = done[:self.generations]
         t0 = time.time()
-        while state["gen"] < self.generations and not es.stop():
+        gen = 0
+        while gen < self.generations and not es.stop() and not converged(best, history):
             pop = es.ask()
-            costs = [self.objective(u) for u in pop]
+            if gen < len(replay):
+                if not np.array_equal(np.asarray(pop), np.asarray(replay[gen]["x"])):
+                    raise CheckpointError(
+                        f"{checkpoint}: generation {gen + 1} does not replay as recorded (written "
+                        "by another version of cma or numpy?); delete it to start this case over.")
+                costs = list(replay[gen]["f"])
+            else:
+                costs = [float(self.objective(u)) for u in pop]
             es.tell(pop, costs)
             j = int(np.argmin(costs))
-            if costs[j] < state["best"][0]:
-                state["best"] = (float(costs[j]), [float(v) for v in pop[j]])
-            state["gen"] += 1
-            state["history"].append(float(min(costs)))
+            if costs[j] < best[0]:
+                best = (float(costs[j]), [float(v) for v in pop[j]])
+            history.append(float(min(costs)))
+            gen += 1
+            if gen <= len(replay):
+                continue
+            done.append({"x": [[float(v) for v in u] for u in pop], "f": costs})
             if checkpoint is not None:
-                checkpoint.parent.mkdir(parents=True, exist_ok=True)
-                tmp = checkpoint.with_suffix(".tmp")
-                tmp.write_bytes(pickle.dumps(state))
-                os.replace(tmp, checkpoint)       # never a half-written checkpoint
-            self.log(f"{self.case.name}: gen {state['gen']:3d}  best {state['best'][0]:10.3f}  "
+                write_checkpoint(Path(checkpoint), dict(self.header(), generations=done))
+            self.log(f"{self.case.name}: gen {gen:3d}  best {best[0]:10.3f}  "
                      f"this gen {min(costs):10.3f}  ({time.time() - t0:6.1f} s)")
-            if state["best"][0] < 1.0 and len(state["history"]) >= 5 and \
-                    min(state["history"][-5:]) >= state["best"][0] - 1e-3:
-                break             # recovered and no longer improving
-        best_g = self.gains(state["best"][1])
+        best_g = self.gains(best[1])
         out = evaluate(self.case, self.lib, best_g, rho=self.rho(best_g), sim=self.sim, full=True)
         return {"case": self.case.name, "gains": best_g, "cost": out.cost,
                 "extended": self.extended,
                 "recovered": out.recovered, "steps_to_recover": out.steps_to_recover,
-                "status": out.status, "rho": self.rho(best_g), "generations": state["gen"],
-                "evaluations": state["gen"] * self.popsize, "seed": self.seed}
+                "status": out.status, "rho": self.rho(best_g), "generations": gen,
+                "evaluations": gen * self.popsize, "history": history, "seed": self.seed}
+
+
+def converged(best, history) -> bool:
+    """Recovered (cost < 1) and no better over the last 5 generations: stop early."""
+    return best[0] < 1.0 and len(history) >= 5 and min(history[-5:]) >= best[0] - 1e-3
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that is not one, or was written for another search."""
+
+
+CHECKPOINT_FORMAT = "tslip_vp tuner checkpoint 1"
+
+
+def write_checkpoint(path: Path, doc: dict) -> None:
+    """JSON (floats written exactly), replaced atomically: never a half-written checkpoint."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        json.dump(doc, f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def read_checkpoint(path: Path, header: dict) -> List[dict]:
+    """The generations of a checkpoint written for `header`'s search; plain JSON data only
+    (nothing in the file is ever executed), checked field by field."""
+    try:
+        doc = json.loads(path.read_bytes())
+    except (UnicodeDecodeError, ValueError) as e:
+        raise CheckpointError(f"{path}: not a tuner checkpoint (not JSON: {e}).") from None
+    if not isinstance(doc, dict) or doc.get("format") != CHECKPOINT_FORMAT:
+        raise CheckpointError(f"{path}: not a tuner checkpoint (no format {CHECKPOINT_FORMAT!r}).")
+    for k, want in header.items():
+        if doc.get(k) != want:
+            raise CheckpointError(
+                f"{path}: written for another search ({k} {doc.get(k)!r}, this run {want!r}); "
+                "delete it to start this case over.")
+    gens = doc.get("generations")
+    n = header["popsize"]
+    ok = isinstance(gens, list) and all(
+        isinstance(g, dict) and set(g) == {"x", "f"} and isinstance(g["x"], list)
+        and isinstance(g["f"], list) and len(g["x"]) == len(g["f"]) == n
+        and all(isinstance(u, list) and len(u) == len(header["names"])
+                and all(type(v) is float for v in u) for u in g["x"])
+        and all(type(v) is float for v in g["f"]) for g in gens)
+    if not ok:
+        raise CheckpointError(f"{path}: not a tuner checkpoint (malformed 'generations').")
+    return gens
 
 
 def case_seed(seed: int, case: Case) -> int:
@@ -207,7 +288,7 @@ def tune_chain(cases: Sequence[Case], seed: int, generations: int, popsize: int,
                                   extended=extended)
                 tuner.x0 = start_point(tuner, prev if attempt == 0 else None)
                 tag = f"{case.name}{'+ext' if extended else ''}{'.r%d' % attempt if attempt else ''}"
-                r = tuner.run(Path(runs_dir) / f"{tag}.pkl")
+                r = tuner.run(Path(runs_dir) / f"{tag}.json")
                 if res is None or r["cost"] < res["cost"]:
                     res = r
                 if r["recovered"]:
