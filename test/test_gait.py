@@ -14,7 +14,7 @@ from tslip_vp.core.params import ApexState, ModelParams, SimParams
 from tslip_vp.gait import sweep
 from tslip_vp.gait.cases import (I_SD, all_cases, case_by_name, controller_for, score,
                                  target_record)
-from tslip_vp.gait.fixed_point import apex_map, find_gait, periodicity_residual
+from tslip_vp.gait.fixed_point import Gait, apex_map, find_gait, periodicity_residual
 from tslip_vp.gait.library import GAITS_FILE, load_library
 from tslip_vp.gait.linear import closed_loop_matrices, linearise, step_outputs
 from tslip_vp.gait.tuner import CASES_DIR, CaseTuner, CheckpointError, gait_of
@@ -27,7 +27,7 @@ def test_library_gaits_are_periodic_and_meet_their_conditions(key):
     rec = LIB[key]
     g = gait_of(rec)
     res = periodicity_residual(g, SimParams())
-    assert res <= max(1e-3, 1.01 * rec["residual"])
+    assert res <= 1.01 * rec["residual"] + 1e-6
     _, step = apex_map(g.model, SimParams(), g.apex, g.command, g.drop)
     cond = rec["conditions"]
     assert step.duty_factor == pytest.approx(cond["duty_factor"], abs=2e-3)
@@ -57,47 +57,102 @@ def test_vp_b_periodic_gait_has_theta_vp_zero():
     assert abs(sol.x[4]) < 1e-8          # theta_vp back at 0; the pitch moved the apex instead
 
 
-def test_linearisation_matches_the_nonlinear_map():
-    g = gait_of(LIB["vp_b_4.0"])
-    sim = SimParams()
-    lin = linearise(g, sim)
-    sign, frame = -1.0, L.FRAME_WORLD
-    for j, d in ((1, 2e-4), (2, 2e-4), (4, 5e-5), (6, 5e-5)):
-        dz = np.zeros(7)
-        dz[j] = d
-        w = step_outputs(g.model, sim, list(lin.z0 + dz) + [sign, frame])
-        assert np.allclose((w - lin.w0) / d, lin.A[:, j], rtol=0.05, atol=0.02)
+def test_linearisation_of_plain_slip_has_the_analytic_structure():
+    """No hip offset, no damping, the VP at the CoM (r_vp = 0), no pitch rate: the trunk
+    cannot rotate and the CoM conserves its energy, so every column but d/d|r_vp| is known:
+    theta' = theta + theta_dot T, theta_dot' = theta_dot, the pitch means likewise, nothing
+    depends on theta_vp, and g dy' + x_dot' dx_dot' = g dy + x_dot dx_dot."""
+    for mode in ("sampled", "continuous"):
+        sim = SimParams(mode=mode)
+        g = Gait("vp_b", 5.0, 0.0, ApexState(y=1.05, x_dot=5.0, theta=1.4, theta_dot=0.0),
+                 Command(0, 1.17, 0.0, 0.3, L.FRAME_WORLD), ModelParams(c=0.0, d_hip=0.0),
+                 0.0, None)
+        lin = linearise(g, sim)
+        A = lin.A
+        _, step = apex_map(g.model, sim, g.apex, g.command)
+        T = step.step_time
+        t_mid_stance = step.stance_start_pct / 100 * T + step.stance_time / 2
+        e = np.eye(7)
+        want = {2: e[2] + T * e[3], 3: e[3], 4: e[2] + T / 2 * e[3], 5: e[2] + t_mid_stance * e[3]}
+        tol = 1e-6 * np.linalg.norm(A, 2)
+        cols = [0, 1, 2, 3, 4, 6]            # d/d|r_vp| has no closed form
+        for row, w in want.items():
+            assert np.abs(A[row, cols] - w[cols]).max() <= tol, (mode, row, A[row])
+        assert np.abs(A[:2, [2, 3, 6]]).max() <= tol            # pitch does not act on the CoM
+        assert np.abs(A[:, 6]).max() <= tol                      # VP angle at r_vp = 0: nothing
+        G, xd0, xd1 = g.model.g, lin.z0[1], lin.w0[1]
+        energy = G * A[0] + xd1 * A[1] - (G * e[0] + xd0 * e[1])
+        assert np.abs(energy[[0, 1, 2, 3, 4, 6]]).max() <= tol * G, (mode, energy)
+        assert np.abs(A[2:4, 5]).max() > 0.1      # ... while moving the VP turns the trunk
 
 
-def test_closed_loop_matrix_predicts_one_step_of_the_closed_loop():
+@pytest.mark.parametrize("key", ["vp_b_4.0", "vp_a_3.0"])
+def test_linearisation_predicts_the_nonlinear_map_in_every_direction(key):
+    """Taylor test: |f(z0 + eps d) - f(z0) - eps A d| is second order in eps, for random
+    directions d over all seven inputs; in the sampled mode (kinks where events cross
+    ticks) at small eps the remainder stays below 0.2 % of eps |A|."""
+    g = gait_of(LIB[key])
+    sign, frame = (-1.0, L.FRAME_WORLD) if key.startswith("vp_b") else (1.0, L.FRAME_BODY)
+    rng = np.random.default_rng(0)
+    dirs = [d / np.linalg.norm(d) for d in rng.normal(size=(3, 7))] + list(np.eye(7))
+    for mode in ("continuous", "sampled"):
+        sim = SimParams(mode=mode)
+        lin = linearise(g, sim)
+        norm_a = np.linalg.norm(lin.A, 2)
+        f = lambda z: step_outputs(g.model, sim, list(z) + [sign, frame])
+        rem = lambda eps, d: np.linalg.norm(f(lin.z0 + eps * d) - lin.w0 - eps * lin.A @ d) / (
+            eps * norm_a)
+        for d in dirs:
+            if mode == "continuous":
+                big, small = rem(1e-3, d), rem(2.5e-4, d)
+                assert small <= 2e-3 and small <= big / 3.0 + 1e-6, (d, big, small)
+            else:
+                assert rem(1e-5, d) <= 2e-3, d
+
+
+def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
+    """One step of plant + apex laws against the closed-loop Jacobian of the branch that the
+    step's own signs select; the other branch of eq. 4a's |.| is measurably wrong."""
     from tslip_vp.core.apex import ApexInfo, ApexLaws
     case = case_by_name("sd_vp_b_4ms_10cm")
-    gains = dict(k_xdot0=0.02, k_xdot=-0.1, k_theta_bar=0.02, k_theta_vp=-0.02, k_y=0.05)
+    gains = dict(k_xdot0=0.02, k_xdot=-0.1, k_theta=0.03, k_theta_bar=0.02, k_r=0.2,
+                 k_theta_vp=-0.02, k_y=0.05)
     cp = controller_for(case, LIB, gains)
     g = gait_of(target_record(case, LIB))
     lin = linearise(g, SimParams())
-    M = closed_loop_matrices(lin, cp)[0]
+    mats = closed_loop_matrices(lin, cp)
+    signs = []
+    # eq. 4a's reference theta_dot(0): the take-off rate of the unperturbed step, which puts
+    # its kink exactly at z0 (the gait's residual leaves it ~1e-7 off the stored rate)
+    thd_to = apex_map(g.model, SimParams(), g.apex, g.command)[0][3]
 
     def closed_loop_step(z):
         """One step of plant + apex laws from closed-loop state z (apex 0 = z)."""
         nxt, res = apex_map(g.model, SimParams(), ApexState(y=z[0], x_dot=z[1], theta=z[2],
                                                             theta_dot=z[3]),
                             Command(0, z[4], -z[5], z[6], L.FRAME_WORLD))
-        a0 = ApexInfo(0, z[0], z[1], z[2], lin.z0[3], 0.0, 0.0, 0.0, 0.0)
-        laws = ApexLaws(dataclasses.replace(cp, theta_td=z[4], r_vp=-lin.z0[5]), a0)
+        a0 = ApexInfo(0, z[0], z[1], z[2], thd_to, 0.0, 0.0, 0.0, 0.0)
+        laws = ApexLaws(cp, a0)
+        laws.command = Command(0, z[4], -z[5], z[6], cp.frame)    # the command of step 0
         c1 = laws.on_apex(ApexInfo(1, nxt[0], nxt[1], nxt[2], nxt[3], 0.0,
                                    res.mean_theta_step, res.mean_theta_stance, nxt[3]))
+        signs.append((float(np.sign(cp.theta_des - nxt[2])), float(np.sign(nxt[3] - thd_to))))
         return np.r_[nxt, c1.theta_td, abs(c1.r_vp), c1.theta_vp]
 
     base = closed_loop_step(lin.z0)
-    for j, d in ((1, 1e-4), (2, 1e-4), (4, 2e-5)):
-        dz = np.zeros(7)
-        dz[j] = d
-        got = closed_loop_step(lin.z0 + dz) - base
-        # the |.| of eq. 4a is taken on its '+' branch (theta_dot_TO above theta_dot(0))
-        want = min((Mb @ dz for Mb in closed_loop_matrices(lin, cp)),
-                   key=lambda v: np.abs(v - got).max())
-        assert np.allclose(got, want, rtol=0.05, atol=0.05 * d)
+    branches = set()
+    for j, d in ((0, 1e-5), (1, 1e-5), (2, 1e-5), (3, 1e-5), (4, 1e-5), (5, 1e-5), (6, 1e-5)):
+        for sgn in (1.0, -1.0):
+            dz = np.zeros(7)
+            dz[j] = sgn * d
+            got = closed_loop_step(lin.z0 + dz) - base
+            s = signs[-1]
+            branches.add(s)
+            want, other = mats[s] @ dz, mats[(s[0], -s[1])] @ dz
+            err = np.linalg.norm(got - want)
+            assert err <= 0.01 * np.linalg.norm(want), (j, sgn, got, want)
+            assert np.linalg.norm(got - other) > 10 * err, (j, sgn, got, other)
+    assert {s[1] for s in branches} == {1.0, -1.0}     # both branches of eq. 4a exercised
 
 
 class Interrupted(Exception):
@@ -174,8 +229,7 @@ def test_tuner_checkpoint_is_data_a_planted_file_runs_nothing(tmp_path):
         p.write_bytes(doc)
         with pytest.raises(CheckpointError, match=f"bad{i}.json: "):
             CaseTuner(case, LIB, seed=7, generations=1, popsize=4, log=logs.append).run(p)
-        assert p.read_bytes() == doc       # left as it was
-    assert not marker.exists()
+        assert p.read_bytes() == doc and not marker.exists()    # left as it was, not run
     # a checkpoint whose populations do not replay (tampered, or another cma) is refused
     doc = json.loads((tmp_path / "a.json").read_text())
     doc["generations"][0]["x"][0][0] += 1e-9

@@ -60,10 +60,12 @@ def linearise(gait: Gait, sim: SimParams, rel_step: float = 1e-6) -> PlantLinear
 
 
 def closed_loop_matrices(lin: PlantLinearisation, cp: ControllerParams):
-    """Closed-loop Jacobians, one per branch of the |.| kinks of eqs. 3 and 4a."""
+    """Closed-loop Jacobians, one per branch of the |.| kinks of eqs. 3 and 4a, keyed by
+    (s_theta, s_r): the signs of theta_des - theta (eq. 3) and of theta_dot_TO - theta_dot(0)
+    (eq. 4a) on that branch. A theta_des away from the fixed point's pitch fixes s_theta."""
     A = lin.A
     th_star = lin.w0[2]
-    mats = []
+    mats = {}
     s_theta_opts = [np.sign(cp.theta_des - th_star)] if cp.theta_des != th_star else [1.0, -1.0]
     bar_row = 4 if cp.theta_bar_window == "step" else 5
     vp_row = 5 if cp.theta_vp_window == "stance" else 4
@@ -76,9 +78,9 @@ def closed_loop_matrices(lin: PlantLinearisation, cp: ControllerParams):
                 - cp.k_theta * s_th * A[2] - cp.k_theta_bar * A[bar_row])
         M[5] = 0.5 * (e[5] - cp.k_r * s_r * A[3])         # |theta_dot_TO - theta_dot_0|
         M[6] = -cp.k_theta_vp * A[vp_row]
-        mats.append(M)
+        mats[(float(s_th), s_r)] = M
     return mats
 
 
 def spectral_radius(lin: PlantLinearisation, cp: ControllerParams) -> float:
-    return max(float(np.max(np.abs(np.linalg.eigvals(M)))) for M in closed_loop_matrices(lin, cp))
+    return max(float(np.max(np.abs(np.linalg.eigvals(M)))) for M in closed_loop_matrices(lin, cp).values())

@@ -336,10 +336,13 @@ def chains(cases: Sequence[Case]) -> List[List[Case]]:
 
 
 def tune(cases: Sequence[Case], seed: int = 1, generations: int = 40, popsize: int = 12,
-         workers: Optional[int] = None, scheduler: Optional[str] = None) -> List[dict]:
+         workers: Optional[int] = None, scheduler: Optional[str] = None,
+         gaits_file: str = str(GAITS_FILE), out_dir: str = str(CASES_DIR),
+         runs_dir: str = str(RUNS_DIR)) -> List[dict]:
     """Tune every case: chains in parallel on a process pool or a Dask cluster."""
     groups = chains(cases)
-    args = [(g, seed, generations, popsize) for g in groups]
+    args = [(g, seed, generations, popsize, str(gaits_file), str(out_dir), str(runs_dir))
+            for g in groups]
     if scheduler:
         from distributed import Client
         with Client(scheduler) as client:
