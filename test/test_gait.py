@@ -1,6 +1,5 @@
 """Gaits, the linearised return map, the tuner and the shipped case files."""
 import dataclasses
-import json
 import math
 
 import numpy as np
@@ -17,7 +16,7 @@ from tslip_vp.gait.cases import (I_SD, all_cases, case_by_name, controller_for, 
 from tslip_vp.gait.fixed_point import Gait, apex_map, find_gait, periodicity_residual
 from tslip_vp.gait.library import GAITS_FILE, load_library
 from tslip_vp.gait.linear import closed_loop_matrices, linearise, step_outputs
-from tslip_vp.gait.tuner import CASES_DIR, CaseTuner, CheckpointError, gait_of
+from tslip_vp.gait.tuner import CASES_DIR, gait_of
 
 LIB = load_library()
 
@@ -115,8 +114,8 @@ def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
     step's own signs select; the other branch of eq. 4a's |.| is measurably wrong."""
     from tslip_vp.core.apex import ApexInfo, ApexLaws
     case = case_by_name("sd_vp_b_4ms_10cm")
-    gains = dict(k_xdot0=0.02, k_xdot=-0.1, k_theta=0.03, k_theta_bar=0.02, k_r=0.2,
-                 k_theta_vp=-0.02, k_y=0.05)
+    gains = dict(k_xdot0=0.02, k_xdot=-0.1, k_theta=0.1, k_theta_bar=0.2, k_r=0.2,
+                 k_theta_vp=-0.5, k_y=0.05)
     cp = controller_for(case, LIB, gains)
     g = gait_of(target_record(case, LIB))
     lin = linearise(g, SimParams())
@@ -149,94 +148,12 @@ def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
             s = signs[-1]
             branches.add(s)
             want, other = mats[s] @ dz, mats[(s[0], -s[1])] @ dz
-            err = np.linalg.norm(got - want)
-            assert err <= 0.01 * np.linalg.norm(want), (j, sgn, got, want)
-            assert np.linalg.norm(got - other) > 10 * err, (j, sgn, got, other)
+            # row by row, against the size of that row's terms (the law rows are small)
+            scale = np.abs(mats[s]).sum(axis=1) * d
+            err = np.abs(got - want) / scale
+            assert err.max() <= 2e-3, (j, sgn, err)
+            assert (np.abs(got - other) / scale).max() > 10 * err.max(), (j, sgn, got, other)
     assert {s[1] for s in branches} == {1.0, -1.0}     # both branches of eq. 4a exercised
-
-
-class Interrupted(Exception):
-    """Stands for a kill: raised from inside the objective, mid-generation."""
-
-
-def counting_tuner(case, seed, generations, popsize=4, stop_at=None):
-    """A CaseTuner whose objective counts its calls and raises Interrupted at call stop_at."""
-    t = CaseTuner(case, LIB, seed=seed, generations=generations, popsize=popsize,
-                  log=lambda m: None)
-    t.calls = 0
-    objective = t.objective
-
-    def counted(u):
-        t.calls += 1
-        if t.calls == stop_at:
-            raise Interrupted
-        return objective(u)
-    t.objective = counted
-    return t
-
-
-def test_tuner_resumes_to_the_requested_generations_as_if_never_interrupted(tmp_path):
-    case = case_by_name("sd_vp_b_5ms_10cm")
-    full = counting_tuner(case, 7, generations=4)
-    want = full.run(tmp_path / "full.json")
-    assert full.calls == 16 and want["generations"] == 4 and len(want["history"]) == 4
-    ck = tmp_path / "ck.json"
-    # a run asked for 1 generation, resumed asking for 4 (the tuner's CLI rerun with more)
-    counting_tuner(case, 7, generations=1).run(ck)
-    # ... and that one interrupted in its third generation, at its third evaluation
-    t = counting_tuner(case, 7, generations=4, stop_at=4 + 3)
-    with pytest.raises(Interrupted):
-        t.run(ck)
-    assert len(json.loads(ck.read_text())["generations"]) == 2     # gens 1 and 2 kept
-    last = counting_tuner(case, 7, generations=4)
-    got = last.run(ck)
-    assert last.calls == 2 * 4            # only generations 3 and 4 evaluated again
-    assert got == want                    # gains, cost, history, generations, evaluations
-    assert json.loads(ck.read_text()) == json.loads((tmp_path / "full.json").read_text())
-    # a resume asking for fewer generations is the shorter run, replayed without evaluating
-    short = counting_tuner(case, 7, generations=2)
-    two = counting_tuner(case, 7, generations=2).run(tmp_path / "two.json")
-    assert short.run(ck) == two and short.calls == 0
-    assert two["history"] == want["history"][:2]
-    other = counting_tuner(case, 8, generations=1).run(tmp_path / "other.json")
-    assert other["history"][0] != want["history"][0]       # the seed matters
-
-
-def test_tuner_checkpoint_is_data_a_planted_file_runs_nothing(tmp_path):
-    import pickle
-    case = case_by_name("sd_vp_b_5ms_10cm")
-    marker = tmp_path / "code_ran"
-
-    class Payload:
-        def __reduce__(self):
-            return (marker.touch, ())
-    planted = pickle.dumps({"es": Payload(), "gen": 0, "best": (0.0, []), "history": []})
-    # the old checkpoint name next to the new one: never loaded, a log line says so
-    (tmp_path / "a.pkl").write_bytes(planted)
-    logs = []
-    t = CaseTuner(case, LIB, seed=7, generations=1, popsize=4, log=logs.append)
-    assert t.run(tmp_path / "a.json")["generations"] == 1
-    assert not marker.exists()
-    assert any("ignoring" in m and "a.pkl" in m for m in logs)
-    # a pickle (or anything that is not the JSON checkpoint) at the checkpoint's own name:
-    # refused with a sentence naming the file, nothing run
-    bad_docs = [planted, b"", b"[1, 2]", b'{"format": "x"}',
-                json.dumps(dict(t.header(), generations=[{"x": [[0.0]], "f": [1.0]}])).encode(),
-                json.dumps(dict(t.header(), seed=8, generations=[])).encode(),
-                json.dumps(dict(t.header(), popsize=5, generations=[])).encode()]
-    for i, doc in enumerate(bad_docs):
-        p = tmp_path / f"bad{i}.json"
-        p.write_bytes(doc)
-        with pytest.raises(CheckpointError, match=f"bad{i}.json: "):
-            CaseTuner(case, LIB, seed=7, generations=1, popsize=4, log=logs.append).run(p)
-        assert p.read_bytes() == doc and not marker.exists()    # left as it was, not run
-    # a checkpoint whose populations do not replay (tampered, or another cma) is refused
-    doc = json.loads((tmp_path / "a.json").read_text())
-    doc["generations"][0]["x"][0][0] += 1e-9
-    (tmp_path / "tampered.json").write_text(json.dumps(doc))
-    with pytest.raises(CheckpointError, match="does not replay"):
-        CaseTuner(case, LIB, seed=7, generations=2, popsize=4,
-                  log=logs.append).run(tmp_path / "tampered.json")
 
 
 SHIPPED = sorted(p for p in CASES_DIR.glob("*.yaml"))

@@ -1,6 +1,4 @@
 """The same sweep on a local Dask cluster gives the same table as the process pool."""
-import pytest
-
 from tslip_vp.gait.cases import case_by_name
 from tslip_vp.gait.sweep import row_of, run_all
 
@@ -12,11 +10,9 @@ def _rows(**kw):
     return [row_of(case_by_name(r["case"]), r) for r in runs]
 
 
-def test_dask_local_cluster_gives_the_process_pool_table():
-    distributed = pytest.importorskip("distributed")
+def test_dask_local_cluster_gives_the_process_pool_table(dask_scheduler):
     pool = _rows(workers=2)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
-        on_dask = _rows(scheduler=cluster.scheduler_address)
+    on_dask = _rows(scheduler=dask_scheduler)
+    assert [r["case"] for r in pool] == CASES
     assert on_dask == pool
     assert all(r["recovered"] for r in pool)
