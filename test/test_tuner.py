@@ -166,11 +166,10 @@ def _chain_files(d):
             for p in sorted((d / "cases").glob("*.yaml"))}
 
 
-def test_tuner_chain_on_dask_killed_and_rerun_on_the_pool_gives_one_result(tmp_path,
-                                                                             dask_scheduler):
-    """tune(): a chain on Dask, and the same chain killed (SIGKILL) in the middle of its
-    second case and rerun on the process pool: the same results and byte-identical case
-    files; the second case started from the first one's gains or its own linear design."""
+def test_tuner_chain_on_dask_on_the_pool_killed_and_rerun_gives_one_result(
+        tmp_path, dask_scheduler, monkeypatch, capsys):
+    """A chain tuned on Dask, and the same chain on the process pool killed (SIGKILL) in
+    the middle of its second case, then rerun: the same results and case files."""
     cases = [case_by_name(n) for n in CHAIN]
     kw = dict(seed=SEED, generations=GENS, popsize=POP)
     a, b = tmp_path / "dask", tmp_path / "killed"
@@ -179,8 +178,8 @@ def test_tuner_chain_on_dask_killed_and_rerun_on_the_pool_gives_one_result(tmp_p
     assert [r["case"] for r in on_dask] == ["dh_vp_b_5ms_10cm", "dh_vp_b_5ms_20cm"]
     # the same chain in a process of its own, killed once the second case has a checkpoint
     code = ("import sys; from tslip_vp.gait.cases import case_by_name; "
-            "from tslip_vp.gait.tuner import chains, tune_chain; "
-            f"tune_chain(chains([case_by_name(n) for n in {CHAIN!r}])[0], {SEED}, {GENS}, {POP}, "
+            "from tslip_vp.gait.tuner import tune; "
+            f"tune([case_by_name(n) for n in {CHAIN!r}], {SEED}, {GENS}, {POP}, workers=1, "
             "out_dir=sys.argv[1] + '/cases', runs_dir=sys.argv[1] + '/runs')")
     ck = b / "runs" / "dh_vp_b_5ms_20cm.json"
     with open(tmp_path / "killed.log", "wb") as log:
@@ -198,20 +197,40 @@ def test_tuner_chain_on_dask_killed_and_rerun_on_the_pool_gives_one_result(tmp_p
     done = len(json.loads(ck.read_text())["generations"])
     assert 1 <= done < GENS, done                      # killed mid-case
     assert list(_chain_files(b)) == ["dh_vp_b_5ms_10cm.yaml"]
-    again = T.tune(cases, workers=1, out_dir=str(b / "cases"), runs_dir=str(b / "runs"), **kw)
+    # rerun (here, in this process): the resumed cases keep the starts they had
+    starts = []
+    monkeypatch.setattr(T, "start_point", lambda *a: starts.append(a))
+    again = T.tune_chain(T.chains(cases)[0], SEED, GENS, POP, out_dir=str(b / "cases"),
+                         runs_dir=str(b / "runs"))
     strip = lambda rs: [{k: v for k, v in r.items() if k != "wall_s"} for r in rs]
-    assert strip(again) == strip(on_dask)
+    assert strip(again) == strip(on_dask) and starts == []
     assert _chain_files(b) == _chain_files(a)
-    # chaining: the second case's start (in its checkpoint) is the first case's gains,
-    # unless its own linear design was better
+    assert f"dh_vp_b_5ms_20cm: resuming after generation {done}" in capsys.readouterr().out
     first, second = on_dask
-    t2 = CaseTuner(cases[0], LIB, seed=T.case_seed(SEED, cases[0]), log=lambda m: None)
-    x0 = json.loads((a / "runs" / "dh_vp_b_5ms_20cm.json").read_text())["x0"]
-    from_first = [first["gains"][n] / s for n, s in zip(t2.names, t2.scale)]
-    assert np.allclose(x0, from_first, rtol=1e-12, atol=0) or np.array_equal(
-        x0, T.linear_design(t2))
     check_case_file(a / "cases" / "dh_vp_b_5ms_10cm.yaml", first)
     check_case_file(a / "cases" / "dh_vp_b_5ms_20cm.yaml", second)
+
+
+def test_tuner_chain_starts_each_case_from_its_predecessor(tmp_path, monkeypatch):
+    """tune_chain: a case starts from the better of the previous case's result and its own
+    linear design. The linear design is replaced here, for the second case by no control
+    at all (which falls at once), so the first case's gains must win."""
+    cases = [case_by_name("dh_vp_b_5ms_10cm"), case_by_name("dh_vp_b_5ms_20cm")]
+    shipped = yaml.safe_load((T.CASES_DIR / f"{cases[0].name}.yaml").read_text())
+    tuned = shipped["controller"]["ros__parameters"]
+
+    def design(tuner, **kw):
+        if tuner.case == cases[0]:
+            return np.array([tuned[n] for n in tuner.names]) / tuner.scale
+        return np.zeros(len(tuner.names))
+    monkeypatch.setattr(T, "linear_design", design)
+    first, second = T.tune_chain(cases, SEED, 1, POP, out_dir=str(tmp_path / "cases"),
+                                 runs_dir=str(tmp_path / "runs"))
+    assert first["recovered"]
+    x0 = json.loads((tmp_path / "runs" / f"{cases[1].name}.json").read_text())["x0"]
+    t = CaseTuner(cases[1], LIB, seed=0, log=lambda m: None)
+    assert np.array_equal(x0, np.array([first["gains"][n] for n in t.names]) / t.scale)
+    assert second["cost"] < t.objective(np.zeros(len(t.names)))
 
 
 def check_case_file(path, result):

@@ -188,6 +188,16 @@ def write_checkpoint(path: Path, doc: dict) -> None:
     os.replace(tmp, path)
 
 
+def checkpoint_start(path: Path) -> Optional[np.ndarray]:
+    """The start point x0 a checkpoint was written from (None: no usable checkpoint; run()
+    then refuses a file that is there but is not one)."""
+    try:
+        x0 = json.loads(path.read_bytes()).get("x0")
+        return np.array([float(v) for v in x0])
+    except (OSError, ValueError, TypeError, AttributeError):
+        return None
+
+
 def read_checkpoint(path: Path, header: dict) -> List[dict]:
     """The generations of a checkpoint written for `header`'s search; plain JSON data only
     (nothing in the file is ever executed), checked field by field."""
@@ -286,9 +296,13 @@ def tune_chain(cases: Sequence[Case], seed: int, generations: int, popsize: int,
                 tuner = CaseTuner(case, lib, case_seed(seed + 1000 * attempt, case),
                                   generations=generations, popsize=popsize, log=log,
                                   extended=extended)
-                tuner.x0 = start_point(tuner, prev if attempt == 0 else None)
                 tag = f"{case.name}{'+ext' if extended else ''}{'.r%d' % attempt if attempt else ''}"
-                r = tuner.run(Path(runs_dir) / f"{tag}.json")
+                ck = Path(runs_dir) / f"{tag}.json"
+                # a resumed case keeps the start its checkpoint was written from
+                x0 = checkpoint_start(ck)
+                tuner.x0 = x0 if x0 is not None else start_point(
+                    tuner, prev if attempt == 0 else None)
+                r = tuner.run(ck)
                 if res is None or r["cost"] < res["cost"]:
                     res = r
                 if r["recovered"]:
