@@ -1,7 +1,4 @@
-"""Gaits, the linearised return map, the tuner and the shipped case files."""
-import dataclasses
-import math
-
+"""Gaits, the linearised return map and the shipped case files (the tuner: test_tuner.py)."""
 import numpy as np
 import pytest
 import yaml
@@ -10,11 +7,9 @@ from tslip_vp.config import load_scenario
 from tslip_vp.core import layout as L
 from tslip_vp.core.apex import Command
 from tslip_vp.core.params import ApexState, ModelParams, SimParams
-from tslip_vp.gait import sweep
-from tslip_vp.gait.cases import (I_SD, all_cases, case_by_name, controller_for, score,
-                                 target_record)
-from tslip_vp.gait.fixed_point import Gait, apex_map, find_gait, periodicity_residual
-from tslip_vp.gait.library import GAITS_FILE, load_library
+from tslip_vp.gait.cases import all_cases, case_by_name, controller_for, score, target_record
+from tslip_vp.gait.fixed_point import Gait, apex_map, periodicity_residual
+from tslip_vp.gait.library import load_library
 from tslip_vp.gait.linear import closed_loop_matrices, linearise, step_outputs
 from tslip_vp.gait.tuner import CASES_DIR, gait_of
 
@@ -159,15 +154,12 @@ def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
 SHIPPED = sorted(p for p in CASES_DIR.glob("*.yaml"))
 
 
-def test_every_case_has_a_shipped_parameter_file_or_a_recorded_reason():
-    """A case ships tuned, unless its gait does not exist (a finding kept in the library)."""
-    names = {p.stem for p in SHIPPED}
+def test_every_case_ships_a_parameter_file():
+    """All 48 cases have a gait and a tuned file (a case without one is a table row with
+    its reason: test_reproduce.py)."""
+    assert {p.stem for p in SHIPPED} == {c.name for c in all_cases()}
     for c in all_cases():
-        if c.name in names:
-            continue
-        with pytest.raises(KeyError):
-            target_record(c, LIB)
-    assert len(names) == len(all_cases())
+        target_record(c, LIB)          # no KeyError: every gait exists
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])

@@ -198,8 +198,8 @@ def test_tuner_chain_on_dask_on_the_pool_killed_and_rerun_gives_one_result(
     assert 1 <= done < GENS, done                      # killed mid-case
     assert list(_chain_files(b)) == ["dh_vp_b_5ms_10cm.yaml"]
     # rerun (here, in this process): the resumed cases keep the starts they had
-    starts = []
-    monkeypatch.setattr(T, "start_point", lambda *a: starts.append(a))
+    starts, start_point = [], T.start_point
+    monkeypatch.setattr(T, "start_point", lambda *a: starts.append(a) or start_point(*a))
     again = T.tune_chain(T.chains(cases)[0], SEED, GENS, POP, out_dir=str(b / "cases"),
                          runs_dir=str(b / "runs"))
     strip = lambda rs: [{k: v for k, v in r.items() if k != "wall_s"} for r in rs]
