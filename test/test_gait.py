@@ -9,7 +9,8 @@ from tslip_vp.core.apex import Command
 from tslip_vp.core.params import ApexState, ModelParams, SimParams
 from tslip_vp.gait.cases import all_cases, case_by_name, controller_for, score, target_record
 from tslip_vp.gait.fixed_point import Gait, apex_map, periodicity_residual
-from tslip_vp.gait.library import load_library
+from tslip_vp.gait.library import (SAMPLED_TOL, downhill_gaits, gait_key, gait_record,
+                                   level_gait, load_library)
 from tslip_vp.gait.linear import closed_loop_matrices, linearise, step_outputs
 from tslip_vp.gait.tuner import CASES_DIR, gait_of
 
@@ -31,6 +32,41 @@ def test_library_gaits_are_periodic_and_meet_their_conditions(key):
     if "theta_mean" in cond:
         assert step.mean_theta_step == pytest.approx(cond["theta_mean"], abs=1e-3)
     assert step.stance_end_pct <= 98.0 + 1e-6 or g.drop == 0.0
+
+
+def _same_record(got, stored, rel=1e-6):
+    for k in ("theta_td", "r_vp", "theta_vp", "c", "duty_factor", "mean_theta_step",
+              "mean_theta_stance", "peak_grf_y_bw"):
+        assert got[k] == pytest.approx(stored[k], rel=rel, abs=1e-9), k
+    for k, v in stored["initial"].items():
+        assert got["initial"][k] == pytest.approx(v, rel=rel, abs=1e-9), k
+
+
+@pytest.mark.parametrize("vp, speed, duty", [("vp_a", 2.0, 0.40), ("vp_b", 5.0, 0.25)])
+def test_gait_solver_reproduces_the_library_on_the_papers_level_line(vp, speed, duty):
+    """`./tslip-vp gaits`, one level gait: solved again from scratch it is the stored one,
+    periodic, with the paper's duty factor (40-28 % VP_A, 35-25 % VP_B over 2-5 m/s, here
+    the end points) and the damper taking 10 % of the spring's energy."""
+    g, cond = level_gait(vp, speed, SimParams())
+    got = gait_record(g, cond)
+    _same_record(got, LIB[gait_key(vp, speed)])
+    assert got["residual"] <= SAMPLED_TOL and periodicity_residual(g, SimParams()) <= SAMPLED_TOL
+    assert g.step.duty_factor == pytest.approx(duty, abs=1e-4)
+    assert -g.step.work_damper / g.step.work_spring_pos == pytest.approx(0.10, abs=1e-4)
+
+
+def test_downhill_continuation_reproduces_the_library():
+    """The first downhill gait of a speed, by continuation from the level one: the stored
+    record, the level gait's mean pitch, a duty factor in the paper's 32-20 % and a flight
+    after the stance (stance ends by 98 % of the step)."""
+    level, _ = level_gait("vp_b", 4.0, SimParams())
+    found = downhill_gaits(4.0, level, SimParams(), drops=(-0.1,))
+    g, cond = found[-0.1]
+    got = gait_record(g, cond)
+    _same_record(got, LIB[gait_key("vp_b", 4.0, -0.1)])
+    assert g.step.mean_theta_step == pytest.approx(level.step.mean_theta_step, abs=1e-4)
+    assert 0.20 <= g.step.duty_factor <= 0.32 and g.step.stance_end_pct <= 98.0
+    assert g.drop == -0.1 and periodicity_residual(g, SimParams()) <= SAMPLED_TOL
 
 
 def test_vp_b_periodic_gait_has_theta_vp_zero():
