@@ -152,23 +152,40 @@ def test_grf_passes_through_vp_in_continuous_mode():
         assert worst <= 1e-9
 
 
-def test_energy_balance_with_damping_and_hip_torque():
-    """E(apex i+1) - E(apex i) = damper work + hip work, for both modes."""
-    for mode in ("sampled", "continuous"):
+@pytest.mark.parametrize("mode", ["sampled", "continuous"])
+def test_energy_balance_with_damping_and_hip_torque(mode):
+    """E(apex i+1) - E(apex i) = damper work + hip work + net spring work, where the spring
+    returns what it stored when the leg takes off at full length and keeps 1/2 k dl^2 (lost
+    with the massless leg) when the GRF vanishes first. VP_B (sampled) takes off on the
+    GRF, VP_A on the leg length: both rules are checked."""
+    reasons = set()
+    for vp_type, r_vp in (("vp_b", -0.3), ("vp_a", 0.3)):
+        events = []
         sc = Scenario(model=ModelParams(c=800.0), sim=SimParams(mode=mode), initial=APEX,
-                      controller=ControllerParams(theta_td=1.15, r_vp=-0.3), n_steps=5)
-        res = Engine(sc).run()
-        assert len(res) == 5
-        e_prev = energy(np.array([0, 0, 0, 0, APEX.y, APEX.x_dot, 0, APEX.theta, APEX.theta_dot]
-                                 + [0] * (L.N_O - 9), dtype=float))
-        for r in res:
-            w = r.work_damper + r.work_hip_pos + r.work_hip_neg
+                      controller=ControllerParams(vp_type=vp_type, theta_td=1.15, r_vp=r_vp),
+                      n_steps=5)
+        res = Engine(sc, on_event=events.append).run()
+        takeoffs = [ev for ev in events if ev.type == L.EV_TAKEOFF]
+        assert len(res) == len(takeoffs) == 5
+        e_prev = energy(np.array([0, 0, 0, 0, APEX.y, APEX.x_dot, 0, APEX.theta,
+                                  APEX.theta_dot] + [0] * (L.N_O - 9), dtype=float))
+        for r, to in zip(res, takeoffs):
             assert r.work_damper < 0 and r.work_hip_pos > 0
-            assert (r.energy - e_prev) == pytest.approx(w, abs=1e-6 * r.energy)
-            # the spring returns what it stored (net spring work = 0 over a stance)
-            assert r.work_spring_pos + r.work_spring_neg == pytest.approx(
-                0.0, abs=1e-6 * r.work_spring_pos)  if r.takeoff_reason == L.R_LEG_LENGTH else True
+            spring = r.work_spring_pos + r.work_spring_neg
+            tol = 1e-9 * r.work_spring_pos
+            assert r.takeoff_reason == to.reason
+            reasons.add(r.takeoff_reason)
+            if r.takeoff_reason == L.R_LEG_LENGTH:
+                assert abs(spring) <= tol
+            else:
+                assert r.takeoff_reason == L.R_GRF_ZERO
+                kept = 0.5 * MODEL.k * (MODEL.l0 - to.obs[L.O_L]) ** 2
+                assert kept > 10 * tol and abs(spring + kept) <= tol
+            w = r.work_damper + r.work_hip_pos + r.work_hip_neg + spring
+            assert (r.energy - e_prev) == pytest.approx(w, abs=1e-9 * r.energy)
             e_prev = r.energy
+    if mode == "sampled":
+        assert reasons == {L.R_LEG_LENGTH, L.R_GRF_ZERO}
 
 
 def test_damping_limit_is_terminal_and_reported():
