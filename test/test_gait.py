@@ -1,4 +1,6 @@
 """Gaits, the linearised return map and the shipped case files (the tuner: test_tuner.py)."""
+import dataclasses
+
 import numpy as np
 import pytest
 import yaml
@@ -162,8 +164,9 @@ def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
                                                             theta_dot=z[3]),
                             Command(0, z[4], -z[5], z[6], L.FRAME_WORLD))
         a0 = ApexInfo(0, z[0], z[1], z[2], thd_to, 0.0, 0.0, 0.0, 0.0)
-        laws = ApexLaws(cp, a0)
-        laws.command = Command(0, z[4], -z[5], z[6], cp.frame)    # the command of step 0
+        # eq. 3 integrates from theta_td of step 0; eq. 4a averages the radius of step 0
+        laws = ApexLaws(dataclasses.replace(cp, theta_td=z[4]), a0)
+        laws.command = Command(0, z[4], -z[5], z[6], cp.frame)
         c1 = laws.on_apex(ApexInfo(1, nxt[0], nxt[1], nxt[2], nxt[3], 0.0,
                                    res.mean_theta_step, res.mean_theta_stance, nxt[3]))
         signs.append((float(np.sign(cp.theta_des - nxt[2])), float(np.sign(nxt[3] - thd_to))))

@@ -37,14 +37,15 @@ def on_line(pair, speed):
 
 @pytest.fixture(scope="module")
 def reproduced(tmp_path_factory):
-    """reproduce() of CASES with figures, keeping each figure object as it is saved."""
+    """reproduce() of CASES and its figures, keeping each figure object as it is saved."""
     out = tmp_path_factory.mktemp("reproduce")
     figs = {}
     save = paper_figures._save
+    rows, by_case = sweep.reproduce(out, CASES, workers=2, progress=lambda m: None)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(paper_figures, "_save", lambda fig, path: figs.setdefault(path.name, fig)
                    and save(fig, path))
-        rows = sweep.reproduce(out, CASES, workers=2, progress=lambda m: None)
+        paper_figures.all_figures(rows, by_case, out, sweep.PAPER)     # as the CLI draws them
     runs = {}
     for name in CASES:
         sc = load_scenario(CASES_DIR / f"{name}.yaml")

@@ -141,7 +141,7 @@ def test_linear_design_is_a_seeded_stable_start_the_nonlinear_loop_confirms():
 
 
 def test_start_point_takes_the_better_of_the_previous_case_and_a_linear_design():
-    case = case_by_name("sd_vp_b_5ms_20cm")
+    case = case_by_name("dh_vp_b_5ms_20cm")
     t = CaseTuner(case, LIB, seed=5, log=lambda m: None)
     shipped = yaml.safe_load((T.CASES_DIR / f"{case.name}.yaml").read_text())
     tuned = {n: v for n, v in shipped["controller"]["ros__parameters"].items() if n in t.names}
