@@ -140,15 +140,16 @@ def test_linear_design_is_a_seeded_stable_start_the_nonlinear_loop_confirms():
     assert n < 80 or max(e[-10:]) > e[0]
 
 
-def test_start_point_takes_the_better_of_the_previous_case_and_a_linear_design():
+def test_start_point_takes_the_better_of_the_previous_case_and_a_linear_design(monkeypatch):
     case = case_by_name("dh_vp_b_5ms_20cm")
     t = CaseTuner(case, LIB, seed=5, log=lambda m: None)
     shipped = yaml.safe_load((T.CASES_DIR / f"{case.name}.yaml").read_text())
     tuned = {n: v for n, v in shipped["controller"]["ros__parameters"].items() if n in t.names}
     assert set(tuned) == set(t.names)
+    design = T.linear_design(t)
+    monkeypatch.setattr(T, "linear_design", lambda tuner: design)      # computed once
     as_u = np.array([tuned[n] for n in t.names]) / t.scale
     assert np.array_equal(T.start_point(t, tuned), as_u)                # tuned beats random
-    design = T.linear_design(t)
     assert np.array_equal(T.start_point(t, None), design)
     worse = {n: 40 * v for n, v in tuned.items()}                        # falls at once
     assert t.objective(np.array([worse[n] for n in t.names]) / t.scale) > t.objective(design)
