@@ -6,7 +6,6 @@ import hashlib
 import os
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -48,15 +47,14 @@ def test_a_bad_record_target_is_refused_before_any_node_starts(targets, case):
     target_of, words = CASES[case]
     target = target_of(targets)
     before = snapshot(targets)
-    t0 = time.monotonic()
     p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", "--steps", "2",
                         "--record", str(target), "--quiet"],
                        capture_output=True, text=True, timeout=120, env=H.dds_env())
-    took = time.monotonic() - t0
     assert p.returncode == 2, p.stdout + p.stderr
     assert p.stderr.count("\n") == 1 and p.stderr.startswith("bringup: --record: "), p.stderr
     assert words in p.stderr and str(target) in p.stderr and "Traceback" not in p.stderr
-    assert "ROS_DOMAIN_ID" not in p.stdout           # refused before the nodes were started
-    assert took < 5.0, took
+    # refused before the nodes were started: bringup prints the domain as it starts them
+    # (a bound on `took` would include Python's start-up on a loaded machine)
+    assert "ROS_DOMAIN_ID" not in p.stdout
     assert snapshot(targets) == before                # nothing written, no report made
     assert not os.path.exists("/proc/tslip_vp_bag")
