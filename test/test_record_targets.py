@@ -1,6 +1,6 @@
 """`./tslip-vp run --record BAG` checks BAG before any node starts: a path that cannot
 be a new bag (unwritable, an existing bag, a folder holding something else) is one line
-on stderr and exit status 2 within 5 s, and nothing there is touched; an existing bag
+on stderr and exit status 2 before any node starts, and nothing there is touched; an existing bag
 is never reused, and no report is made of it."""
 import hashlib
 import os
