@@ -328,9 +328,11 @@ def main():
 
     import dataclasses
     from tslip_vp.config import load_scenario, write_scenario
-    from tslip_vp.ros.launch import private_domain_id
+    from tslip_vp.ros.launch import allocate_domain
     env = dict(os.environ)
-    env.setdefault("ROS_DOMAIN_ID", str(private_domain_id()))
+    if not env.get("ROS_DOMAIN_ID"):
+        lease = allocate_domain()        # held until this process exits
+        env["ROS_DOMAIN_ID"] = str(lease.domain_id)
     env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     tmp = tempfile.mkdtemp(prefix="bench_dds_")
     env.setdefault("ROS_LOG_DIR", os.path.join(tmp, "log"))

@@ -1,7 +1,7 @@
 """Shared by the test_record_*, test_play_* and test_figures_* tests.
 
-One ROS_DOMAIN_ID per test run (from the pytest PID, as test/ros_harness.py
-does), discovery on localhost only, ROS logs in a temporary folder, a
+One private ROS_DOMAIN_ID per test run (held under an OS lock, shared with
+test/ros_harness.py: tslip_vp.ros.launch.process_domain), discovery on localhost only, ROS logs in a temporary folder, a
 namespace per test. Node processes (recorder, player, markers) run in their
 own session and are stopped by their PID. Test publishers are an in-process
 rclpy node with its own context, publishing real tslip_vp_msgs messages of an
@@ -19,7 +19,9 @@ import tempfile
 import time
 from pathlib import Path
 
-DOMAIN_ID = 1 + os.getpid() % 101
+from tslip_vp.ros.launch import process_domain
+
+DOMAIN_ID = process_domain().domain_id
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ.setdefault("ROS_LOG_DIR", tempfile.mkdtemp(prefix="tslip_vp_test_rec_log_"))
@@ -44,6 +46,12 @@ HEARTBEAT_XML.write_text("""<?xml version="1.0" encoding="UTF-8" ?>
 
 def dds_env() -> dict:
     return dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=str(HEARTBEAT_XML))
+
+
+def child_env() -> dict:
+    """dds_env() for a node process that dies with this one (common.die_with_parent)."""
+    from tslip_vp.ros.common import PARENT_ENV
+    return dict(dds_env(), **{PARENT_ENV: str(os.getpid())})
 
 
 def short_scenario(n_steps=4, **terrain):
@@ -77,7 +85,7 @@ class NodeProc:
         self.out_path, self.err_path = Path(tmp) / f"{name}.out", Path(tmp) / f"{name}.err"
         with open(self.out_path, "wb") as out, open(self.err_path, "wb") as err:
             self.popen = subprocess.Popen(cmd, stdout=out, stderr=err, cwd=tmp,
-                                          start_new_session=True, env=dds_env())
+                                          start_new_session=True, env=child_env())
         self.pid = self.popen.pid
 
     def signal(self, sig):

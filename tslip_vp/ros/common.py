@@ -1,9 +1,11 @@
 """What the plant and controller nodes share: parameters, executor, signals, logging."""
 from __future__ import annotations
 
+import os
 import re
 import signal
 import sys
+from pathlib import Path
 from typing import Any, Dict, Iterable, Optional
 
 from rcl_interfaces.msg import ParameterDescriptor
@@ -126,7 +128,8 @@ class StopFlag:
             signal.signal(s, self._handler)
 
     def _handler(self, signum, frame):
-        self.signum = signum
+        if not self.signum:
+            self.signum = signum
 
     def __bool__(self):
         return self.signum != 0
@@ -135,10 +138,78 @@ class StopFlag:
     def name(self) -> str:
         return signal.Signals(self.signum).name if self.signum else ""
 
+    def describe(self) -> str:
+        """'SIGTERM', or what sent it when the parent's death did (die_with_parent)."""
+        parent = parent_pid()
+        if self.signum == PARENT_DEATH_SIGNAL and parent and not _alive(parent):
+            return f"{self.name} (the parent process {parent} died)"
+        return self.name
+
+
+# -- dying with the parent -------------------------------------------------------------------
+# NodeProcess (ros/launch.py) puts its own PID here for the child
+PARENT_ENV = "TSLIP_VP_PARENT_PID"
+PARENT_DEATH_SIGNAL = signal.SIGTERM
+PR_SET_PDEATHSIG = 1
+
+
+def parent_pid() -> int:
+    try:
+        return int(os.environ.get(PARENT_ENV, "0"))
+    except ValueError:
+        return 0
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def die_with_parent():
+    """A process started by NodeProcess gets SIGTERM when its parent dies, however it dies
+    (kill -9 included): Linux's parent-death signal, prctl(PR_SET_PDEATHSIG). The
+    StopFlag turns that into an orderly end (final status, then exit).
+
+    The signal comes when the thread that started the child ends: NodeProcess is used
+    from the parent's main thread. A parent that died before this call is caught by the
+    check that follows it (the child has been re-parented)."""
+    parent = parent_pid()
+    if not parent:
+        return
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, int(PARENT_DEATH_SIGNAL), 0, 0, 0)
+    except (OSError, AttributeError):
+        return                                    # not Linux: no parent-death signal
+    if os.getppid() != parent and not _alive(parent):
+        os.kill(os.getpid(), PARENT_DEATH_SIGNAL)
+
+
+# -- DDS settings of the node suite ----------------------------------------------------------
+DDS_PROFILE = Path(__file__).resolve().parent / "fastdds_profile.xml"
+PROFILE_ENVS = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
+
+
+def use_dds_profile():
+    """Fast DDS settings of the suite's processes (fastdds_profile.xml: a 2 s participant
+    lease, so a killed peer leaves the graph in about 2 s instead of 20 s, and a 100 ms
+    writer heartbeat, so a lost sample is repaired and acknowledged in about 0.1 s instead
+    of 3 s), unless the user chose a profiles file."""
+    if not any(os.environ.get(e) for e in PROFILE_ENVS) and DDS_PROFILE.is_file():
+        os.environ[PROFILE_ENVS[0]] = str(DDS_PROFILE)
+
 
 def init_rclpy(args=None):
     import rclpy
     from rclpy.signals import SignalHandlerOptions
+    die_with_parent()
+    use_dds_profile()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
 
 
@@ -149,6 +220,25 @@ def shutdown_rclpy():
             rclpy.shutdown()
     except Exception:
         pass
+
+
+def exit_now(code: int):
+    """End the process with `code` once the node is shut down, without the interpreter's
+    teardown: with a DDS reader of a dead peer still matched that takes about 0.6 s more,
+    and every node is to exit within 2 s of the end of its episode (CONTRACT.md)."""
+    import logging
+    try:
+        import rclpy
+        rclpy.get_default_context().destroy()
+    except Exception:
+        pass
+    logging.shutdown()
+    for f in (sys.stdout, sys.stderr):
+        try:
+            f.flush()
+        except Exception:
+            pass
+    os._exit(code if isinstance(code, int) else 2)
 
 
 def fatal(msg: str, code: int = 2) -> int:

@@ -2,14 +2,20 @@
 
 `launch`/`launch_ros` are not on PyPI, so this is the small part of them the
 product needs: find an executable the way `ros2 run` does, build its
-`--ros-args`, run it in its own process group, stop it by its own PID.
+`--ros-args`, run it in its own process group, stop it by its own PID, make it
+die with its parent (common.die_with_parent), allocate a private ROS domain
+under an OS lock and keep temporary folders that a killed run leaves behind from
+piling up.
 """
 from __future__ import annotations
 
+import fcntl
 import os
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Dict, Iterable, List, Optional, Sequence
@@ -128,11 +134,15 @@ class NodeProcess:
     """One node in its own process group (so a terminal's Ctrl-C reaches only the parent,
     which then stops its children in order)."""
 
-    def __init__(self, name: str, cmd: List[str], env=None, stdout=None, stderr=None, cwd=None):
+    def __init__(self, name: str, cmd: List[str], env=None, stdout=None, stderr=None, cwd=None,
+                 pass_fds: Sequence[int] = ()):
+        from .common import PARENT_ENV
         self.name, self.cmd = name, cmd
-        self.popen = subprocess.Popen(cmd, env=dict(os.environ if env is None else env),
-                                      stdout=stdout, stderr=stderr, cwd=cwd,
-                                      start_new_session=True)
+        env = dict(os.environ if env is None else env)
+        # the child dies with this process however it dies (common.die_with_parent)
+        env[PARENT_ENV] = str(os.getpid())
+        self.popen = subprocess.Popen(cmd, env=env, stdout=stdout, stderr=stderr, cwd=cwd,
+                                      start_new_session=True, pass_fds=tuple(pass_fds))
         self.pid = self.popen.pid
 
     def poll(self) -> Optional[int]:
@@ -182,6 +192,146 @@ def stop_all(procs: Iterable[NodeProcess], grace: float = 5.0, sig=signal.SIGINT
             p.stop(grace=1.0, sig=signal.SIGTERM)
 
 
-def private_domain_id(seed: Optional[int] = None) -> int:
-    """A ROS_DOMAIN_ID in 1..101 derived from a pid (0 is everyone's default)."""
-    return 1 + (os.getpid() if seed is None else seed) % 101
+# -- private domains ---------------------------------------------------------------------
+# 1..101: 0 is everyone's default; above 101 Fast DDS's ports (7400 + 250 * id + ...) run into
+# Linux's ephemeral port range (32768-60999).
+DOMAIN_RANGE = (1, 101)
+DOMAIN_LOCK_DIR_ENV = "TSLIP_VP_DOMAIN_LOCK_DIR"
+
+
+class NoFreeDomain(RuntimeError):
+    pass
+
+
+class DomainLease:
+    """A ROS_DOMAIN_ID held under an exclusive flock(2) on <lock dir>/<id>.lock.
+
+    The lock belongs to the open file: it is released when every process holding the
+    descriptor has closed it or died, however it died (no stale locks after kill -9).
+    Pass `fd` to the children (NodeProcess(pass_fds=...)) and the domain stays taken
+    until the last of them has exited, not just the process that allocated it."""
+
+    def __init__(self, domain_id: int, fd: int, path: Path):
+        self.domain_id, self.fd, self.path = domain_id, fd, path
+
+    def release(self):
+        if self.fd >= 0:
+            os.close(self.fd)
+            self.fd = -1
+
+
+def domain_lock_dir() -> Path:
+    d = os.environ.get(DOMAIN_LOCK_DIR_ENV)
+    return Path(d) if d else Path(tempfile.gettempdir()) / "tslip_vp_domains"
+
+
+def _shared_dir(path: Path) -> Path:
+    """A folder every user of the machine may create lock files in (sticky, like /tmp)."""
+    try:
+        path.mkdir(parents=True)
+        os.chmod(path, 0o1777)
+    except FileExistsError:
+        pass
+    return path
+
+
+def try_lock(path: Path) -> Optional[int]:
+    """An fd holding an exclusive flock on path, or None if another process holds it."""
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+    except PermissionError:                       # another user's lock file
+        fd = os.open(path, os.O_RDONLY | os.O_CLOEXEC)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        return None
+    return fd
+
+
+def allocate_domain(first: int = DOMAIN_RANGE[0], last: int = DOMAIN_RANGE[1],
+                    lock_dir: Optional[Path] = None) -> DomainLease:
+    """Take a free private ROS_DOMAIN_ID in first..last (raises NoFreeDomain).
+
+    The search starts at an id derived from the PID, so concurrent allocations
+    mostly try different ids first; the lock, not the PID, makes them distinct."""
+    d = _shared_dir(Path(lock_dir) if lock_dir else domain_lock_dir())
+    ids = list(range(first, last + 1))
+    start = os.getpid() % len(ids)
+    for i in ids[start:] + ids[:start]:
+        path = d / f"{i}.lock"
+        fd = try_lock(path)
+        if fd is None:
+            continue
+        try:
+            os.ftruncate(fd, 0)
+            os.write(fd, f"{os.getpid()}\n".encode())
+        except OSError:
+            pass
+        return DomainLease(i, fd, path)
+    raise NoFreeDomain(f"no free private ROS domain: every id in {first}..{last} is held by "
+                       f"another run (locks in {d}); set ROS_DOMAIN_ID (or --domain-id) to "
+                       "choose one")
+
+
+_PROCESS_DOMAIN: Optional[DomainLease] = None
+
+
+def process_domain() -> DomainLease:
+    """One private domain for this whole process, held until it exits (the test harnesses)."""
+    global _PROCESS_DOMAIN
+    if _PROCESS_DOMAIN is None:
+        _PROCESS_DOMAIN = allocate_domain()
+    return _PROCESS_DOMAIN
+
+
+# -- temporary folders ---------------------------------------------------------------------
+OWNER_LOCK = ".owner.lock"
+UNLOCKED_MAX_AGE = 3600.0       # [s] a folder without an owner lock (older versions) is stale after this
+
+
+class OwnedTmpDir:
+    """A temporary folder whose owner holds a flock on a file inside it while it lives.
+
+    Creating one first removes the stale folders of the same prefix: those whose owner
+    lock is free (the owner died without cleaning up, e.g. by kill -9)."""
+
+    def __init__(self, prefix: str, base: Optional[Path] = None):
+        base = Path(base or tempfile.gettempdir())
+        clean_stale_tmpdirs(prefix, base)
+        # made under a hidden name, locked, then renamed: a cleaner never sees it unlocked
+        hidden = Path(tempfile.mkdtemp(prefix=f".{prefix}{os.getpid()}_", dir=base))
+        self._fd = try_lock(hidden / OWNER_LOCK)
+        self.path = base / hidden.name[1:]
+        os.rename(hidden, self.path)
+        self.name = str(self.path)
+
+    def cleanup(self):
+        shutil.rmtree(self.path, ignore_errors=True)
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+
+
+def clean_stale_tmpdirs(prefix: str, base: Optional[Path] = None) -> List[Path]:
+    """Remove the folders base/<prefix>* that no living process owns; returns them."""
+    base = Path(base or tempfile.gettempdir())
+    removed = []
+    for d in base.glob(f"{prefix}*"):
+        try:
+            st = d.stat()
+            if not d.is_dir() or st.st_uid != os.getuid():
+                continue
+            lock = d / OWNER_LOCK
+            if lock.exists():
+                fd = try_lock(lock)
+                if fd is None:
+                    continue                          # its owner lives
+                os.close(fd)
+            elif time.time() - st.st_mtime < UNLOCKED_MAX_AGE:
+                continue                              # an older version's, maybe still running
+        except OSError:
+            continue
+        shutil.rmtree(d, ignore_errors=True)
+        removed.append(d)
+    return removed

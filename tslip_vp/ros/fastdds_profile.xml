@@ -1,0 +1,23 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- Fast DDS settings of the tslip_vp processes (ros/common.py use_dds_profile; CONTRACT.md,
+     "Peers that die"). Loaded only when FASTRTPS_DEFAULT_PROFILES_FILE and
+     FASTDDS_DEFAULT_PROFILES_FILE are unset. -->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="tslip_vp_participant" is_default_profile="true">
+    <rtps>
+      <builtin>
+        <discovery_config>
+          <!-- a participant that stops announcing itself (killed) leaves the graph after 2 s
+               (Fast DDS's default: 20 s); announced every 0.5 s -->
+          <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+          <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+  <data_writer profile_name="tslip_vp_writer" is_default_profile="true">
+    <!-- a reliable writer asks for acknowledgements (and repairs a lost sample) every 0.1 s
+         (default: 3 s), so the end-of-episode flush is short -->
+    <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
+</profiles>
