@@ -1,25 +1,30 @@
 """Shared by the test_ros_* tests: real node processes over real Fast DDS.
 
-One ROS_DOMAIN_ID per test run (derived from the pytest PID, 1..101), discovery
-on localhost only, ROS logs in a temporary folder; each test uses its own
-namespace on top. Nothing here sleeps and then asserts: waits are on matched
+One private ROS_DOMAIN_ID per test run, held under an OS lock for the whole run
+(tslip_vp.ros.launch.process_domain: concurrent test runs on one machine never share
+one), discovery on localhost only, ROS logs in a temporary folder (removed at exit;
+a killed run's is removed by the next); each test uses its own namespace on top. Nothing here sleeps and then asserts: waits are on matched
 counts, messages and exit codes, each with a deadline.
 """
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import math
 import os
 import signal
-import tempfile
 import time
 from pathlib import Path
 from typing import List, Optional
 
 import numpy as np
 
-DOMAIN_ID = 1 + os.getpid() % 101
-LOG_DIR = tempfile.mkdtemp(prefix="tslip_vp_test_ros_log_")
+from tslip_vp.ros.launch import OwnedTmpDir, process_domain
+
+DOMAIN_ID = process_domain().domain_id
+_LOG = OwnedTmpDir("tslip_vp_test_ros_log_")
+atexit.register(_LOG.cleanup)
+LOG_DIR = _LOG.name
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 os.environ["ROS_LOG_DIR"] = LOG_DIR
@@ -115,29 +120,37 @@ def reference(path) -> Reference:
 # -- processes -------------------------------------------------------------------------
 class Sim:
     """A plant and (optionally) a controller in a namespace, watched by a monitor node in this
-    process that collects every state, contact event, step summary, status and refusal."""
+    process that collects every state, contact event, step summary, status and refusal of
+    the run. As bringup does, the run's identity (run_id) is given to both nodes and the
+    monitor before they start (a controller_params "transport.run_id": 0 makes the
+    controller bind to the first State of tick 0 instead)."""
 
     def __init__(self, tmp_path, scenario_path, namespace: str, controller: bool = True,
                  plant_params: Optional[dict] = None, controller_params: Optional[dict] = None,
                  exe=None, monitor: bool = True):
         from tslip_vp.ros.launch import executable, params_file_for, ros_args
+        from tslip_vp.ros.topics import new_id
         self.tmp = Path(tmp_path)
         self.ns = unique_ns(namespace)
         self.exe = exe or executable
-        pp = {"transport.wait_for": ["state:2", "contact:2", "step_summary:1"]}
+        self.run_id = (plant_params or {}).get("transport.run_id") or new_id()
+        pp = {"transport.wait_for": ["state:2", "contact:2", "step_summary:1"],
+              "transport.run_id": self.run_id}
         if not controller:
             pp["transport.wait_for"] = ["state:1", "contact:1"]
         if not monitor:
             pp["transport.wait_for"] = ["state:1", "contact:1"]
         pp.update(plant_params or {})
-        self.params = params_file_for(scenario_path, self.tmp, self.ns, plant=pp,
-                                      controller=controller_params)
+        cp = {"transport.run_id": self.run_id}
+        cp.update(controller_params or {})
+        self.params = params_file_for(scenario_path, self.tmp, self.ns, plant=pp, controller=cp)
         self.spin = None
         self.mon = None
         if monitor:
             from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
             self.spin = BackgroundSpin(DOMAIN_ID)
             self.mon = self.spin.add(EpisodeMonitor("test_monitor", namespace=self.ns, streams=True,
+                                                    run_id=self.run_id,
                                                     context=self.spin.context))
             self.spin.start()
         self.plant = self._start("plant", ros_args(self.params, self.ns))

@@ -45,9 +45,12 @@ def test_sigterm_ends_the_episode_with_a_final_status(tmp_path):
 
 
 class FakeController:
-    """Answers as a controller would, but with the torques the test chooses."""
+    """Answers as a controller would, but with the torques the test chooses (it carries the
+    run's identity: the plant binds it with its first valid touch-down command)."""
 
     def __init__(self, sim, scenario_path):
+        from tslip_vp.ros.topics import new_id
+        self.run_id, self.controller_id = sim.run_id, new_id()
         from tslip_vp_msgs.msg import HipTorqueCommand, TouchdownCommand
         from tslip_vp.config import load_scenario
         from tslip_vp.core.engine import Controller, Plant
@@ -64,11 +67,12 @@ class FakeController:
 
     def touchdown(self, tick):
         from tslip_vp.ros.convert import command_to_touchdown
-        self.td.publish(command_to_touchdown(self.command, tick))
+        self.td.publish(command_to_touchdown(self.command, tick, None, self.run_id,
+                                             self.controller_id))
 
     def torque(self, tick, tau):
         from tslip_vp.ros.convert import hip_torque_msg
-        self.hip.publish(hip_torque_msg(tick, tau))
+        self.hip.publish(hip_torque_msg(tick, tau, None, self.run_id, self.controller_id))
 
 
 def test_nan_inf_and_over_limit_torques_are_refused_never_integrated(tmp_path):
@@ -111,7 +115,7 @@ def test_invalid_touchdown_command_is_refused(tmp_path):
                dataclasses.replace(fake.command, step=3),
                dataclasses.replace(fake.command, r_vp=0.0)]
         for c in bad:
-            fake.td.publish(command_to_touchdown(c, 0))
+            fake.td.publish(command_to_touchdown(c, 0, None, fake.run_id, fake.controller_id))
         fake.torque(0, 0.0)
         assert mon.wait_for(lambda: len(mon.refusals) == 3, 10)
         assert [r.command for r in mon.refusals] == [1, 1, 1]

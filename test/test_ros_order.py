@@ -81,13 +81,14 @@ def test_plant_integrates_a_tick_only_with_every_command_due_either_order(ros):
         states = _capture(node.pub_state)
         node.start()
         assert node.plant.k == 0 and node.plant.awaiting_command
-        td, hip = command_to_touchdown(cmd, 0), hip_torque_msg(0, 0.0)
+        ids = (node.run_id, 7)                  # this run's, from one controller
+        td, hip = command_to_touchdown(cmd, 0, None, *ids), hip_torque_msg(0, 0.0, None, *ids)
         first, second = (node._on_hip, node._on_touchdown) if hip_first else \
             (node._on_touchdown, node._on_hip)
         first(hip if hip_first else td)
         assert node.plant.k == 0                 # one of the two is not enough
         # a command for a later tick is buffered, not used for this one
-        node._on_hip(hip_torque_msg(1, 0.0))
+        node._on_hip(hip_torque_msg(1, 0.0, None, *ids))
         assert node.plant.k == 0
         second(td if hip_first else hip)
         assert node.plant.k == 2                 # tick 0, then the buffered tick 1

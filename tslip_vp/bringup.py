@@ -10,10 +10,16 @@ Order: plant and controller start together; the plant waits (transport.wait_for)
 until this process and the controller subscribe before tick 0, so no step
 summary is missed.
 
-ROS_DOMAIN_ID: if it is not set, bringup uses a private one derived from its
-PID (1..101) with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so two bringups on
-one machine never cross-talk; it prints the id. Set ROS_DOMAIN_ID to attach
-other tools (a recorder, `ros2 topic echo`) to the run.
+ROS_DOMAIN_ID: if it is not set (nor --domain-id), bringup takes a free private
+one (1..101) under an OS lock it holds for the run (and its nodes with it: the
+domain is free again only when the last of them has exited), with
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, so two bringups on one machine never
+cross-talk; it prints the id, and refuses to start (exit 2) when none is free.
+Set ROS_DOMAIN_ID to attach other tools (a recorder, `ros2 topic echo`) to the run.
+
+The nodes die with bringup however it dies (a parent-death signal, see
+ros/common.py die_with_parent); a temporary folder a killed bringup left behind
+is removed by the next one.
 
 Exit status: the plant's: 0 completed, 1 fall or damping limit, 2 error.
 """
@@ -23,7 +29,6 @@ import argparse
 import os
 import signal
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import List, Optional, Sequence
@@ -48,6 +53,9 @@ def _default_scenario() -> Path:
 # tick 0 (the controller, this process and the recorder).
 # With --record the markers node runs too (it subscribes to state and touchdown, and
 # waits for the recorder before it draws), hence one more subscriber on those.
+# [s] how long the plant may take to see a dead controller leave the graph (its
+# participant lease, 2 s with ros/fastdds_profile.xml) before bringup stops it
+CONTROLLER_LOST_WAIT = 5.0
 RECORDER_PLANT_WAIT = ("clock:2", "state:3", "contact:2", "step_summary:2", "command_refusals:1")
 RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:3")
 
@@ -61,16 +69,19 @@ def recorder_command(bag_path, namespace: str, scenario) -> Optional[List[str]]:
         "output": str(bag_path), "config_file": str(scenario)})
 
 
-def setup_environment(env: dict, domain_id: Optional[int] = None) -> dict:
-    """ROS_DOMAIN_ID (private one if unset), localhost discovery for a private domain."""
-    from .ros.launch import private_domain_id
-    env = dict(env)
+def setup_environment(env: dict, domain_id: Optional[int] = None):
+    """(env, lease): ROS_DOMAIN_ID = domain_id, else $ROS_DOMAIN_ID, else a free private
+    one held under a lock (the DomainLease; raises launch.NoFreeDomain when none is free)
+    with localhost discovery."""
+    from .ros.launch import allocate_domain
+    env, lease = dict(env), None
     if domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(domain_id)
     if not env.get("ROS_DOMAIN_ID"):
-        env["ROS_DOMAIN_ID"] = str(private_domain_id())
+        lease = allocate_domain()
+        env["ROS_DOMAIN_ID"] = str(lease.domain_id)
         env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    return env
+    return env, lease
 
 
 def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = None,
@@ -96,14 +107,22 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             print(f"bringup: --record: {e}", file=sys.stderr)
             return 2
 
-    env = setup_environment(os.environ, domain_id)
+    from .ros.launch import NoFreeDomain
+    try:
+        env, lease = setup_environment(os.environ, domain_id)
+    except NoFreeDomain as e:
+        print(f"bringup: {e}", file=sys.stderr)
+        return 2
+    # the nodes hold the domain's lock too: it is free only once the last of them is gone
+    keep = (lease.fd,) if lease is not None else ()
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
                        if k in env})
     from .analysis.table import header, row, write_csv
     from .ros import topics as T
     from .ros.common import StopFlag, init_rclpy, shutdown_rclpy
     from .ros.convert import summary_to_result
-    from .ros.launch import NodeProcess, executable, normalize_namespace, params_file_for, ros_args, stop_all
+    from .ros.launch import (NodeProcess, OwnedTmpDir, executable, normalize_namespace,
+                             params_file_for, ros_args, stop_all)
     from .ros.monitor import EpisodeMonitor
     from rclpy.executors import SingleThreadedExecutor
 
@@ -119,35 +138,39 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             out.flush()
 
     procs: List[NodeProcess] = []
-    tmp = tempfile.TemporaryDirectory(prefix="tslip_vp_bringup_")
+    tmp = OwnedTmpDir("tslip_vp_bringup_")
     # --quiet: the nodes' output goes to a file, shown only if a node fails
     child_log = Path(tmp.name) / "nodes.log" if quiet else None
     child_out = open(child_log, "w") if quiet else None
     init_rclpy([])
-    monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary)
+    # one identity for the run, given to every node it starts before any discovery: the
+    # controller answers only this plant, this process shows only this run's messages
+    run_id = T.new_id()
+    monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary, run_id=run_id)
     executor = SingleThreadedExecutor()
     executor.add_node(monitor)
     code = 2
     recorder = None
     recorder_lost = None     # why the recording stopped before the end of the run
-    aborted = False          # stopped at once (the recorder failed before tick 0)
     try:
         pp = dict(plant_params or {})
+        pp["transport.run_id"] = run_id
         wait_for = [T.STATE, T.CONTACT, T.STEP_SUMMARY]
         if steps:
             pp["n_steps"] = int(steps)
         if transport_mode:
             pp["transport.mode"] = transport_mode
         print(f"bringup: {scenario} ({n_steps} steps, {transport_mode or 'lockstep'}"
-              f"{', namespace ' + ns if ns else ''}) on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}",
-              file=out, flush=True)
-        cp = {}
+              f"{', namespace ' + ns if ns else ''}) on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, "
+              f"run_id {run_id}", file=out, flush=True)
+        cp = {"transport.run_id": run_id}
         if record:
             cmd = recorder_command(record, ns, scenario)
             if cmd is None:
                 print("bringup: --record: the recorder node is not available", file=sys.stderr)
                 return 2
-            recorder = NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out)
+            recorder = NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out,
+                                   pass_fds=keep)
             procs.append(recorder)
             wait_for = list(RECORDER_PLANT_WAIT)
             cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
@@ -156,55 +179,72 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         if record:
             procs.append(NodeProcess("markers", executable("markers") + ros_args(
                 params_file, ns, params={"wait_for_subscribers": 1}),
-                env=env, stdout=child_out, stderr=child_out))
+                env=env, stdout=child_out, stderr=child_out, pass_fds=keep))
         plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
-                            env=env, stdout=child_out, stderr=child_out)
+                            env=env, stdout=child_out, stderr=child_out, pass_fds=keep)
         procs.append(plant)
         ctrl = NodeProcess("controller", executable("controller")
                            + ros_args(params_file, ns, clock_remap=True),
-                           env=env, stdout=child_out, stderr=child_out)
+                           env=env, stdout=child_out, stderr=child_out, pass_fds=keep)
         procs.append(ctrl)
         # the plant waits (transport.wait_for) for this process and the controller
         out.write(header() + "\n")
         out.flush()
         t_run = time.monotonic()
+        sig = signal.SIGTERM        # stops the plant early; a signal bringup got is passed on
+        early = False
+        ctrl_gone = None
         while True:
             executor.spin_once(timeout_sec=0.05)
+            now = time.monotonic()
             if stop:
                 print(f"bringup: {stop.name}: stopping the nodes", file=sys.stderr)
+                sig, early = stop.signum, True
                 break
             if monitor.final is not None or plant.poll() is not None:
                 break
-            if not monitor.plant_matched() and time.monotonic() - t_run > 60:
+            if not monitor.plant_matched() and now - t_run > 60:
                 print("bringup: the plant was not discovered in 60 s", file=sys.stderr)
+                early = True
                 break
-            if ctrl.poll() is not None and ctrl.returncode != 0:
-                print(f"bringup: the controller exited with status {ctrl.returncode}: "
-                      "stopping the plant", file=sys.stderr)
-                break
+            if ctrl.poll() is not None:
+                if not monitor.bound():
+                    print(f"bringup: the controller exited with status {ctrl.returncode} "
+                          "before the episode began: stopping the plant", file=sys.stderr)
+                    early = True
+                    break
+                # during the episode the plant sees its controller leave the graph and ends
+                # the episode itself, saying so (controller lost)
+                ctrl_gone = ctrl_gone or now
+                if now - ctrl_gone > CONTROLLER_LOST_WAIT:
+                    print(f"bringup: the controller exited with status {ctrl.returncode} and the "
+                          f"plant did not end the episode within {CONTROLLER_LOST_WAIT} s: "
+                          "stopping it", file=sys.stderr)
+                    early = True
+                    break
             if recorder is not None and recorder_lost is None and recorder.poll() is not None:
                 recorder_lost = _exit_text(recorder.returncode)
                 if not (results or any(s.status != "starting" for s in monitor.statuses)):
                     # before tick 0 (it refused the bag, or failed to start): nothing to save
                     print(f"bringup: the recorder {recorder_lost} before the run started"
                           f"{_last_line(child_log, 'recorder: ')}: stopping", file=sys.stderr)
-                    aborted = True
+                    early = True
                     break
                 # RECORDING.md: the run goes on unrecorded; the bag is repaired at the end
                 print(f"bringup: the recorder {recorder_lost} after step "
                       f"{results[-1].step if results else 0}: the run goes on unrecorded; "
                       "its bag is repaired at the end", file=sys.stderr, flush=True)
-            if timeout is not None and time.monotonic() - t_run > timeout:
+            if timeout is not None and now - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
+                early = True
                 break
         # let the plant finish on its own, collect the last summaries and the final status
-        failed = ctrl.poll() not in (None, 0) or aborted
-        deadline = time.monotonic() + (10.0 if not (stop or failed) else 0.0)
+        deadline = time.monotonic() + (10.0 if not early else 0.0)
         while plant.poll() is None and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         if plant.poll() is None:
-            # stopped early: the plant publishes a final status (interrupted) on SIGINT
-            plant.send_signal(signal.SIGINT)
+            # stopped early: the plant publishes a final status saying which signal stopped it
+            plant.send_signal(sig)
             t_stop = time.monotonic()
             while plant.poll() is None and time.monotonic() - t_stop < 5.0:
                 executor.spin_once(timeout_sec=0.05)
@@ -233,11 +273,14 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
                   f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
                   f"{final.wall_time:.2f} s ({final.mode}); commands: {final.commands_refused} "
-                  f"refused, {final.commands_foreign} foreign; hip torques: "
+                  f"refused, {final.commands_foreign} of strangers refused; hip torques: "
                   f"{final.hip_torques_late} late, {final.hip_torques_missing} missing; "
                   f"touch-downs: {final.touchdowns_too_late} too late, "
                   f"{final.touchdowns_missing} missing",
                   file=out, flush=True)
+        elif rc is not None and rc < 0:
+            print(f"\nbringup: the plant was killed by {signal.Signals(-rc).name}, without a "
+                  "final status", file=out, flush=True)
         else:
             print(f"\nbringup: the plant exited with status {rc} without a final status",
                   file=out, flush=True)
@@ -256,6 +299,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         monitor.destroy_node()
         shutdown_rclpy()
         tmp.cleanup()
+        if lease is not None:
+            lease.release()
 
 
 def _exit_text(rc: Optional[int]) -> str:
@@ -316,7 +361,7 @@ def add_arguments(p: argparse.ArgumentParser):
                    help="transport.mode of the plant (default: lockstep)")
     p.add_argument("--namespace", default="", help="run the simulation under this namespace")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: $ROS_DOMAIN_ID, "
-                   "else a private one derived from the PID)")
+                   "else a free private one, locked for the run)")
     p.add_argument("--every", type=int, default=1, help="print every n-th step")
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
     p.add_argument("--record", metavar="BAG", help="also record the run (recorder and markers "

@@ -10,9 +10,27 @@ contact topics arrive in any order: states are queued and answered in tick
 order, each apex state once its APEX event is there. It exits when the plant's
 final EpisodeStatus arrives (or on Ctrl-C / SIGTERM).
 
+Run identity (CONTRACT.md): it answers one plant run, transport.run_id if set,
+else the run of the first State of tick 0 it receives; it ignores every message of
+another run (latched ones included). Every command carries that run_id and this
+process's random controller_id.
+
 Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
 (every ControllerParams field) sections of a scenario file; use_sim_time
-(default true: it follows the plant's clock); transport.executor (events | single).
+(default true: it follows the plant's clock), and transport.*:
+
+  transport.executor           events (default) | single
+  transport.wait_for           command topics that must have this many subscribers before
+                               the first answer ("name" or "name:count")
+  transport.run_id             the plant run to answer; 0 (default): the first run whose
+                               State of tick 0 arrives
+  transport.discovery_timeout  [s] give up (exit 2) if no State of its run arrives (default 30)
+  transport.plant_timeout      [s] give up (exit 2) when its plant has been silent this long
+                               (default 10); a plant that leaves the graph (killed: its
+                               participant lease, 2 s) ends the controller sooner
+
+Exit status: 0 the episode ended (or Ctrl-C / SIGTERM), 2 invalid parameter, no plant,
+plant lost or silent.
 """
 from __future__ import annotations
 
@@ -35,14 +53,35 @@ from ..core.params import ParameterError
 from . import topics as T
 from .takeloop import publish_waiting
 from .common import (RCLPY_PARAMETERS, StopFlag, controller_defaults, declare_all,
-                     describe_error, init_rclpy,
+                     describe_error, exit_now, init_rclpy,
                      locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
 from .convert import command_to_touchdown, contact_to_apex, state_to_obs
+from .filters import RUN, U64_MAX, set_filter
 
 TRANSPORT_DEFAULTS = {"transport.executor": "events",
                       # command topics that must have this many subscribers before the
                       # first answer is sent ("name" or "name:count"; a recorder adds one)
-                      "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN]}
+                      "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN],
+                      "transport.run_id": 0,
+                      "transport.discovery_timeout": 30.0,
+                      "transport.plant_timeout": 10.0}
+PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often whether it left
+
+
+def check_transport(node) -> Dict[str, object]:
+    t = {n: node.get_parameter(n).value for n in TRANSPORT_DEFAULTS}
+    if t["transport.executor"] not in ("events", "single"):
+        raise ParameterError(f"parameter 'transport.executor' = {t['transport.executor']!r} "
+                             "is not one of ['events', 'single']")
+    rid = t["transport.run_id"]
+    if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
+        raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
+                             "(0: the run of the first State of tick 0)")
+    for n in ("transport.discovery_timeout", "transport.plant_timeout"):
+        v = t[n]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < float("inf"):
+            raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
+    return t
 
 
 class ControllerNode(Node):
@@ -54,21 +93,30 @@ class ControllerNode(Node):
         declare_all(self, "controller", (self._shared, self._ctrl, TRANSPORT_DEFAULTS),
                     RCLPY_PARAMETERS)
         self.cp, self.d_hip, self.c_model = self._build()
-        self.executor_kind = self.get_parameter("transport.executor").value
-        if self.executor_kind not in ("events", "single"):
-            raise ParameterError(f"parameter 'transport.executor' = {self.executor_kind!r} "
-                                 "is not one of ['events', 'single']")
+        self.transport = check_transport(self)
+        self.executor_kind = self.transport["transport.executor"]
 
         self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
         self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
-        self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
-        self.create_subscription(ContactEvent, T.CONTACT, self._on_contact, T.STREAM_QOS)
-        self.create_subscription(EpisodeStatus, T.EPISODE_STATUS, self._on_status, T.STATUS_QOS)
+        self.sub_state = self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
+        self.sub_contact = self.create_subscription(ContactEvent, T.CONTACT, self._on_contact,
+                                                    T.STREAM_QOS)
+        self.sub_status = self.create_subscription(EpisodeStatus, T.EPISODE_STATUS,
+                                                   self._on_status, T.STATUS_QOS)
         self.ctrl = None
         self.controller_id = T.new_id()
-        self.run_id = 0                          # the plant run it answers (from State 0)
+        # the plant run it answers: given, or that of the first State of tick 0; filtered
+        # in DDS too (filters.py), so another run's flood never reaches this process
+        self.run_id = self.transport["transport.run_id"]
+        self._filter_run(first=True)
+        self.last_tick, self.n_foreign = -1, 0   # the last state of its run; others' ignored
+        self._plant_gids = set()                 # the plant's state writers in the graph
+        self.t_created = time.monotonic()
+        self._heard, self._heard_tick = self.t_created, -1
+        self._next_peer_check = 0.0
+        self.failure = ""                        # why it gave up (exit 2)
         self.last_step = -1
         self.queue = deque()                     # (tick, obs, stamp) in arrival (= tick) order
         self.apex: Dict[int, ApexInfo] = {}      # step -> APEX event not yet used
@@ -148,18 +196,40 @@ class ControllerNode(Node):
     def _on_state(self, msg: State):
         if self.finished:
             return
-        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp, msg.run_id))
+        if msg.run_id != self.run_id:
+            if self.run_id or msg.tick != 0:
+                self.n_foreign += 1             # another run's, or one already under way
+                return
+            self._bind(msg.run_id)
+        self.last_tick = msg.tick
+        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp))
         self._drain()
 
+    def _filter_run(self, first: bool = False):
+        ids = (self.run_id, self.run_id) if self.run_id else (1, U64_MAX)
+        for sub in (self.sub_state, self.sub_contact, self.sub_status):
+            if not set_filter(sub.handle, RUN, ids) and first:
+                break                         # no content filtering here: the checks remain
+
+    def _bind(self, run_id: int):
+        self.run_id = run_id
+        self._filter_run()
+        self.get_logger().info(f"answering the plant run {run_id} (controller_id "
+                               f"{self.controller_id})")
+
+    def _state_writers(self) -> set:
+        name = self.sub_state.topic_name
+        return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
+
     def _on_contact(self, msg: ContactEvent):
-        if msg.type == ContactEvent.APEX and not self.finished:
+        if msg.type == ContactEvent.APEX and not self.finished and msg.run_id == self.run_id:
             self.apex[msg.step] = contact_to_apex(msg)
             self._drain()
 
     def _drain(self):
         q = self.queue
         while q:
-            tick, obs, stamp, run_id = q[0]
+            tick, obs, stamp = q[0]
             step = int(obs[L.O_STEP])
             if self.ctrl is None:
                 self.cpu_start = time.process_time()
@@ -167,7 +237,7 @@ class ControllerNode(Node):
                     self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
                                               "not match the in-process engine")
                 self.ctrl = Controller(self.cp, self.d_hip, obs)
-                self.run_id = run_id
+                self._plant_gids = self._state_writers()
                 self.last_step = step
                 self._send(self.pub_td, self._touchdown(self.ctrl.command, tick, stamp))
             elif step > self.last_step:
@@ -190,6 +260,8 @@ class ControllerNode(Node):
                                     leg_damping=self.c_model)
 
     def _on_status(self, msg: EpisodeStatus):
+        if msg.run_id != self.run_id or not self.run_id:
+            return                               # another run's (a latched one, maybe)
         if msg.final and not self.finished:
             self.finished = True
             self.final = msg
@@ -198,8 +270,41 @@ class ControllerNode(Node):
                                    f"{': ' + msg.reason if msg.reason else ''} "
                                    f"({msg.steps} steps, {msg.ticks} ticks, {cpu:.2f} s cpu)")
 
+    # -- a plant missing, silent or gone ------------------------------------------------
+    def check_plant(self, now: float):
+        """Give up (self.failure) when no plant run shows up, or the bound one has gone."""
+        if self.last_tick != self._heard_tick:
+            self._heard, self._heard_tick = now, self.last_tick
+            return
+        silent = now - self._heard
+        if self.ctrl is None:
+            dt = self.transport["transport.discovery_timeout"]
+            if silent > dt:
+                run = f"run {self.run_id}" if self.run_id else "any run"
+                ns = self.get_namespace()
+                seen = (f" ({self.n_foreign} states of other runs ignored)" if self.n_foreign
+                        else "")
+                self.failure = (f"no plant: no State of tick 0 of {run} on "
+                                f"'{self.sub_state.topic_name}' within transport.discovery_timeout"
+                                f" = {dt} s{seen}; is a plant running in namespace '{ns}'?")
+            return
+        if silent < PEER_CHECK or now < self._next_peer_check:
+            return
+        self._next_peer_check = now + PEER_CHECK
+        if self._plant_gids and not (self._plant_gids & self._state_writers()):
+            self.failure = (f"plant lost: the plant of run {self.run_id} left the graph "
+                            f"{silent:.1f} s after its last state (tick {self.last_tick}) "
+                            "without a final status (its process ended or was killed)")
+        elif silent > self.transport["transport.plant_timeout"]:
+            self.failure = (f"plant silent: no state of run {self.run_id} for "
+                            f"{silent:.1f} s (transport.plant_timeout)")
+
 
 def main(args=None) -> int:
+    exit_now(_main(args))
+
+
+def _main(args=None) -> int:
     import rclpy
     stop = StopFlag()
     init_rclpy(args if args is not None else sys.argv)
@@ -212,10 +317,14 @@ def main(args=None) -> int:
             rclpy.logging.get_logger("controller").fatal(str(e))
             return 2
         executor.add_node(node)
-        while not node.finished and not stop:
+        while not node.finished and not stop and not node.failure:
             executor.spin_once(timeout_sec=0.05)
             if node.outbox:
                 node.flush_outbox()
+            node.check_plant(time.monotonic())
+        if node.failure:
+            node.get_logger().error(node.failure)
+            return 2
         return 0
     finally:
         if executor is not None:

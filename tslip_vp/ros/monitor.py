@@ -1,5 +1,9 @@
 """A node that watches one simulation: step summaries and the episode status (bringup), and
-optionally every state, contact event and refusal (tests, benchmarks)."""
+optionally every state, contact event and refusal (tests, benchmarks).
+
+Given a run_id it keeps only that run's messages (CONTRACT.md, "Run identity"): a latched
+status or step summary of another run in the same namespace (an earlier run, a second
+simulation) is counted in `foreign` and dropped."""
 from __future__ import annotations
 
 import threading
@@ -22,8 +26,11 @@ KEEP_ALL_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=Reliab
 
 class EpisodeMonitor(Node):
     def __init__(self, name: str = "monitor", namespace: str = "", streams: bool = False,
-                 on_summary: Optional[Callable[[StepSummary], None]] = None, **kw):
+                 on_summary: Optional[Callable[[StepSummary], None]] = None, run_id: int = 0,
+                 **kw):
         super().__init__(name, namespace=namespace or None, **kw)
+        self.run_id = run_id           # 0: every run's messages
+        self.foreign = 0
         self.summaries: List[StepSummary] = []
         self.statuses: List[EpisodeStatus] = []
         self.states: List[State] = []
@@ -45,14 +52,24 @@ class EpisodeMonitor(Node):
             self.create_subscription(CommandRefusal, T.COMMAND_REFUSALS,
                                      self._store(self.refusals), KEEP_ALL)
 
+    def _theirs(self, msg) -> bool:
+        if self.run_id and msg.run_id != self.run_id:
+            self.foreign += 1
+            return True
+        return False
+
     def _store(self, into: list):
         def cb(msg):
+            if self._theirs(msg):
+                return
             with self.cond:
                 into.append(msg)
                 self.cond.notify_all()
         return cb
 
     def _on_summary(self, msg: StepSummary):
+        if self._theirs(msg):
+            return
         with self.cond:
             self.summaries.append(msg)
             self.cond.notify_all()
@@ -60,11 +77,18 @@ class EpisodeMonitor(Node):
             self.on_summary(msg)
 
     def _on_status(self, msg: EpisodeStatus):
+        if self._theirs(msg):
+            return
         with self.cond:
             self.statuses.append(msg)
             if msg.final:
                 self.final = msg
             self.cond.notify_all()
+
+    def bound(self) -> bool:
+        """The plant has bound a controller (its episode has begun)."""
+        with self.cond:
+            return any(s.controller_id for s in self.statuses[-3:])
 
     def plant_matched(self) -> bool:
         """The plant's step_summary and episode_status publishers are discovered."""

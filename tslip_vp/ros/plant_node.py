@@ -25,9 +25,19 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.executor           events (rclpy's EventsExecutor, default) | single
   transport.run_id             this run's identity in every message (CONTRACT.md, "Run identity");
                                0 (default): a random one
+  transport.max_ahead          [ticks] a command for a tick beyond the plant's tick + this is
+                               refused (TOO_FAR_AHEAD): the buffer of future commands is bounded
+                               (default 100)
+
+Run identity (CONTRACT.md): the plant binds to the controller whose valid touch-down
+command for tick 0 of this run arrives first; every other command (another run_id or
+controller_id) is a stranger's: refused, counted, published and logged rate-limited.
+One plant per namespace: a plant that sees another one running there (or starting, and
+winning the tie-break) ends at once (exit 2).
 
 Exit status: 0 completed, 1 fall or damping limit, 2 error (invalid parameter,
-command timeout, discovery timeout, interrupted).
+command timeout, discovery timeout, controller lost, another plant in the namespace,
+interrupted).
 """
 from __future__ import annotations
 
@@ -51,11 +61,13 @@ from ..core.engine import CommandRefused, Event, Plant, Scenario
 from ..core.params import ParameterError
 from . import topics as T
 from .takeloop import publish_waiting
-from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, init_rclpy, locate_parameter_error,
-                     make_executor, param_values, plant_defaults, shared_defaults,
-                     shutdown_rclpy)
+from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, exit_now,
+                     init_rclpy, locate_parameter_error, make_executor, param_values,
+                     plant_defaults, shared_defaults, shutdown_rclpy)
 from .convert import (event_to_contact, fill_state, result_to_summary, tick_stamp,
                       touchdown_to_command)
+from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, deserialize,
+                      peek_identity, set_filter)
 
 TRANSPORT_DEFAULTS = {
     "transport.mode": "lockstep",
@@ -66,9 +78,27 @@ TRANSPORT_DEFAULTS = {
     "transport.wait_for": [T.STATE, T.CONTACT],
     "transport.executor": "events",
     "transport.run_id": 0,
+    "transport.max_ahead": 100,
 }
 FINAL_CAUSES = {"completed": EpisodeStatus.CAUSE_COMPLETED, "fall": EpisodeStatus.CAUSE_FALL,
                 "damping_limit": EpisodeStatus.CAUSE_DAMPING_LIMIT}
+SIGNAL_CAUSES = {"SIGINT": EpisodeStatus.CAUSE_SIGINT, "SIGTERM": EpisodeStatus.CAUSE_SIGTERM}
+# refusals: published at most REFUSAL_RATE per second after a burst (CommandRefusal.suppressed
+# counts the rest), logged at most LOG_RATE per second; every one is counted in EpisodeStatus
+REFUSAL_RATE, REFUSAL_BURST = 10.0, 20
+LOG_RATE, LOG_BURST = 1.0, 5
+UNBOUND = -1              # controller_id before one is bound: no message carries it (uint64)
+RIVALS_MAX = 64           # other plants' statuses remembered
+PENDING_MAX = 16          # before a controller is bound: hip torques of this run kept for at
+PENDING_PER = 8           # most this many controller_ids, this many per controller_id
+PEER_CHECK = 0.25         # [s] a silent controller: look in the graph this often whether it left
+FLUSH_TIMEOUT = 1.0       # [s] at the end: wait at most this long for acknowledgements, in all
+SETTLE_TIMEOUT = 0.5      # [s] before tick 0: wait at most this long to hear from another plant
+                          # whose status writer is matched but whose status has not arrived
+STRANGER_FLOOD = 1000     # refused strangers' commands during a command timeout: a flood
+AUDIT_PERIOD = 0.05       # [s] the strangers' commands are taken this often,
+AUDIT_MAX = 1000          # at most this many per topic each time (a faster flood is throttled
+                          # by the reliable protocol: its writer waits for this plant)
 # may change while an episode runs; everything else is fixed for the episode
 RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log", "transport.hold_timeout"}
 
@@ -92,6 +122,30 @@ def check_transport(t: Dict[str, object]) -> None:
     if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
         raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
                              "(0: a random one)")
+    ma = t["transport.max_ahead"]
+    if isinstance(ma, bool) or not isinstance(ma, int) or ma < 0:
+        raise ParameterError(f"parameter 'transport.max_ahead' = {ma!r} must be an integer >= 0 "
+                             "(ticks)")
+
+
+class TokenBucket:
+    """At most `burst` at once, then `rate` per second."""
+
+    def __init__(self, rate: float, burst: int):
+        self.rate, self.burst = rate, burst
+        self.tokens, self.t = float(burst), time.monotonic()
+
+    def available(self) -> bool:
+        now = time.monotonic()
+        self.tokens = min(self.burst, self.tokens + (now - self.t) * self.rate)
+        self.t = now
+        return self.tokens >= 1.0
+
+    def take(self) -> bool:
+        if self.available():
+            self.tokens -= 1.0
+            return True
+        return False
 
 
 def _check_sampled(sc: Scenario):
@@ -139,6 +193,31 @@ class PlantNode(Node):
                                                 T.COMMAND_QOS)
         self.sub_td = self.create_subscription(TouchdownCommand, T.TOUCHDOWN, self._on_touchdown,
                                                T.COMMAND_QOS)
+        # identity inside DDS (filters.py): these pass only the run's (bound) controller; the
+        # strangers' commands arrive apart, on subscriptions the plant drains at its own pace
+        # (set with the run's identity from the start: no filter a writer may still hold
+        # ever turns the run's own controller away)
+        self.run_id = self.transport["transport.run_id"] or T.new_id()
+        self.controller_id = UNBOUND
+        ids = self._identity()
+        self.filtered = (set_filter(self.sub_hip.handle, IDENTITY, ids)
+                         and set_filter(self.sub_td.handle, IDENTITY, ids))
+        self.audit_subs = []
+        if self.filtered:
+            for msg_type, topic in ((HipTorqueCommand, T.HIP_TORQUE),
+                                    (TouchdownCommand, T.TOUCHDOWN)):
+                sub = HiddenSubscription(self, msg_type, topic, T.COMMAND_QOS)
+                if not set_filter(sub.handle, NOT_IDENTITY, ids):
+                    sub.destroy()
+                    continue
+                self.audit_subs.append(sub)
+        self._next_audit = 0.0
+        # other plants of this namespace announce themselves on the latched status
+        self.sub_status = self.create_subscription(EpisodeStatus, T.EPISODE_STATUS,
+                                                   self._on_status, T.STATUS_QOS)
+        self.start_time = time.time()
+        self.rivals: Dict[tuple, EpisodeStatus] = {}     # (run_id, start_time) -> latest status
+        self.conflict: Optional[EpisodeStatus] = None    # the plant this one gives way to
         self._own_pubs = {T.STATE: self.pub_state, T.CONTACT: self.pub_contact,
                           T.STEP_SUMMARY: self.pub_summary, T.EPISODE_STATUS: self.pub_status,
                           T.COMMAND_REFUSALS: self.pub_refusal, T.CLOCK: self.pub_clock}
@@ -205,10 +284,22 @@ class PlantNode(Node):
     def _new_episode(self):
         sc = self.scenario
         # kept across rebuilds before tick 0 (a parameter change does not make a new run)
-        self.run_id = self.transport["transport.run_id"] or getattr(self, "run_id", 0) or T.new_id()
+        ids_before = self._identity()
+        self.run_id = self.transport["transport.run_id"] or self.run_id
         self.plant = Plant.from_scenario(sc)
         self.hip: Dict[int, float] = {}            # tick -> valid torque
         self.td: Dict[int, Command] = {}           # tick -> touch-down command
+        self.controller_id = UNBOUND               # the bound controller
+        self._pending_hip: Dict[int, list] = {}    # before binding: controller_id -> [(tick, tau)]
+        self._controller_gids = set()              # its hip_torque writers in the graph
+        self._next_peer_check = 0.0
+        self._pub_bucket = TokenBucket(REFUSAL_RATE, REFUSAL_BURST)
+        self._log_bucket = TokenBucket(LOG_RATE, LOG_BURST)
+        self._suppressed = self._log_suppressed = 0
+        self._foreign_at_wait = 0
+        self.final_cause = EpisodeStatus.CAUSE_NONE
+        if ids_before != self._identity():
+            self._apply_filters()
         self.steps_done = 0
         self.started = False
         self.finished = False
@@ -232,12 +323,49 @@ class PlantNode(Node):
         missing = []
         for name, n in parse_wait_for(self.transport["transport.wait_for"]):
             if self._own_pubs[name].get_subscription_count() < n:
-                missing.append(f"{n} subscriber{'s' if n > 1 else ''} on '{name}'")
+                missing.append(f"{'a' if n == 1 else n} subscriber{'s' if n > 1 else ''} "
+                               f"on '{name}'")
         if self.sub_hip.get_publisher_count() < 1:
             missing.append(f"a publisher on '{T.HIP_TORQUE}'")
         if self.sub_td.get_publisher_count() < 1:
             missing.append(f"a publisher on '{T.TOUCHDOWN}'")
         return missing
+
+    def unheard_plants(self) -> int:
+        """Status writers matched on episode_status (besides this plant's) not heard from."""
+        return max(0, self.sub_status.get_publisher_count() - 1 - len(self.rivals))
+
+    # -- one plant per namespace ------------------------------------------------------
+    def _on_status(self, msg: EpisodeStatus):
+        key = (msg.run_id, msg.start_time)
+        if key == (self.run_id, self.start_time):
+            return                                     # its own
+        if key not in self.rivals and len(self.rivals) >= RIVALS_MAX:
+            self.rivals.pop(next(iter(self.rivals)))   # bounded, whatever floods the topic
+        self.rivals[key] = msg
+        if msg.final:
+            return                                     # heard; an ending plant is no rival
+        if self.conflict is None and not self.finished and self._gives_way_to(msg):
+            self.conflict = msg
+
+    def _gives_way_to(self, other: EpisodeStatus) -> bool:
+        """The tie-break between two plants of one namespace (both evaluate it the same way):
+        a plant that has started ticking keeps the namespace over one still starting; between
+        two alike, the one started first (wall clock), then the lower run_id."""
+        other_started = other.code != EpisodeStatus.STARTING
+        if other_started != self.started:
+            return other_started
+        return (other.start_time, other.run_id) < (self.start_time, self.run_id)
+
+    def conflict_reason(self) -> str:
+        o = self.conflict
+        ns = self.get_namespace()
+        age = time.time() - o.start_time
+        what = (f"is {o.status} (tick {o.ticks}, step {o.steps})" if o.code != EpisodeStatus.STARTING
+                else "is starting")
+        return (f"another plant (run_id {o.run_id}, started {age:.1f} s ago) {what} in namespace "
+                f"'{ns}': one plant per namespace, this one gives way (run it in another "
+                f"namespace, e.g. -r __ns:=/sim2)")
 
     def start(self):
         """Tick 0: publish the initial state; the controller answers it."""
@@ -263,6 +391,7 @@ class PlantNode(Node):
         publish_waiting(self.pub_state, fill_state(self._state_msg, p.observation(), p.k, rate))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
+        self._foreign_at_wait = self.n_foreign
         if self.mode == "realtime":
             self._pub_wall[p.k] = self._tick_wall
             self._pub_wall.pop(p.k - 1000, None)
@@ -274,57 +403,245 @@ class PlantNode(Node):
             self._publish_status("running", "")
 
     # -- commands -------------------------------------------------------------------
-    def _refuse(self, command: int, tick: int, step: int, reason: str):
-        self.n_refused += 1
-        m = CommandRefusal()
-        tick_stamp(m.header.stamp, self.plant.k, self.rate)
-        m.run_id = self.run_id
-        m.command, m.tick, m.step, m.plant_tick, m.reason = command, tick, step, self.plant.k, reason
-        publish_waiting(self.pub_refusal, m)
-        self.get_logger().error(f"refused {'hip torque' if command == 0 else 'touch-down'} command "
-                                f"for tick {tick}: {reason}")
+    def _refuse(self, command: int, cause: int, tick: int, step: int, reason, controller_id: int):
+        """Refuse a command: counted always; published and logged rate-limited (a flood of
+        refusals costs a counter increment each). reason: a sentence, or a callable making
+        it (only called when the refusal is published or logged)."""
+        if cause == CommandRefusal.STRANGER:
+            self.n_foreign += 1
+        else:
+            self.n_refused += 1
+        publish = self._pub_bucket.take()
+        log = self._log_bucket.take()
+        if not (publish or log):
+            self._suppressed += 1
+            self._log_suppressed += 1
+            return
+        text = reason() if callable(reason) else reason
+        if publish:
+            m = CommandRefusal()
+            tick_stamp(m.header.stamp, self.plant.k, self.rate)
+            m.run_id, m.controller_id = self.run_id, controller_id
+            m.command, m.cause, m.tick, m.step, m.plant_tick = command, cause, tick, step, self.plant.k
+            m.suppressed, m.reason = self._suppressed, text
+            self._suppressed = 0
+            try:
+                self.pub_refusal.publish(m)
+            except Exception:             # a full writer: the refusal is still counted
+                pass
+        else:
+            self._suppressed += 1
+        if log:
+            more = (f" ({self._log_suppressed} more refusals not logged)"
+                    if self._log_suppressed else "")
+            self._log_suppressed = 0
+            (self.get_logger().warning if cause == CommandRefusal.STRANGER
+             else self.get_logger().error)(
+                f"refused {'hip torque' if command == 0 else 'touch-down'} command for tick "
+                f"{tick}: {text}{more}")
+        else:
+            self._log_suppressed += 1
+
+    def _stranger_reason(self, run_id: int, controller_id: int):
+        def text():
+            if run_id != self.run_id:
+                return (f"run_id {run_id} is not this plant's run ({self.run_id}): a stranger's "
+                        "command")
+            if self.controller_id == UNBOUND:
+                return (f"controller_id {controller_id}: no controller is bound yet (a controller "
+                        "binds with a valid touch-down command for tick 0)")
+            return (f"controller_id {controller_id} is not the bound controller "
+                    f"({self.controller_id}): a stranger's command")
+        return text
 
     def _on_hip(self, msg: HipTorqueCommand):
-        if self.finished or not self.started:
+        if self.finished:
             return
+        if msg.run_id != self.run_id or msg.controller_id != self.controller_id:
+            if self.controller_id == UNBOUND and msg.run_id == self.run_id and msg.controller_id:
+                # this run's, before a touch-down command for tick 0 binds its sender: kept
+                # (bounded) in case it does
+                held = self._pending_hip.get(msg.controller_id)
+                if held is None and len(self._pending_hip) < PENDING_MAX:
+                    held = self._pending_hip[msg.controller_id] = []
+                if held is not None and len(held) < PENDING_PER:
+                    held.append((msg.tick, msg.torque))
+                    return
+            self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.STRANGER, msg.tick,
+                         self.plant.step, self._stranger_reason(msg.run_id, msg.controller_id),
+                         msg.controller_id)
+            return
+        self._accept_hip(msg.tick, msg.torque)
+
+    def _accept_hip(self, tick: int, tau: float):
         self.n_received += 1
-        k, tick, tau = self.plant.k, msg.tick, msg.torque
+        k = self.plant.k
         if self.mode == "realtime" and tick in self._pub_wall:
             self.latencies.append(time.monotonic() - self._pub_wall[tick])
         try:
             self.plant.validate_torque(tau)
         except CommandRefused as e:
-            self._refuse(CommandRefusal.HIP_TORQUE, tick, self.plant.step, str(e))
+            self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.INVALID, tick, self.plant.step,
+                         str(e), self.controller_id)
             return
         if tick < k:
             self.n_hip_late += 1
             if self.mode == "realtime" and tick > self._held_tick:
                 self._hold(tau, tick)
             return
+        if tick > k + self.transport["transport.max_ahead"]:
+            self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.TOO_FAR_AHEAD, tick,
+                         self.plant.step, self._ahead_reason(tick), self.controller_id)
+            return
         self.hip.setdefault(tick, tau)
         if self.mode == "lockstep" and tick == k:
             self._try_advance()
 
+    def _ahead_reason(self, tick: int):
+        return lambda: (f"tick {tick} is more than transport.max_ahead = "
+                        f"{self.transport['transport.max_ahead']} ticks ahead of the plant's tick "
+                        f"{self.plant.k}")
+
     def _on_touchdown(self, msg: TouchdownCommand):
-        if self.finished or not self.started:
+        if self.finished:
             return
-        self.n_received += 1
         p, tick = self.plant, msg.tick
+        if msg.run_id != self.run_id or msg.controller_id != self.controller_id:
+            if not (self.controller_id == UNBOUND and msg.run_id == self.run_id and msg.controller_id
+                    and tick == 0 and p.k == 0 and self.started):
+                self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.STRANGER, tick, msg.step,
+                             self._stranger_reason(msg.run_id, msg.controller_id),
+                             msg.controller_id)
+                return
+            # the first touch-down command for tick 0 of this run: valid, it binds its sender
+            c = touchdown_to_command(msg)
+            cause, why = self._check_touchdown(c)
+            if why:
+                self.n_received += 1
+                self._refuse(CommandRefusal.TOUCHDOWN, cause, tick, c.step, why, msg.controller_id)
+                return
+            self._bind(msg.controller_id)
+        self.n_received += 1
         c = touchdown_to_command(msg)
         if tick < p.k:
             self.n_td_late += 1
             return
+        if tick > p.k + self.transport["transport.max_ahead"]:
+            self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.TOO_FAR_AHEAD, tick, c.step,
+                         self._ahead_reason(tick), self.controller_id)
+            return
         if tick == p.k:
-            try:
-                if not p.awaiting_command:
-                    raise CommandRefused(f"no touch-down command is due (step {p.step})")
-                p.validate_command(c)
-            except CommandRefused as e:
-                self._refuse(CommandRefusal.TOUCHDOWN, tick, c.step, str(e))
+            cause, why = self._check_touchdown(c)
+            if why:
+                self._refuse(CommandRefusal.TOUCHDOWN, cause, tick, c.step, why, self.controller_id)
                 return
         self.td.setdefault(tick, c)
         if self.mode == "lockstep" and tick == p.k:
             self._try_advance()
+
+    def _check_touchdown(self, c: Command):
+        """(cause, reason) of refusing c at the plant's tick, or (0, '') if it is valid."""
+        p = self.plant
+        if not p.awaiting_command:
+            return CommandRefusal.NOT_DUE, f"no touch-down command is due (step {p.step})"
+        if c.step != p.step:
+            return CommandRefusal.NOT_DUE, (f"touch-down command is for step {c.step}, the plant "
+                                            f"is at step {p.step}")
+        try:
+            p.validate_command(c)
+        except CommandRefused as e:
+            return CommandRefusal.INVALID, str(e)
+        return 0, ""
+
+    def _identity(self) -> tuple:
+        c = self.controller_id
+        return (self.run_id, c, c) if c != UNBOUND else (self.run_id, 1, U64_MAX)
+
+    def _apply_filters(self):
+        if not self.filtered:
+            return
+        ids = self._identity()
+        for sub in (self.sub_hip, self.sub_td):
+            set_filter(sub.handle, IDENTITY, ids)
+        for sub in self.audit_subs:
+            set_filter(sub.handle, NOT_IDENTITY, ids)
+
+    def audit(self, now: float, force: bool = False):
+        """Take the strangers' commands (filtered apart in DDS): count them all, refuse them
+        rate-limited (only those published or logged are deserialized)."""
+        if (now < self._next_audit and not force) or not self.audit_subs:
+            return
+        self._next_audit = now + AUDIT_PERIOD
+        for sub in self.audit_subs:
+            data = sub.take(AUDIT_MAX)
+            if not data or self.finished and not force:
+                continue
+            command = (CommandRefusal.HIP_TORQUE if sub.msg_type is HipTorqueCommand
+                       else CommandRefusal.TOUCHDOWN)
+            run, bound = self.run_id, self.controller_id
+            for raw in data:
+                ids = peek_identity(raw)
+                if ids is None:
+                    m = deserialize(raw, sub.msg_type)
+                    ids = (m.run_id, m.controller_id)
+                if ids[0] == run and (ids[1] == bound or bound == UNBOUND and ids[1]):
+                    continue      # the run's: the other subscription has it too (a filter
+                                  # was being changed when it was sent)
+                if not (self._pub_bucket.available() or self._log_bucket.available()):
+                    self.n_foreign += 1
+                    self._suppressed += 1
+                    self._log_suppressed += 1
+                    continue
+                m = deserialize(raw, sub.msg_type)
+                step = m.step if command == CommandRefusal.TOUCHDOWN else self.plant.step
+                self._refuse(command, CommandRefusal.STRANGER, m.tick, step,
+                             self._stranger_reason(m.run_id, m.controller_id), m.controller_id)
+
+    def destroy_node(self):
+        for sub in self.audit_subs:
+            sub.destroy()
+        self.audit_subs = []
+        return super().destroy_node()
+
+    def _bind(self, controller_id: int):
+        """Bind the run to this controller: from now on only its commands count."""
+        self.controller_id = controller_id
+        self._apply_filters()
+        self._controller_gids = self._writer_gids(T.HIP_TORQUE)
+        held = self._pending_hip.pop(controller_id, [])
+        others, self._pending_hip = self._pending_hip, {}
+        self.get_logger().info(f"bound to the controller {controller_id} (run {self.run_id})")
+        self._publish_status("running", "")
+        for cid, commands in others.items():          # the run's other controllers: strangers
+            for tick, _ in commands:
+                self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.STRANGER, tick,
+                             self.plant.step, self._stranger_reason(self.run_id, cid), cid)
+        for tick, tau in held:
+            self._accept_hip(tick, tau)
+
+    def _writer_gids(self, topic: str) -> set:
+        name = self.resolve_topic_name(topic)
+        return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
+
+    def controller_left(self) -> bool:
+        """Every hip_torque writer there was when the controller was bound has left the graph
+        (a killed controller leaves it after its participant lease: 2 s with the suite's DDS
+        profile, ros/fastdds_profile.xml)."""
+        return bool(self._controller_gids) and not (self._controller_gids
+                                                    & self._writer_gids(T.HIP_TORQUE))
+
+    def check_controller(self, now: float, silent: float) -> bool:
+        """Called while the controller is silent: end the episode if it has left."""
+        if silent < PEER_CHECK or now < self._next_peer_check or self.finished:
+            return False
+        self._next_peer_check = now + PEER_CHECK
+        if not self.controller_left():
+            return False
+        self.finish("error", f"the controller (controller_id {self.controller_id}) left the graph "
+                             f"at tick {self.plant.k}, {silent:.1f} s after its last command "
+                             "(its process ended or was killed)",
+                    EpisodeStatus.CAUSE_CONTROLLER_LOST)
+        return True
 
     def _try_advance(self):
         """Lockstep: integrate tick k once every command due for it is there (and the
@@ -343,12 +660,13 @@ class PlantNode(Node):
             try:
                 p.apply_command(c)
             except CommandRefused as e:
-                self._refuse(CommandRefusal.TOUCHDOWN, k, c.step, str(e))
+                self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.INVALID, k, c.step, str(e),
+                             self.controller_id)
                 return False
         elif k in self.td:
             c = self.td.pop(k)
-            self._refuse(CommandRefusal.TOUCHDOWN, k, c.step,
-                         f"no touch-down command is due (step {p.step})")
+            self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.NOT_DUE, k, c.step,
+                         f"no touch-down command is due (step {p.step})", self.controller_id)
         tau = self.hip.get(k)
         if tau is None:
             return False
@@ -373,7 +691,8 @@ class PlantNode(Node):
                 try:
                     p.apply_command(c)
                 except CommandRefused as e:
-                    self._refuse(CommandRefusal.TOUCHDOWN, k, c.step, str(e))
+                    self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.INVALID, k, c.step,
+                                 str(e), self.controller_id)
                     c = None
             if c is None:
                 if self._last_cmd is None:
@@ -395,6 +714,8 @@ class PlantNode(Node):
             tau = self._held_tau if (self._held_tick >= 0
                                      and age <= self.transport["transport.hold_timeout"]) else 0.0
             silent = now - max(self._held_wall, self.t_start)
+            if self.check_controller(now, silent):
+                return False
             if silent > self.transport["transport.command_timeout"] and not self._silent_logged:
                 self._silent_logged = True
                 self.get_logger().warning(f"no hip torque command for {silent:.1f} s "
@@ -420,24 +741,39 @@ class PlantNode(Node):
 
     def check_wait(self, now: float):
         """Lockstep: log a long wait, end the episode after transport.command_timeout."""
+        if now >= self._next_audit:
+            self.audit(now)
         if self.finished or not self.started:
             return
         waited = now - self._tick_wall
         timeout = self.transport["transport.command_timeout"]
+        if self.check_controller(now, waited):
+            return
         if waited > timeout:
-            self.finish("error", f"no valid command within transport.command_timeout = {timeout} s: "
-                                 f"waited for {self.waiting_for()}")
+            foreign = self.n_foreign - self._foreign_at_wait
+            if foreign >= STRANGER_FLOOD:
+                self.finish("error", f"no valid command within transport.command_timeout = "
+                                     f"{timeout} s (waited for {self.waiting_for()}) while "
+                                     f"{foreign} commands of strangers were refused",
+                            EpisodeStatus.CAUSE_STRANGER_FLOOD)
+            else:
+                self.finish("error", f"no valid command within transport.command_timeout = "
+                                     f"{timeout} s: waited for {self.waiting_for()}",
+                            EpisodeStatus.CAUSE_COMMAND_TIMEOUT)
         elif waited > self.transport["transport.wait_log"] and not self._wait_logged:
             self._wait_logged = True
             self.get_logger().warning(f"waiting for {self.waiting_for()} ({waited:.1f} s, "
                                       f"timeout {timeout} s)")
             self._publish_status("waiting", f"waiting for {self.waiting_for()}")
 
-    def finish(self, status: str, reason: str):
+    def finish(self, status: str, reason: str, cause: Optional[int] = None):
         if self.finished:
             return
+        self.audit(time.monotonic(), force=True)      # the last strangers are counted too
         self.finished = True
         self.final_status, self.final_reason = status, reason
+        self.final_cause = FINAL_CAUSES.get(status, EpisodeStatus.CAUSE_ERROR) if cause is None \
+            else cause
         self._publish_status(status, reason, final=True)
         p = self.plant
         wall = time.monotonic() - self.t_start if self.t_start is not None else 0.0
@@ -446,7 +782,8 @@ class PlantNode(Node):
                 f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall, "
                 f"{self.cpu_time:.2f} s cpu ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
-                f"{self.n_received} received, {self.n_refused} refused, {self.n_foreign} foreign; "
+                f"{self.n_received} received, {self.n_refused} refused, {self.n_foreign} "
+                f"of strangers; "
                 f"hip torques: {self.n_hip_late} late, {self.n_hip_missing} missing; touch-downs: "
                 f"{self.n_td_late} too late, {self.n_td_missing} missing{self._latency_text()}")
         (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
@@ -463,10 +800,11 @@ class PlantNode(Node):
         m = EpisodeStatus()
         tick_stamp(m.header.stamp, self.plant.k, self.rate)
         m.contract_version, m.run_id = EpisodeStatus.CONTRACT_VERSION, self.run_id
+        m.controller_id, m.start_time = max(0, self.controller_id), self.start_time
         m.code = T.STATUS_CODES[status]
         m.status, m.reason, m.final, m.mode = status, reason, final, self.mode
         if final:
-            m.cause = FINAL_CAUSES.get(status, EpisodeStatus.CAUSE_ERROR)
+            m.cause = self.final_cause
         m.steps, m.ticks, m.sim_time = self.steps_done, self.plant.k, float(self.plant.S[L.T])
         m.wall_time = time.monotonic() - self.t_start if self.t_start is not None else 0.0
         m.commands_received, m.commands_refused = self.n_received, self.n_refused
@@ -475,16 +813,22 @@ class PlantNode(Node):
         m.touchdowns_too_late, m.touchdowns_missing = self.n_td_late, self.n_td_missing
         self.pub_status.publish(m)
 
-    def flush(self, timeout: float = 5.0):
-        """Wait until the last messages are acknowledged by every reader.
+    def flush(self, timeout: float = FLUSH_TIMEOUT):
+        """Wait (at most `timeout` in all) until the last messages are acknowledged.
 
-        Fast DDS resends a sample lost in transport only on the writer's periodic
-        heartbeat (3 s by default): the wait must outlast it, or a reader can be left
-        without the last states when this process exits."""
+        The suite's writers ask for acknowledgements every 0.1 s (ros/fastdds_profile.xml:
+        a sample lost in transport is repaired that fast), so a living reader acknowledges
+        well within the bound; a dead reader (a killed viewer whose participant has not
+        timed out yet) never does, and only costs the bound: the plant exits within about
+        `timeout` of the end of its episode whoever has died."""
+        deadline = time.monotonic() + timeout
         for pub in (self.pub_status, self.pub_summary, self.pub_state, self.pub_contact,
                     self.pub_clock):
+            left = deadline - time.monotonic()
+            if left <= 0:
+                break
             try:
-                pub.wait_for_all_acked(Duration(seconds=timeout))
+                pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
             except Exception:
                 pass
 
@@ -498,45 +842,78 @@ def run(node: PlantNode, executor, stop: StopFlag) -> int:
     log = node.get_logger()
     t0 = time.monotonic()
     dt = node.transport["transport.discovery_timeout"]
-    while not stop:
+    settle = None
+    while not stop and node.conflict is None:
         missing = node.discovery_missing()
+        now = time.monotonic()
         if not missing:
-            break
-        if time.monotonic() - t0 > dt:
-            node.finish("error", f"discovery timeout after {dt} s: no {', no '.join(missing)}")
+            # another plant's status writer is matched but its status not in yet: wait a
+            # moment for it (bounded), so the tie-break sees it before tick 0
+            if not node.unheard_plants():
+                break
+            settle = settle or now
+            if now - settle > SETTLE_TIMEOUT:
+                break
+        if now - t0 > dt:
+            node.finish("error", f"discovery timeout after {dt} s: still no {_and(missing)}",
+                        EpisodeStatus.CAUSE_DISCOVERY_TIMEOUT)
             return 2
         executor.spin_once(timeout_sec=0.05)
+        node.audit(time.monotonic())
+    if node.conflict is not None:
+        return give_way(node)
     if stop:
-        node.finish("error", f"interrupted by {stop.name} before tick 0")
+        node.finish("error", f"interrupted by {stop.describe()} before tick 0",
+                    SIGNAL_CAUSES.get(stop.name))
         return 2
     log.info(f"discovered the controller after {time.monotonic() - t0:.2f} s; "
              f"running {node.scenario.n_steps} steps ({node.mode})")
     node.start()
     if node.mode == "lockstep":
-        while not node.finished and not stop:
+        while not node.finished and not stop and node.conflict is None:
             executor.spin_once(timeout_sec=0.05)
             node.check_wait(time.monotonic())
     else:
         period = 1.0 / node.rate
         # the wall clock starts once the controller has answered tick 0 (touch-down command
         # for step 0 and hip torque): its start-up is not counted as late commands
-        while not node.finished and not stop and not (0 in node.td and 0 in node.hip):
+        while not node.finished and not stop and node.conflict is None \
+                and not (0 in node.td and 0 in node.hip):
             executor.spin_once(timeout_sec=0.05)
             node.check_wait(time.monotonic())
         deadline = time.monotonic()
-        while not node.finished and not stop:
+        while not node.finished and not stop and node.conflict is None:
             now = time.monotonic()
             if now >= deadline:
                 node.realtime_tick()
                 deadline += period
             else:
                 executor.spin_once(timeout_sec=deadline - now)
+                if now >= node._next_audit:
+                    node.audit(now)
+    if node.conflict is not None and not node.finished:
+        return give_way(node)
     if stop and not node.finished:
-        node.finish("error", f"interrupted by {stop.name}")
+        node.finish("error", f"interrupted by {stop.describe()}", SIGNAL_CAUSES.get(stop.name))
     return T.EXIT_CODES[node.final_status]
 
 
+def give_way(node: PlantNode) -> int:
+    reason = node.conflict_reason()
+    node.get_logger().fatal(reason)
+    node.finish("error", reason, EpisodeStatus.CAUSE_PLANT_CONFLICT)
+    return 2
+
+
+def _and(items: List[str]) -> str:
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
 def main(args=None) -> int:
+    exit_now(_main(args))
+
+
+def _main(args=None) -> int:
     stop = StopFlag()
     init_rclpy(args if args is not None else sys.argv)
     node = executor = None

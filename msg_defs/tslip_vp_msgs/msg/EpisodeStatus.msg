@@ -32,6 +32,8 @@ std_msgs/Header header      # stamp = simulation time of the plant's current tic
 uint16 contract_version     # CONTRACT_VERSION
 uint64 run_id               # the plant's run
 uint64 controller_id        # the controller the plant is bound to (0 before tick 0 was answered)
+float64 start_time          # wall-clock (Unix) time the plant started [s]: with run_id, the
+                            #   tie-break between two plants of one namespace (CONTRACT.md)
 uint8 code                  # one of the status constants above
 string status               # its name: starting, running, waiting, completed, fall, damping_limit, error
 uint8 cause                 # one of the CAUSE_ constants

@@ -1,0 +1,108 @@
+"""Shared by the test_ros_identity_* tests: outside peers as separate processes, bringup
+processes, and the plant's memory. Waits are on lines, messages and exit codes with deadlines."""
+from __future__ import annotations
+
+import os
+import select
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import List, Optional
+
+from ros_harness import env
+
+PEER = Path(__file__).resolve().parent / "dds_peer.py"
+
+
+class Peer:
+    """test/dds_peer.py MODE in its own process, on the namespace of a simulation."""
+
+    def __init__(self, mode: str, namespace: str, *args, tmp: Optional[Path] = None):
+        self.err_path = Path(tmp or "/tmp") / f"peer_{mode}_{os.getpid()}_{id(self)}.err"
+        self.err = open(self.err_path, "w")
+        cmd = [sys.executable, str(PEER), mode, "--namespace", namespace, *map(str, args)]
+        self.popen = subprocess.Popen(cmd, env=env(), stdout=subprocess.PIPE, stderr=self.err,
+                                      text=True, start_new_session=True)
+        self.pid = self.popen.pid
+
+    def wait_ready(self, timeout: float = 60.0):
+        assert wait_line(self.popen, "ready", timeout), \
+            f"peer not ready in {timeout} s: {self.err_path.read_text()}"
+        return self
+
+    def kill(self, sig=9):
+        if self.popen.poll() is None:
+            os.kill(self.pid, sig)
+        self.popen.wait(30)
+
+    def close(self):
+        if self.popen.poll() is None:
+            self.popen.kill()
+        self.popen.wait(30)
+        self.err.close()
+
+
+def wait_line(popen, text: str, timeout: float) -> Optional[str]:
+    """Read popen's stdout until a line containing text (None at EOF or after timeout)."""
+    deadline = time.monotonic() + timeout
+    buf = ""
+    fd = popen.stdout.fileno()
+    while time.monotonic() < deadline:
+        r, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+        if not r:
+            break
+        chunk = os.read(fd, 4096).decode()
+        if not chunk:
+            break
+        buf += chunk
+        for line in buf.splitlines():
+            if text in line:
+                return line
+    return None
+
+
+def rss_kib(pid: int) -> int:
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise AssertionError(f"no VmRSS for {pid}")
+
+
+EXIT_AFTER_END = 2.0      # [s] issue 9: every node exits this soon after its episode's end
+
+
+def exit_after_final(sim, proc) -> float:
+    """Seconds from the monitor's receipt of the final status to proc's exit."""
+    mon = sim.mon
+    assert mon.wait_for(lambda: mon.final is not None, 120), sim.log("plant")
+    t_final = time.monotonic()
+    rc = proc.wait(60)
+    assert rc is not None, f"{proc.name} did not exit"
+    return time.monotonic() - t_final
+
+
+def bringup(args: List[str], environ: Optional[dict] = None, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "tslip_vp.cli", "run", *args],
+                            env=environ or env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+def table_rows(out: str) -> List[str]:
+    """The per-step rows bringup printed (between its header and the final status)."""
+    lines = out.splitlines()
+    head = next(i for i, l in enumerate(lines) if l.strip().startswith("step"))
+    rows = []
+    for line in lines[head + 1:]:
+        if not line.strip():
+            break
+        rows.append(line)
+    return rows
+
+
+def reference_rows(path) -> List[str]:
+    """The rows of the same table for the in-process engine run of a scenario file."""
+    from tslip_vp.analysis.table import row
+    from ros_harness import reference
+    return [row(r) for r in reference(path).results]

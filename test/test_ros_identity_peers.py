@@ -1,0 +1,98 @@
+"""Issue 9, items 6 and 7: peers that die, and the reasons given.
+
+Every node exits within 2 s of the end of its episode whoever has died: the plant waits at
+most 1 s for acknowledgements at the end (readers that died never give them), the suite's
+participants have a 2 s lease (a killed controller or plant leaves the graph that fast), and
+the controller gives up, saying why, when its plant is missing or gone."""
+import signal
+import subprocess
+import sys
+import time
+
+from identity_harness import EXIT_AFTER_END, Peer, exit_after_final
+from ros_harness import LEVEL, Sim, assert_bit_equal, env, reference, scenario, unique_ns
+
+def test_a_killed_viewer_does_not_slow_the_end(tmp_path):
+    """A user's viewer (Fast DDS's default 20 s lease) killed mid-run: its readers stay
+    matched, never acknowledge; the run completes and the plant still exits at once."""
+    path = scenario(tmp_path, "viewer", n_steps=6, terrain=LEVEL)
+    ref = reference(path)
+    with Sim(tmp_path, path, "viewer",
+             plant_params={"transport.wait_for": ["state:3", "contact:3",
+                                                  "step_summary:1"]}) as sim:
+        viewer = Peer("viewer", sim.ns, tmp=tmp_path).wait_ready()
+        try:
+            mon = sim.mon
+            assert mon.wait_for(lambda: len(mon.states) > 200, 60), sim.log("plant")
+            viewer.kill(signal.SIGKILL)
+            dt = exit_after_final(sim, sim.plant)
+            assert sim.mon.final.status == "completed", sim.mon.final.reason
+            assert sim.plant.returncode == 0
+            assert dt <= EXIT_AFTER_END, f"the plant exited {dt:.2f} s after the end"
+            assert_bit_equal(sim, ref)
+        finally:
+            viewer.close()
+
+
+def test_a_killed_controller_ends_the_episode_as_controller_lost(tmp_path):
+    from tslip_vp_msgs.msg import EpisodeStatus
+    path = scenario(tmp_path, "ctrl_lost", n_steps=50, terrain=LEVEL)
+    with Sim(tmp_path, path, "ctrl_lost") as sim:
+        mon = sim.mon
+        assert mon.wait_for(lambda: len(mon.states) > 300, 60), sim.log("plant")
+        sim.controller.send_signal(signal.SIGKILL)
+        t_kill = time.monotonic()
+        dt = exit_after_final(sim, sim.plant)
+        final = mon.final
+        assert final.cause == EpisodeStatus.CAUSE_CONTROLLER_LOST, final.reason
+        assert final.status == "error" and "controller" in final.reason \
+            and "left the graph" in final.reason
+        assert sim.plant.returncode == 2
+        assert dt <= EXIT_AFTER_END, f"the plant exited {dt:.2f} s after its final status"
+        # found through the participant lease (2 s), before the 5 s command timeout
+        assert time.monotonic() - t_kill < 5.0 + EXIT_AFTER_END
+
+
+def test_a_killed_plant_ends_the_controller_with_plant_lost(tmp_path):
+    path = scenario(tmp_path, "plant_lost", n_steps=50, terrain=LEVEL)
+    with Sim(tmp_path, path, "plant_lost") as sim:
+        mon = sim.mon
+        assert mon.wait_for(lambda: len(mon.states) > 300, 60), sim.log("plant")
+        sim.plant.send_signal(signal.SIGKILL)
+        t_kill = time.monotonic()
+        rc = sim.controller.wait(30)
+        waited = time.monotonic() - t_kill
+        assert rc == 2, (rc, sim.log("controller"))
+        assert "plant lost" in sim.log("controller"), sim.log("controller")
+        # the plant's participant lease (2 s) and one look at the graph
+        assert waited < 2.0 + EXIT_AFTER_END, waited
+
+
+def test_a_controller_without_a_plant_times_out_saying_so(tmp_path):
+    from tslip_vp.ros.launch import executable, params_file_for, ros_args
+    path = scenario(tmp_path, "alone", n_steps=3, terrain=LEVEL)
+    ns = unique_ns("alone")
+    pf = params_file_for(path, tmp_path, ns, controller={"transport.discovery_timeout": 1.5})
+    t0 = time.monotonic()
+    r = subprocess.run(executable("controller") + ros_args(pf, ns, clock_remap=True), env=env(),
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert "no plant" in r.stderr and f"'{ns}'" in r.stderr, r.stderr
+    assert "transport.discovery_timeout" in r.stderr
+    assert time.monotonic() - t0 < 30
+
+
+def test_signals_are_named_in_the_final_status(tmp_path):
+    from tslip_vp_msgs.msg import EpisodeStatus
+    path = scenario(tmp_path, "sig", n_steps=50, terrain=LEVEL)
+    for sig, cause in ((signal.SIGINT, EpisodeStatus.CAUSE_SIGINT),
+                       (signal.SIGTERM, EpisodeStatus.CAUSE_SIGTERM)):
+        with Sim(tmp_path, path, f"sig{int(sig)}") as sim:
+            mon = sim.mon
+            assert mon.wait_for(lambda: len(mon.states) > 100, 60), sim.log("plant")
+            sim.plant.send_signal(sig)
+            final = sim.wait_final(20)
+            assert final.cause == cause and f"interrupted by {sig.name}" in final.reason, \
+                final.reason
+            assert sim.wait_exit(sim.plant) == 2
+            assert sim.wait_exit(sim.controller) == 0     # it saw its run's final status
