@@ -34,7 +34,7 @@ def _private_env(**extra):
 
 
 def test_a_second_run_in_the_same_namespace_is_refused(tmp_path):
-    path = scenario(tmp_path, "twice", n_steps=30, terrain=LEVEL)   # runs while the second starts
+    path = scenario(tmp_path, "twice", n_steps=200, terrain=LEVEL)   # runs until stopped
     ns = unique_ns("twice")
     first = bringup([str(path), "--namespace", ns, "--quiet"])
     try:
@@ -44,15 +44,19 @@ def test_a_second_run_in_the_same_namespace_is_refused(tmp_path):
         assert second.returncode == 2, out2 + err2
         assert "another plant" in out2 and f"in namespace '{ns}'" in out2, out2 + err2
         assert "one plant per namespace" in out2
-        out1, err1 = first.communicate(timeout=120)
+        assert first.poll() is None, "the first run did not outlive the second"
+        first.send_signal(signal.SIGINT)
+        out1, err1 = first.communicate(timeout=60)
     finally:
         first.kill()
     out1 = "".join(head) + out1
-    assert first.returncode == 0, out1 + err1
-    # the first run's table is its own: the second plant's final status and summaries are
-    # another run's
-    assert table_rows(out1) == reference_rows(path)
-    assert "completed after 30 steps" in out1
+    assert first.returncode == 2 and "interrupted by SIGINT" in out1, out1 + err1
+    # the first run's table is its own (the second plant's status and summaries are another
+    # run's) and equals the engine's, row for row, as far as it got
+    rows = table_rows(out1)
+    assert rows, out1
+    same = scenario(tmp_path, "twice_ref", n_steps=len(rows), terrain=LEVEL)  # same steps
+    assert rows == reference_rows(same), out1
 
 
 def test_two_plants_started_together_one_gives_way(tmp_path):

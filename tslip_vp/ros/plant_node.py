@@ -855,7 +855,7 @@ def run(node: PlantNode, executor, stop: StopFlag) -> int:
             if now - settle > SETTLE_TIMEOUT:
                 break
         if now - t0 > dt:
-            node.finish("error", f"discovery timeout after {dt} s: still no {_and(missing)}",
+            node.finish("error", f"discovery timeout after {dt} s: still waiting for {_and(missing)}",
                         EpisodeStatus.CAUSE_DISCOVERY_TIMEOUT)
             return 2
         executor.spin_once(timeout_sec=0.05)
