@@ -114,6 +114,12 @@ def _cmd_reproduce(args) -> int:
         from .analysis.paper_figures import all_figures
         from .gait.sweep import PAPER
         all_figures(rows, runs, Path(args.out), PAPER)
+    if sorted(names) == sorted(c.name for c in _select_cases(["all"])):
+        from .gait.comparison import compare, run_details, write_comparison
+        details = run_details(names, workers=args.workers, scheduler=args.scheduler,
+                              progress=lambda m: print(m, flush=True))
+        for p in write_comparison(compare(details), Path(args.out)):
+            print(f"written {p}")
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
     print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "

@@ -19,8 +19,8 @@ The controller comes from gain files: scenario files whose controller section is
 re-targeted to the run's gait (cases.on_gait). Default: the shipped step-down case files,
 the nearest by speed, then by drop height (today's per-case gains); a file without a
 tuned height (a per-speed gain set) serves every drop. Runs are grouped by (VP, speed)
-into chunks; chunks go to a local process pool or a Dask scheduler, the same function
-either way, so the table is the same.
+into chunks; chunks go to a local process pool or a Dask scheduler (parallel.py), the
+same function either way, so the table is the same.
 """
 from __future__ import annotations
 
@@ -29,7 +29,6 @@ import dataclasses
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
@@ -41,6 +40,7 @@ from ..core.params import ApexState, ControllerParams, ModelParams, SimParams
 from ..core.terrain import Terrain
 from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
+from .parallel import run_tasks
 from .tuner import CASES_DIR
 
 KINDS = ("single", "double", "step_up", "misperceived", "random")
@@ -325,17 +325,7 @@ def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, 
                  f"{el:.0f} s" + (f", about {el / done * (total - done):.0f} s left"
                                   if done < total else ""))
 
-    if scheduler:
-        from distributed import Client, as_completed as dask_completed
-        with Client(scheduler) as client:
-            futs = [client.submit(run_chunk, *w, pure=False) for w in work]
-            for f in dask_completed(futs):
-                report(f.result())
-    else:
-        with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-            futs = [pool.submit(run_chunk, *w) for w in work]
-            for f in as_completed(futs):
-                report(f.result())
+    run_tasks(run_chunk, work, workers=workers, scheduler=scheduler, on_done=report)
     return [rows[_key(dataclasses.asdict(s))] for s in specs]
 
 

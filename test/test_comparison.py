@@ -1,0 +1,52 @@
+"""The paper comparison: its verdicts say what they compare, and the quantities it derives
+from ticks agree with the kernel's exact integrals."""
+import pytest
+
+from tslip_vp.gait.comparison import case_details, ends_verdict, range_verdict
+
+
+@pytest.mark.parametrize("ours, paper, word", [
+    ([1.31, 1.96], "1.3-2", "**match**"),           # equal at the paper's precision
+    ([1.5, 1.8], "1.3-2", "**within**"),
+    ([1.1, 2.9], "5.1-7.3", "**no match**: ours below"),
+    ([8.0, 9.0], "5.1-7.3", "**no match**: ours above"),
+    ([2.8, 8.6], "6-13", "**partly**: the ranges overlap, ours extends below"),
+    ([5.3, 9.95], "5-8", "**partly**: the ranges overlap, ours extends above"),
+    ([0.86, 0.95], "0.96-0.88", "**partly**"),       # written high to low
+    ([27.6, 31.9], "32-20%", "**within**"),
+])
+def test_range_verdicts(ours, paper, word):
+    text, verdict = range_verdict(ours, paper)
+    assert verdict.startswith(word), verdict
+
+
+def test_range_verdict_shows_one_digit_more_than_the_paper():
+    assert range_verdict([1.234, 2.346], "1.3-2")[0] == "1.23-2.35"
+    assert range_verdict([5.34, 10.2], "5-8")[0] == "5.3-10.2"
+    assert range_verdict([0.96, 0.96], "4.6")[0] == "0.96"
+
+
+@pytest.mark.parametrize("o2, o5, paper, word", [
+    (12.3, 10.6, "12-11%", "**match** at 2 and 5 m/s"),
+    (16.2, 25.6, "12-11%", "**no match**: ours higher at 2 and 5 m/s"),
+    (11.2, 22.6, "12-11%", "**no match**: ours lower at 2 m/s, higher at 5 m/s"),
+    (91.2, 78.6, "90-79%", "**partly**: equal at 5 m/s, ours higher at 2 m/s"),
+])
+def test_end_verdicts_compare_both_speeds(o2, o5, paper, word):
+    assert ends_verdict(o2, o5, paper)[1].startswith(word)
+
+
+def test_tick_quantities_agree_with_the_kernels_integrals():
+    d = case_details("sd_vp_b_5ms_20cm")
+    assert d["status"] == "completed"
+    for step, m in d["detail"].items():
+        r = d["steps"][step]
+        hip = r["work_hip_pos"] + r["work_hip_neg"]
+        leg = r["work_spring_pos"] + r["work_spring_neg"] + r["work_damper"]
+        # the cumulative hip work over the ticks ends at the exact net hip work, the leg's
+        # positive and negative parts add up to the exact net leg work (1 kHz sampling)
+        assert m["hip_cum_end"] == pytest.approx(hip, rel=2e-3, abs=0.05), step
+        assert m["leg_work_pos"] + m["leg_work_neg"] == pytest.approx(leg, rel=5e-3, abs=0.2), step
+        assert m["hip_cum_min"] <= min(0.0, m["hip_cum_end"]) and m["hip_cum_max"] >= max(0.0, m["hip_cum_end"])
+        assert 0 < m["brake_pct"] + m["prop_pct"] <= 100 * r["stance_time"] / r["step_time"] + 0.2
+        assert 0 < m["compression"] < 0.5
