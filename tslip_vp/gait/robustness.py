@@ -206,6 +206,13 @@ def gaits_for(vps: Iterable[str], speeds: Iterable[float], lib: Optional[dict] =
     return out
 
 
+def foot_clearance(gait: dict, model: ModelParams = ModelParams()) -> float:
+    """Height of the foot above the ground at the gait's apex (leg at rest length and at
+    theta_td): a step-up higher than this trips (CONVENTIONS.md, 'trip')."""
+    a = gait["initial"]
+    return (a["y"] - model.d_hip * math.sin(a["theta"]) - model.l0 * math.sin(gait["theta_td"]))
+
+
 # -- one run -------------------------------------------------------------------------------
 class MisperceivingController(Controller):
     """A controller whose APEX events carry the ground + `error` from apex `step` on."""
@@ -288,13 +295,13 @@ def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile]) -
 
 
 def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
-           size: int = 24) -> List[tuple]:
+           size: int = 24, select=nearest_gains) -> List[tuple]:
     by: Dict[tuple, List[Spec]] = {}
     for s in specs:
         by.setdefault((s.vp, s.speed), []).append(s)
     out = []
     for (vp, v), group in by.items():
-        gains = {s.gain_height: nearest_gains(files, vp, v, s.gain_height) for s in group}
+        gains = {s.gain_height: select(files, vp, v, s.gain_height) for s in group}
         for j in range(0, len(group), size):
             out.append((group[j:j + size], gaits[gait_key(vp, v)], gains))
     return out
@@ -302,9 +309,11 @@ def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, di
 
 def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
              workers: Optional[int] = None, scheduler: Optional[str] = None,
-             progress=print) -> List[dict]:
-    """Every run, on a process pool or a Dask cluster; rows in the order of `specs`."""
-    work = chunks(specs, files, gaits)
+             progress=print, select=nearest_gains) -> List[dict]:
+    """Every run, on a process pool or a Dask cluster; rows in the order of `specs`.
+    select(files, vp, speed, height) -> GainFile picks a run's gains (default: the
+    nearest file; a gain schedule may interpolate and return a GainFile of its own)."""
+    work = chunks(specs, files, gaits, select=select)
     t0 = time.time()
     done, rows = 0, {}
     total = len(specs)
@@ -420,17 +429,20 @@ def summary_markdown(rows: Sequence[dict], meta: dict) -> str:
     up = [r for r in rows if r["kind"] == "step_up"]
     if up:
         hs = sorted({-r["drop"] for r in up})
-        lines += ["", "**Step-ups: recovered fraction** (the foot clears the new ground at "
-                  "apex by only 0.6-3.3 cm; a higher step trips)", "",
-                  "| VP | speed | " + " | ".join(f"{100 * h:.0f} cm" for h in hs) + " |",
-                  "|---|---|" + "---|" * len(hs)]
+        clear = meta.get("foot_clearance_cm", {})
+        lines += ["", "**Step-ups: recovered fraction** (the model's limit: the foot's height "
+                  "above the ground at apex, last column; a higher step trips)", "",
+                  "| VP | speed | " + " | ".join(f"{100 * h:.0f} cm" for h in hs) + " | clearance |",
+                  "|---|---|" + "---|" * (len(hs) + 1)]
         for vp in vps:
             for v in speeds:
                 cells = []
                 for h in hs:
                     sel = [r for r in up if r["vp"] == vp and r["speed"] == v and -r["drop"] == h]
                     cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
-                lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells) + " |")
+                c = clear.get(gait_key(vp, v))
+                lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells)
+                             + (f" | {c:.1f} cm |" if c is not None else " | - |"))
     mis = [r for r in rows if r["kind"] == "misperceived"]
     if mis:
         errs = sorted({r["error"] for r in mis})
@@ -469,7 +481,8 @@ TABLE, SUMMARY, META, GAITS = "robustness.csv", "robustness.md", "robustness.jso
 
 
 def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional[int] = None,
-              scheduler: Optional[str] = None, progress=print) -> Tuple[List[dict], dict]:
+              scheduler: Optional[str] = None, progress=print,
+              select=nearest_gains) -> Tuple[List[dict], dict]:
     """Run the grid; write the table, the summary, the gaits and what was run (provenance)
     to `out`; return (rows, meta). The figures are analysis/robustness_figures.py's."""
     import json
@@ -483,13 +496,15 @@ def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional
     gaits = gaits_for(grid.vps, grid.speeds, progress=progress)
     save_library(gaits, out / GAITS, header="# level gaits the robustness runs start from "
                  "(config/gaits.yaml's, or solved by ./tslip-vp robustness)\n")
+    clearance = {k: 100 * foot_clearance(g) for k, g in gaits.items()}
     specs = grid.specs()
     progress(f"{len(specs)} runs ({', '.join(grid.kinds)}) with gains from {gains}, "
              f"{'on ' + scheduler if scheduler else f'{workers or os.cpu_count()} local workers'}")
-    rows = run_grid(specs, files, gaits, workers=workers, scheduler=scheduler, progress=progress)
+    rows = run_grid(specs, files, gaits, workers=workers, scheduler=scheduler, progress=progress,
+                    select=select)
     meta = {"gains": _shown(gains), "grid": {k: list(v) if isinstance(v, tuple) else v
                                           for k, v in dataclasses.asdict(grid).items()},
-            "runs": len(rows), "wall_s": time.time() - t0,
+            "runs": len(rows), "wall_s": time.time() - t0, "foot_clearance_cm": clearance,
             "workers": scheduler or f"{workers or os.cpu_count()} local processes",
             "tslip_vp": __version__, "git_revision": git_revision(),
             "python": platform.python_version(),
@@ -507,11 +522,12 @@ def _shown(path) -> str:
     return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p)
 
 
-def row_scenario(out: Path, index: int) -> Tuple[Scenario, dict]:
+def row_scenario(out: Path, index: int, select=nearest_gains) -> Tuple[Scenario, dict]:
     """The scenario of row `index` of a benchmark's table in `out` (a misperceived row's
     scenario is its true terrain: simulate perceives it exactly)."""
     import json
     import yaml
+    from .tuner import ROOT
     out = Path(out)
     rows = read_csv(out / TABLE)
     if not 0 <= index < len(rows):
@@ -519,7 +535,9 @@ def row_scenario(out: Path, index: int) -> Tuple[Scenario, dict]:
     row = rows[index]
     meta = json.loads((out / META).read_text())
     gaits = yaml.safe_load((out / GAITS).read_text())
-    from .tuner import ROOT
-    gains = {f.name: f for f in load_gain_files(ROOT / meta["gains"])}[row["gains"]]
     spec = spec_of(row)
+    gains = select(load_gain_files(ROOT / meta["gains"]), spec.vp, spec.speed, spec.gain_height)
+    if gains.name != row["gains"]:
+        raise KeyError(f"row {index} ran with gains {row['gains']!r}; {meta['gains']} now gives "
+                       f"{gains.name!r}")
     return scenario_of(spec, gaits[gait_key(spec.vp, spec.speed)], gains.controller), row
