@@ -113,3 +113,18 @@ def test_grid_kinds_and_their_terrain():
     assert dbl.n_steps == 12 + RECOVER_WITHIN + HOLD_FOR
     up = next(s for s in specs if s.kind == "step_up")
     assert up.heights()[-1] == pytest.approx(0.03)
+
+
+def test_the_command_line_is_light_and_refuses_unknown_kinds():
+    # every ./tslip-vp command builds the whole parser: the robustness command must not
+    # import the physics for that (a `run --record` refusal has 5 s)
+    code = ("import sys, io, contextlib\n"
+            "from tslip_vp import cli\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            "    try: cli.main(['robustness', '--help'])\n"
+            "    except SystemExit: pass\n"
+            "print(sorted(m for m in ('numba', 'numpy', 'tslip_vp.gait', 'tslip_vp.core') if m in sys.modules))\n")
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
+    p = cli("robustness", "--kinds", "single", "stairs", "--out", "/nonexistent/x")
+    assert p.returncode == 2 and "stairs" in p.stderr and "step_up" in p.stderr, p.stderr

@@ -173,6 +173,11 @@ def _cmd_robustness(args) -> int:
                   "the file", file=sys.stderr)
         print(f"written {path}: ./tslip-vp simulate {path}")
         return 0
+    bad = sorted(set(args.kinds or ()) - set(R.KINDS))
+    if bad:
+        print(f"tslip-vp robustness: --kinds {' '.join(bad)}: not one of {' '.join(R.KINDS)}",
+              file=sys.stderr)
+        return 2
     grid = R.QUICK if args.quick else R.Grid()
     cm = lambda v: None if v is None else tuple(round(x / 100.0, 6) for x in v)
     over = {"vps": args.vp and tuple(args.vp), "speeds": args.speeds, "drops": cm(args.drops),
@@ -181,7 +186,7 @@ def _cmd_robustness(args) -> int:
             "seeds": args.seeds, "kinds": args.kinds and tuple(args.kinds)}
     grid = dataclasses.replace(grid, **{k: v for k, v in over.items() if v is not None})
     try:
-        rows, meta = R.benchmark(out, grid, gains=args.gains, workers=args.workers,
+        rows, meta = R.benchmark(out, grid, gains=args.gains or R.CASES_DIR, workers=args.workers,
                                  scheduler=args.scheduler, progress=lambda m: print(m, flush=True))
     except (FileNotFoundError, KeyError) as e:
         print(f"tslip-vp robustness: {e}", file=sys.stderr)
@@ -196,16 +201,16 @@ def _cmd_robustness(args) -> int:
 
 
 def _add_robustness_command(sub):
-    from .gait.robustness import KINDS
-    from .gait.tuner import CASES_DIR
+    # nothing heavy is imported here: every command builds this parser
     p = sub.add_parser("robustness", help="the robustness benchmark: drops at any step, double "
                        "drops, step-ups, misperceived drops, random terrain -> table + figures")
     p.add_argument("--out", default="results/robustness", help="output folder (default results/robustness)")
-    p.add_argument("--gains", default=str(CASES_DIR), help="gain files: a scenario file or a folder "
-                   "of them, the nearest by speed then drop height is used (default config/cases)")
+    p.add_argument("--gains", help="gain files: a scenario file or a folder of them, the nearest "
+                   "by speed then drop height is used (default config/cases)")
     p.add_argument("--quick", action="store_true", help="a small grid (a few hundred runs)")
     p.add_argument("--vp", nargs="+", choices=["vp_a", "vp_b"])
-    p.add_argument("--kinds", nargs="+", choices=list(KINDS))
+    p.add_argument("--kinds", nargs="+", metavar="KIND",
+                   help="single double step_up misperceived random (default all)")
     p.add_argument("--speeds", type=_numbers(float), help="m/s, e.g. 2,3.5,5")
     p.add_argument("--drops", type=_numbers(int), help="cm, e.g. 5-45:5")
     p.add_argument("--steps", type=_numbers(int), help="apex of a single drop, e.g. 1-30")
