@@ -11,11 +11,13 @@
    rosgraph_msgs/Clock and a State; the "controller" side (use_sim_time, so it
    subscribes /clock too) answers every State with a HipTorqueCommand and every
    APEX with a TouchdownCommand; the next tick starts when the answers are in.
-   Same types, sizes, counts, QoS and executor; no physics, no conversions.
-   object ping-pong: message objects (rclpy serializes them);
+   Same types, sizes, counts and QoS; no physics, no conversions.
+   object ping-pong: message objects, received by rclpy's --executor (what a
+   plain rclpy node does);
    bytes ping-pong: the plant side publishes the same messages as CDR bytes
    encoded before the run, the controller side takes raw bytes, decodes the
-   State with tslip_vp.ros.cdr and answers with encoded bytes (what the nodes do).
+   State with tslip_vp.ros.cdr and answers with encoded bytes; both receive
+   through tslip_vp.ros.takeloop (what the nodes do).
 
 All three run in the same invocation, alternating, --repeat times. Targets
 (issue 11): lockstep >= 1.2x the object ping-pong (stretch 1.5x) and >= 0.9x
@@ -251,10 +253,12 @@ def role_pong(args):
 
 
 # -- the driver ------------------------------------------------------------------------------
-def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0, prefix=()):
+def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0, prefix=(),
+             extra=()):
     """Plant and controller node processes on a scenario, watched by a monitor in this
     process: (the final EpisodeStatus, {node: cpu seconds from its summary line}).
-    prefix: a command put before each node's (e.g. chrt or nice)."""
+    prefix: a command put before each node's (e.g. chrt or nice); extra: (name, command)
+    of other processes of the run (a recorder), waited for at the end too."""
     from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args, stop_all
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
     pf = params_file_for(scenario_path, tmp, "", plant=plant, controller=controller)
@@ -267,6 +271,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
         procs = [NodeProcess(n, list(prefix) + executable(n) + ros_args(pf), env=env,
                              stdout=subprocess_devnull(), stderr=open(logs[n], "w"))
                  for n in ("plant", "controller")]
+        procs += [NodeProcess(n, list(cmd), env=env, stdout=subprocess_devnull(),
+                              stderr=subprocess_devnull()) for n, cmd in extra]
         assert mon.wait_for(lambda: mon.final is not None, timeout), "the run did not end"
         for p in procs:
             p.wait(30)
@@ -276,9 +282,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
         spin.close()
 
 
-def run_lockstep(scenario_path, tmp, executor, env):
-    f, cpu = run_pair(scenario_path, tmp, env, plant={"transport.executor": executor},
-                      controller={"transport.executor": executor})
+def run_lockstep(scenario_path, tmp, env):
+    f, cpu = run_pair(scenario_path, tmp, env)
     assert f.status == "completed", f.reason
     return f.ticks, f.wall_time, cpu
 
@@ -347,7 +352,7 @@ def main():
         line = []
         for kind in kinds:
             if kind == "lockstep":
-                t, w, c = run_lockstep(path, tmp, args.executor, env)
+                t, w, c = run_lockstep(path, tmp, env)
             else:
                 t, w, c = run_pingpong(path, args.executor, env, raw=kind.startswith("bytes"))
             rate[kind].append(t / w)
@@ -357,7 +362,7 @@ def main():
         print(f"run {i + 1}: " + ";  ".join(line), flush=True)
     med = statistics.median
     load = os.getloadavg()
-    print(f"\nexecutor {args.executor}, {args.steps} steps of the default scenario, "
+    print(f"\nobject ping-pong on the {args.executor} executor, {args.steps} steps of the default scenario, "
           f"{os.cpu_count()} cores, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}")
     for kind in kinds:
         print(f"{kind:17s}: best {max(rate[kind]):6.0f}/s, median {med(rate[kind]):6.0f}/s "

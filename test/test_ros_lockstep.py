@@ -29,10 +29,7 @@ def test_two_namespaced_simulations_do_not_interfere(tmp_path):
     a = scenario(tmp_path, "a_level", n_steps=6, terrain=LEVEL)
     b = scenario(tmp_path, "b_step", n_steps=6, terrain=STEP_DOWN)
     ref_a, ref_b = reference(a), reference(b)
-    # the second one on rclpy's SingleThreadedExecutor (the first on the EventsExecutor)
-    single = {"transport.executor": "single"}
-    with Sim(tmp_path, a, "twin_a") as sa, \
-            Sim(tmp_path, b, "twin_b", plant_params=single, controller_params=single) as sb:
+    with Sim(tmp_path, a, "twin_a") as sa, Sim(tmp_path, b, "twin_b") as sb:
         fa, fb = sa.wait_final(), sb.wait_final()
         assert fa.status == fb.status == "completed"
         assert_bit_equal(sa, ref_a)

@@ -22,11 +22,20 @@ def ros(tmp_path):
 
 
 def _capture(pub):
-    """Replace publish; keep a copy (a node may reuse its message object)."""
+    """Replace publish; keep a copy (a node may reuse its message object) or, for the CDR
+    bytes the nodes publish per tick, the message they hold."""
     import copy
+    from rclpy.serialization import deserialize_message
     out = []
-    pub.publish = lambda m: out.append(copy.deepcopy(m))
+    pub.publish = lambda m: out.append(deserialize_message(m, pub.msg_type)
+                                       if isinstance(m, bytes) else copy.deepcopy(m))
     return out
+
+
+def _cdr(msg) -> bytes:
+    """What the nodes' raw subscriptions take: the message's CDR bytes."""
+    from rclpy.serialization import serialize_message
+    return serialize_message(msg)
 
 
 def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(ros):
@@ -47,7 +56,7 @@ def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(
         node = ControllerNode()
         node.matched = True
         hips, tds = _capture(node.pub_hip), _capture(node.pub_td)
-        node._on_state(obs_to_state(rows[0], 0, rate))
+        node._on_state(_cdr(obs_to_state(rows[0], 0, rate)))
         assert [m.tick for m in tds] == [0] and [m.tick for m in hips] == [0]
         k = apex.tick
         st = obs_to_state(rows[k], k, rate)
@@ -55,9 +64,9 @@ def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(
         if contact_first:
             node._on_contact(ce)
             assert len(tds) == 1            # nothing yet: no state for it
-            node._on_state(st)
+            node._on_state(_cdr(st))
         else:
-            node._on_state(st)
+            node._on_state(_cdr(st))
             assert len(tds) == 1 and len(hips) == 1   # the apex state waits for its event
             node._on_contact(ce)
         assert [m.tick for m in tds] == [0, k] and tds[1].step == apex.apex.step
@@ -82,13 +91,14 @@ def test_plant_integrates_a_tick_only_with_every_command_due_either_order(ros):
         node.start()
         assert node.plant.k == 0 and node.plant.awaiting_command
         ids = (node.run_id, 7)                  # this run's, from one controller
-        td, hip = command_to_touchdown(cmd, 0, None, *ids), hip_torque_msg(0, 0.0, None, *ids)
+        td = _cdr(command_to_touchdown(cmd, 0, None, *ids))
+        hip = _cdr(hip_torque_msg(0, 0.0, None, *ids))
         first, second = (node._on_hip, node._on_touchdown) if hip_first else \
             (node._on_touchdown, node._on_hip)
         first(hip if hip_first else td)
         assert node.plant.k == 0                 # one of the two is not enough
         # a command for a later tick is buffered, not used for this one
-        node._on_hip(hip_torque_msg(1, 0.0, None, *ids))
+        node._on_hip(_cdr(hip_torque_msg(1, 0.0, None, *ids)))
         assert node.plant.k == 0
         second(td if hip_first else hip)
         assert node.plant.k == 2                 # tick 0, then the buffered tick 1

@@ -50,7 +50,8 @@ def test_state_bytes_equal_the_message_path_and_decode_bit_exact():
 
 def test_command_and_clock_bytes_equal_the_message_path():
     from tslip_vp.core.apex import Command
-    from tslip_vp.ros.convert import command_to_touchdown, hip_torque_msg, tick_stamp
+    from tslip_vp.ros.convert import (command_to_touchdown, hip_torque_msg, tick_stamp,
+                                      touchdown_to_command)
     from tslip_vp.ros.wire import ClockWire, HipWire, TouchdownWire
     from builtin_interfaces.msg import Time
     for k in (0, 1, 999, 1000, 123456789):
@@ -63,7 +64,9 @@ def test_command_and_clock_bytes_equal_the_message_path():
         t = TouchdownWire(7, 9)
         data = t.encode(c, k, (stamp.sec, stamp.nanosec), 10.5)
         assert _same_but_padding(data, command_to_touchdown(c, k, stamp, 7, 9, 10.5))
-        assert t.decode(data) == (7, 9, k, c, 10.5)
+        d = t.decode(data)
+        assert (d.run_id, d.controller_id, d.tick, d.leg_damping) == (7, 9, k, 10.5)
+        assert touchdown_to_command(d) == c
         clock = Clock()
         tick_stamp(clock.clock, k, 1000.0)
         assert _same_but_padding(ClockWire(1000.0).encode(k), clock)

@@ -10,6 +10,11 @@ contact topics arrive in any order: states are queued and answered in tick
 order, each apex state once its APEX event is there. It exits when the plant's
 final EpisodeStatus arrives (or on Ctrl-C / SIGTERM).
 
+The per-tick traffic is CDR bytes (tslip_vp.ros.wire): states are taken raw and
+decoded by the generated codec, hip torques and touch-down commands published as
+bytes; every other node sees ordinary messages. One wait set takes everything ready
+at once (takeloop.TakeLoop); services and parameters are served between waits.
+
 Run identity (CONTRACT.md): it answers one plant run, transport.run_id if set,
 else the run of the first State of tick 0 it receives; it ignores every message of
 another run (latched ones included). Every command carries that run_id and this
@@ -19,7 +24,6 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
 (every ControllerParams field) sections of a scenario file; use_sim_time
 (default true: it follows the plant's clock), and transport.*:
 
-  transport.executor           events (default) | single
   transport.wait_for           command topics that must have this many subscribers before
                                the first answer ("name" or "name:count")
   transport.run_id             the plant run to answer; 0 (default): the first run whose
@@ -34,6 +38,7 @@ plant lost or silent.
 """
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from collections import deque
@@ -51,14 +56,16 @@ from ..core.apex import ApexInfo
 from ..core.engine import Controller
 from ..core.params import ParameterError
 from . import topics as T
-from .takeloop import publish_waiting
+from . import cdr
+from .takeloop import TakeLoop, publish_waiting
 from .common import (RCLPY_PARAMETERS, StopFlag, controller_defaults, declare_all,
                      describe_error, exit_now, init_rclpy,
-                     locate_parameter_error, make_executor, overridden_names, param_values, shared_defaults, shutdown_rclpy)
-from .convert import command_to_touchdown, contact_to_apex, state_to_obs
+                     locate_parameter_error, overridden_names, param_values, shared_defaults, shutdown_rclpy)
+from .convert import contact_to_apex
 from .filters import RUN, U64_MAX, set_filter
+from .wire import HipWire, StateWire, TouchdownWire
 
-TRANSPORT_DEFAULTS = {"transport.executor": "events",
+TRANSPORT_DEFAULTS = {
                       # command topics that must have this many subscribers before the
                       # first answer is sent ("name" or "name:count"; a recorder adds one)
                       "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN],
@@ -70,9 +77,6 @@ PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often wheth
 
 def check_transport(node) -> Dict[str, object]:
     t = {n: node.get_parameter(n).value for n in TRANSPORT_DEFAULTS}
-    if t["transport.executor"] not in ("events", "single"):
-        raise ParameterError(f"parameter 'transport.executor' = {t['transport.executor']!r} "
-                             "is not one of ['events', 'single']")
     rid = t["transport.run_id"]
     if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
         raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
@@ -94,22 +98,29 @@ class ControllerNode(Node):
                     RCLPY_PARAMETERS)
         self.cp, self.d_hip, self.c_model = self._build()
         self.transport = check_transport(self)
-        self.executor_kind = self.transport["transport.executor"]
 
         self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
         self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
-        self.sub_state = self.create_subscription(State, T.STATE, self._on_state, T.STREAM_QOS)
-        self.sub_contact = self.create_subscription(ContactEvent, T.CONTACT, self._on_contact,
-                                                    T.STREAM_QOS)
-        self.sub_status = self.create_subscription(EpisodeStatus, T.EPISODE_STATUS,
-                                                   self._on_status, T.STATUS_QOS)
+        self.loop = TakeLoop(self)
+        self.sub_state = self.loop.subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
+                                             raw=True)
+        self.sub_contact = self.loop.subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
+                                               self._on_contact, raw=False)
+        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
+                                              self._on_status, raw=False)
+        # the codec follows the installed .msg files and must match the type support in use
+        cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state])
+        self._state_wire, self._hip_wire, self._td_wire = StateWire(), HipWire(), TouchdownWire()
+        self.n_undecodable = 0
         self.ctrl = None
         self.controller_id = T.new_id()
         # the plant run it answers: given, or that of the first State of tick 0; filtered
         # in DDS too (filters.py), so another run's flood never reaches this process
         self.run_id = self.transport["transport.run_id"]
+        self._hip_wire.set_ids(self.run_id, self.controller_id)
+        self._td_wire.set_ids(self.run_id, self.controller_id)
         self._filter_run(first=True)
         self.last_tick, self.n_foreign = -1, 0   # the last state of its run; others' ignored
         self._plant_gids = set()                 # the plant's state writers in the graph
@@ -124,7 +135,6 @@ class ControllerNode(Node):
         self.matched = False
         self.finished = False
         self.final = None
-        self._hip_msg = HipTorqueCommand()
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
     def _parse_wait_for(self, items):
@@ -193,16 +203,22 @@ class ControllerNode(Node):
             publish_waiting(pub, msg)
         self.outbox.clear()
 
-    def _on_state(self, msg: State):
+    def _on_state(self, data: bytes, info=None):
         if self.finished:
             return
-        if msg.run_id != self.run_id:
-            if self.run_id or msg.tick != 0:
+        try:
+            run_id, tick, stamp, obs = self._state_wire.decode(data)
+        except cdr.CodecError as e:
+            self.n_undecodable += 1
+            self.get_logger().error(f"a State that does not decode: {e}", throttle_duration_sec=1.0)
+            return
+        if run_id != self.run_id:
+            if self.run_id or tick != 0:
                 self.n_foreign += 1             # another run's, or one already under way
                 return
-            self._bind(msg.run_id)
-        self.last_tick = msg.tick
-        self.queue.append((msg.tick, state_to_obs(msg), msg.header.stamp))
+            self._bind(run_id)
+        self.last_tick = tick
+        self.queue.append((tick, obs, stamp))
         self._drain()
 
     def _filter_run(self, first: bool = False):
@@ -213,6 +229,8 @@ class ControllerNode(Node):
 
     def _bind(self, run_id: int):
         self.run_id = run_id
+        self._hip_wire.set_ids(run_id, self.controller_id)
+        self._td_wire.set_ids(run_id, self.controller_id)
         self._filter_run()
         self.get_logger().info(f"answering the plant run {run_id} (controller_id "
                                f"{self.controller_id})")
@@ -221,7 +239,7 @@ class ControllerNode(Node):
         name = self.sub_state.topic_name
         return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
 
-    def _on_contact(self, msg: ContactEvent):
+    def _on_contact(self, msg: ContactEvent, info=None):
         if msg.type == ContactEvent.APEX and not self.finished and msg.run_id == self.run_id:
             self.apex[msg.step] = contact_to_apex(msg)
             self._drain()
@@ -247,19 +265,14 @@ class ControllerNode(Node):
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
                 self._send(self.pub_td, self._touchdown(cmd, tick, stamp))
-            m = self._hip_msg if self.matched else HipTorqueCommand()
-            m.header.stamp = stamp
-            m.run_id, m.controller_id = self.run_id, self.controller_id
-            m.tick = tick
-            m.torque = self.ctrl.hip_torque(obs)
-            self._send(self.pub_hip, m)
+            self._send(self.pub_hip, self._hip_wire.encode(tick, stamp,
+                                                           self.ctrl.hip_torque(obs)))
             q.popleft()
 
-    def _touchdown(self, cmd, tick, stamp):
-        return command_to_touchdown(cmd, tick, stamp, self.run_id, self.controller_id,
-                                    leg_damping=self.c_model)
+    def _touchdown(self, cmd, tick, stamp) -> bytes:
+        return self._td_wire.encode(cmd, tick, stamp, self.c_model)
 
-    def _on_status(self, msg: EpisodeStatus):
+    def _on_status(self, msg: EpisodeStatus, info=None):
         if msg.run_id != self.run_id or not self.run_id:
             return                               # another run's (a latched one, maybe)
         if msg.final and not self.finished:
@@ -308,17 +321,19 @@ def _main(args=None) -> int:
     import rclpy
     stop = StopFlag()
     init_rclpy(args if args is not None else sys.argv)
-    node = executor = None
+    node = None
     try:
         try:
             node = ControllerNode()
-            executor = make_executor(node.executor_kind)
-        except ParameterError as e:
+        except (ParameterError, cdr.CodecError) as e:
             rclpy.logging.get_logger("controller").fatal(str(e))
             return 2
-        executor.add_node(node)
+        loop = node.loop
+        # what start-up made is never garbage: out of the collector's way for the run
+        gc.collect()
+        gc.freeze()
         while not node.finished and not stop and not node.failure:
-            executor.spin_once(timeout_sec=0.05)
+            loop.spin_once(0.05)
             if node.outbox:
                 node.flush_outbox()
             node.check_plant(time.monotonic())
@@ -327,8 +342,8 @@ def _main(args=None) -> int:
             return 2
         return 0
     finally:
-        if executor is not None:
-            executor.shutdown()
+        if node is not None:
+            node.loop.destroy()
         if node is not None:
             node.destroy_node()
         shutdown_rclpy()

@@ -4,8 +4,13 @@ Wraps tslip_vp.core.engine.Plant, built without a command: at tick 0 it
 awaits the controller's touch-down command for step 0. Per tick k it publishes
 the contact events of tick k, their step summaries, /clock and the state k,
 then integrates k -> k+1 once the commands due for tick k are there (lockstep)
-or when the wall clock says so (realtime). The protocol is written down in
-msg_defs/tslip_vp_msgs/CONTRACT.md.
+or when the wall clock says so (realtime: the rules of tslip_vp.ros.realtime). The
+protocol is written down in msg_defs/tslip_vp_msgs/CONTRACT.md.
+
+The per-tick traffic is CDR bytes (tslip_vp.ros.wire): State and Clock are published
+as bytes, the commands taken raw and decoded by the generated codec; every other node
+sees ordinary messages. One wait set takes everything ready at once
+(takeloop.TakeLoop); services and parameters are served between waits.
 
 Parameters: the `/**` (model.*) and `plant` (n_steps, sim.*, terrain.*,
 initial.*) sections of a scenario file, plus transport.*:
@@ -22,7 +27,6 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.discovery_timeout  [s] give up if the controller is not discovered (default 30.0)
   transport.wait_for           topics of this node that must have subscribers before tick 0,
                                "name" or "name:count" (default ["state", "contact"])
-  transport.executor           events (rclpy's EventsExecutor, default) | single
   transport.run_id             this run's identity in every message (CONTRACT.md, "Run identity");
                                0 (default): a random one
   transport.max_ahead          [ticks] a command for a tick beyond the plant's tick + this is
@@ -41,6 +45,7 @@ interrupted).
 """
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from typing import Dict, List, Optional
@@ -60,12 +65,14 @@ from ..core.apex import Command
 from ..core.engine import CommandRefused, Event, Plant, Scenario
 from ..core.params import ParameterError
 from . import topics as T
-from .takeloop import publish_waiting
+from . import cdr
+from .realtime import Pacer, RealtimeRules, realtime_text
+from .takeloop import TakeLoop, publish_waiting
 from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, exit_now,
-                     init_rclpy, locate_parameter_error, make_executor, param_values,
+                     init_rclpy, locate_parameter_error, param_values,
                      plant_defaults, shared_defaults, shutdown_rclpy)
-from .convert import (event_to_contact, fill_state, result_to_summary, tick_stamp,
-                      touchdown_to_command)
+from .convert import event_to_contact, result_to_summary, tick_stamp, touchdown_to_command
+from .wire import ClockWire, HipWire, StateWire, TouchdownWire
 from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, deserialize,
                       peek_identity, set_filter)
 
@@ -76,7 +83,6 @@ TRANSPORT_DEFAULTS = {
     "transport.hold_timeout": 0.005,
     "transport.discovery_timeout": 30.0,
     "transport.wait_for": [T.STATE, T.CONTACT],
-    "transport.executor": "events",
     "transport.run_id": 0,
     "transport.max_ahead": 100,
 }
@@ -114,9 +120,6 @@ def check_transport(t: Dict[str, object]) -> None:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or v != v \
                 or v == float("inf"):
             raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
-    if t["transport.executor"] not in ("events", "single"):
-        raise ParameterError(f"parameter 'transport.executor' = {t['transport.executor']!r} "
-                             "is not one of ['events', 'single']")
     parse_wait_for(t["transport.wait_for"])
     rid = t["transport.run_id"]
     if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
@@ -189,10 +192,14 @@ class PlantNode(Node):
         self.pub_summary = self.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
         self.pub_status = self.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
         self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, T.REFUSAL_QOS)
-        self.sub_hip = self.create_subscription(HipTorqueCommand, T.HIP_TORQUE, self._on_hip,
-                                                T.COMMAND_QOS)
-        self.sub_td = self.create_subscription(TouchdownCommand, T.TOUCHDOWN, self._on_touchdown,
-                                               T.COMMAND_QOS)
+        self.loop = TakeLoop(self)
+        self.sub_hip = self.loop.subscribe(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS,
+                                           self._on_hip, raw=True)
+        self.sub_td = self.loop.subscribe(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS,
+                                          self._on_touchdown, raw=True)
+        # the codec follows the installed .msg files and must match the type support in use
+        cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.sub_hip, self.sub_td])
+        self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
         # identity inside DDS (filters.py): these pass only the run's (bound) controller; the
         # strangers' commands arrive apart, on subscriptions the plant drains at its own pace
         # (set with the run's identity from the start: no filter a writer may still hold
@@ -213,8 +220,8 @@ class PlantNode(Node):
                 self.audit_subs.append(sub)
         self._next_audit = 0.0
         # other plants of this namespace announce themselves on the latched status
-        self.sub_status = self.create_subscription(EpisodeStatus, T.EPISODE_STATUS,
-                                                   self._on_status, T.STATUS_QOS)
+        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
+                                              self._on_status, raw=False)
         self.start_time = time.time()
         self.rivals: Dict[tuple, EpisodeStatus] = {}     # (run_id, start_time) -> latest status
         self.conflict: Optional[EpisodeStatus] = None    # the plant this one gives way to
@@ -263,6 +270,7 @@ class PlantNode(Node):
             self.get_logger().warning(f"parameter change refused: {reason}")
             return SetParametersResult(successful=False, reason=reason)
         self.transport = self._transport(changes)
+        self.rt.hold_timeout = self.transport["transport.hold_timeout"]
         if not self.started:
             self.mode = self.transport["transport.mode"]
             if sc is not None:
@@ -305,18 +313,16 @@ class PlantNode(Node):
         self.finished = False
         self.final_status, self.final_reason = "", ""
         self.n_received = self.n_refused = self.n_foreign = 0
-        self.n_hip_late = self.n_hip_missing = self.n_td_late = self.n_td_missing = 0
+        self.n_hip_late = self.n_td_late = 0       # lockstep: stale commands
         self.t_start = None
         self._tick_wall = 0.0          # wall time when state k was published
         self._wait_logged = False
-        self._held_tau, self._held_tick, self._held_wall = 0.0, -1, 0.0
+        self._hip_wall = 0.0           # realtime: wall time of the last valid hip torque
         self._silent_logged = False
-        self._last_cmd: Optional[Command] = None
-        self._state_msg = State()
-        self._state_msg.run_id = self.run_id
-        self._clock_msg = Clock()
-        self._pub_wall: Dict[int, float] = {}     # realtime: tick -> wall time state k was sent
-        self.latencies: List[float] = []          # realtime: state k sent -> hip torque k received
+        self._state_wire, self._clock_wire = StateWire(self.run_id, self.rate), ClockWire(self.rate)
+        # realtime: the rules (hold, touch-down during flight, counts, latency) and the clock
+        self.rt = RealtimeRules(self.plant, self.rate, self.transport["transport.hold_timeout"])
+        self.pacer: Optional[Pacer] = None
 
     def discovery_missing(self) -> List[str]:
         """What is not matched yet: subscribers of the listed topics, the command publishers."""
@@ -336,7 +342,7 @@ class PlantNode(Node):
         return max(0, self.sub_status.get_publisher_count() - 1 - len(self.rivals))
 
     # -- one plant per namespace ------------------------------------------------------
-    def _on_status(self, msg: EpisodeStatus):
+    def _on_status(self, msg: EpisodeStatus, info=None):
         key = (msg.run_id, msg.start_time)
         if key == (self.run_id, self.start_time):
             return                                     # its own
@@ -386,15 +392,13 @@ class PlantNode(Node):
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
                 apex = True
-        tick_stamp(self._clock_msg.clock, p.k, rate)
-        publish_waiting(self.pub_clock, self._clock_msg)
-        publish_waiting(self.pub_state, fill_state(self._state_msg, p.observation(), p.k, rate))
+        publish_waiting(self.pub_clock, self._clock_wire.encode(p.k))
+        publish_waiting(self.pub_state, self._state_wire.encode(p.observation(), p.k))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
         self._foreign_at_wait = self.n_foreign
         if self.mode == "realtime":
-            self._pub_wall[p.k] = self._tick_wall
-            self._pub_wall.pop(p.k - 1000, None)
+            self.rt.sent(p.k, time.time())
         if p.done:
             self.finish(p.status, p.reason)
         elif self.steps_done >= self.scenario.n_steps:
@@ -409,7 +413,7 @@ class PlantNode(Node):
         it (only called when the refusal is published or logged)."""
         if cause == CommandRefusal.STRANGER:
             self.n_foreign += 1
-        else:
+        elif cause != CommandRefusal.TOO_LATE:     # too late: counted by the realtime rules
             self.n_refused += 1
         publish = self._pub_bucket.take()
         log = self._log_bucket.take()
@@ -454,8 +458,20 @@ class PlantNode(Node):
                     f"({self.controller_id}): a stranger's command")
         return text
 
-    def _on_hip(self, msg: HipTorqueCommand):
+    def _decode(self, wire, data: bytes, topic: str):
+        try:
+            return wire.decode(data)
+        except cdr.CodecError as e:
+            self.n_refused += 1
+            self.get_logger().error(f"a message on '{topic}' that does not decode: {e}",
+                                    throttle_duration_sec=1.0)
+            return None
+
+    def _on_hip(self, data: bytes, info=None):
         if self.finished:
+            return
+        msg = self._decode(self._hip_wire, data, T.HIP_TORQUE)
+        if msg is None:
             return
         if msg.run_id != self.run_id or msg.controller_id != self.controller_id:
             if self.controller_id == UNBOUND and msg.run_id == self.run_id and msg.controller_id:
@@ -471,13 +487,21 @@ class PlantNode(Node):
                          self.plant.step, self._stranger_reason(msg.run_id, msg.controller_id),
                          msg.controller_id)
             return
-        self._accept_hip(msg.tick, msg.torque)
+        # realtime: the latency from the time DDS received it (the loop takes it at the tick)
+        self._accept_hip(msg.tick, msg.torque,
+                         info["received_timestamp"] * 1e-9 if info else time.time())
 
-    def _accept_hip(self, tick: int, tau: float):
+    def _accept_hip(self, tick: int, tau: float, wall: Optional[float] = None):
         self.n_received += 1
         k = self.plant.k
-        if self.mode == "realtime" and tick in self._pub_wall:
-            self.latencies.append(time.monotonic() - self._pub_wall[tick])
+        if self.mode == "realtime":
+            r = self.rt.on_hip(tick, tau, time.time() if wall is None else wall)
+            if r is None:
+                self._hip_wall, self._silent_logged = time.monotonic(), False
+            else:
+                self._refuse(CommandRefusal.HIP_TORQUE, getattr(CommandRefusal, r.cause), tick,
+                             self.plant.step, r.reason, self.controller_id)
+            return
         try:
             self.plant.validate_torque(tau)
         except CommandRefused as e:
@@ -486,15 +510,13 @@ class PlantNode(Node):
             return
         if tick < k:
             self.n_hip_late += 1
-            if self.mode == "realtime" and tick > self._held_tick:
-                self._hold(tau, tick)
             return
         if tick > k + self.transport["transport.max_ahead"]:
             self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.TOO_FAR_AHEAD, tick,
                          self.plant.step, self._ahead_reason(tick), self.controller_id)
             return
         self.hip.setdefault(tick, tau)
-        if self.mode == "lockstep" and tick == k:
+        if tick == k:
             self._try_advance()
 
     def _ahead_reason(self, tick: int):
@@ -502,8 +524,11 @@ class PlantNode(Node):
                         f"{self.transport['transport.max_ahead']} ticks ahead of the plant's tick "
                         f"{self.plant.k}")
 
-    def _on_touchdown(self, msg: TouchdownCommand):
+    def _on_touchdown(self, data: bytes, info=None):
         if self.finished:
+            return
+        msg = self._decode(self._td_wire, data, T.TOUCHDOWN)
+        if msg is None:
             return
         p, tick = self.plant, msg.tick
         if msg.run_id != self.run_id or msg.controller_id != self.controller_id:
@@ -523,12 +548,18 @@ class PlantNode(Node):
             self._bind(msg.controller_id)
         self.n_received += 1
         c = touchdown_to_command(msg)
-        if tick < p.k:
-            self.n_td_late += 1
-            return
         if tick > p.k + self.transport["transport.max_ahead"]:
             self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.TOO_FAR_AHEAD, tick, c.step,
                          self._ahead_reason(tick), self.controller_id)
+            return
+        if self.mode == "realtime":
+            r = self.rt.on_touchdown(c, tick)
+            if r is not None:
+                self._refuse(CommandRefusal.TOUCHDOWN, getattr(CommandRefusal, r.cause), tick,
+                             c.step, r.reason, self.controller_id)
+            return
+        if tick < p.k:
+            self.n_td_late += 1
             return
         if tick == p.k:
             cause, why = self._check_touchdown(c)
@@ -536,7 +567,7 @@ class PlantNode(Node):
                 self._refuse(CommandRefusal.TOUCHDOWN, cause, tick, c.step, why, self.controller_id)
                 return
         self.td.setdefault(tick, c)
-        if self.mode == "lockstep" and tick == p.k:
+        if tick == p.k:
             self._try_advance()
 
     def _check_touchdown(self, c: Command):
@@ -676,66 +707,26 @@ class PlantNode(Node):
         self._publish_tick(events)
         return True
 
-    def _hold(self, tau: float, tick: int):
-        self._held_tau, self._held_tick, self._held_wall = tau, tick, time.monotonic()
-        self._silent_logged = False
-
     def realtime_tick(self):
-        """Realtime: integrate tick k now, with what has arrived (the hold rule)."""
-        p = self.plant
-        k = p.k
+        """Realtime: integrate tick k now, with what has arrived (tslip_vp.ros.realtime)."""
         now = time.monotonic()
-        if p.awaiting_command:
-            c = self.td.pop(k, None)
-            if c is not None:
-                try:
-                    p.apply_command(c)
-                except CommandRefused as e:
-                    self._refuse(CommandRefusal.TOUCHDOWN, CommandRefusal.INVALID, k, c.step,
-                                 str(e), self.controller_id)
-                    c = None
-            if c is None:
-                if self._last_cmd is None:
-                    return False              # step 0: nothing to hold, wait for it
-                # late or missing: hold the last command, re-issued for the new step
-                self.n_td_missing += 1
-                c = Command(p.step, self._last_cmd.theta_td, self._last_cmd.r_vp,
-                            self._last_cmd.theta_vp, self._last_cmd.vp_frame)
-                p.apply_command(c)
-            self._last_cmd = c
-        tau = self.hip.pop(k, None)
-        if tau is not None:
-            self._hold(tau, k)
-        else:
-            # the hold rule: the newest valid torque (by tick), while it is at most
-            # transport.hold_timeout old in simulation time; zero torque after that
-            self.n_hip_missing += 1
-            age = (k - self._held_tick) / self.rate
-            tau = self._held_tau if (self._held_tick >= 0
-                                     and age <= self.transport["transport.hold_timeout"]) else 0.0
-            silent = now - max(self._held_wall, self.t_start)
-            if self.check_controller(now, silent):
-                return False
-            if silent > self.transport["transport.command_timeout"] and not self._silent_logged:
-                self._silent_logged = True
-                self.get_logger().warning(f"no hip torque command for {silent:.1f} s "
-                                          f"(transport.command_timeout): zero hip torque")
-                self._publish_status("waiting", "no hip torque command: zero hip torque")
-        for old in [t for t in self.hip if t < k]:
-            del self.hip[old]
-        for old in [t for t in self.td if t <= k]:
-            del self.td[old]
-        events = p.tick(tau)
-        self._publish_tick(events)
-        return True
+        silent = now - max(self._hip_wall, self.t_start)
+        if self.check_controller(now, silent):
+            return
+        if silent > self.transport["transport.command_timeout"] and not self._silent_logged:
+            self._silent_logged = True
+            self.get_logger().warning(f"no hip torque command for {silent:.1f} s "
+                                      f"(transport.command_timeout): zero hip torque")
+            self._publish_status("waiting", "no hip torque command: zero hip torque")
+        self._publish_tick(self.rt.tick())
 
     # -- waiting and the end --------------------------------------------------------
     def waiting_for(self) -> str:
         p, k = self.plant, self.plant.k
         what = []
-        if k not in self.hip:
+        if k not in (self.rt.hip if self.mode == "realtime" else self.hip):
             what.append(f"the hip torque command for tick {k}")
-        if p.awaiting_command and k not in self.td:
+        if p.awaiting_command and (self.mode == "realtime" or k not in self.td):
             what.append(f"the touch-down command for step {p.step} (tick {k})")
         return " and ".join(what) or f"the commands for tick {k}"
 
@@ -776,25 +767,41 @@ class PlantNode(Node):
             else cause
         self._publish_status(status, reason, final=True)
         p = self.plant
-        wall = time.monotonic() - self.t_start if self.t_start is not None else 0.0
+        wall = self.wall_time()
         self.cpu_time = time.process_time() - self.cpu_start if self.t_start is not None else 0.0
         text = (f"plant: {status}{': ' + reason if reason else ''} after {self.steps_done} steps, "
                 f"{p.k} ticks, {float(p.S[L.T]):.3f} s simulated, {wall:.2f} s wall, "
                 f"{self.cpu_time:.2f} s cpu ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
                 f"{self.n_received} received, {self.n_refused} refused, {self.n_foreign} "
-                f"of strangers; "
-                f"hip torques: {self.n_hip_late} late, {self.n_hip_missing} missing; touch-downs: "
-                f"{self.n_td_late} too late, {self.n_td_missing} missing{self._latency_text()}")
+                f"of strangers; {realtime_text(self._counts())}")
         (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
 
-    def _latency_text(self) -> str:
-        if not self.latencies:
-            return ""
-        lat = sorted(self.latencies)
-        q = lambda f: 1e3 * lat[min(len(lat) - 1, int(f * len(lat)))]
-        return (f"; state -> hip torque latency p50 {q(0.5):.2f} ms, p95 {q(0.95):.2f} ms, "
-                f"max {1e3 * lat[-1]:.2f} ms (period {1e3 / self.rate:.2f} ms)")
+    def wall_time(self) -> float:
+        """Wall-clock time since tick 0; realtime: the paced span (Pacer.span), which ends with
+        the last tick's period, not with whatever delayed this process afterwards."""
+        if self.t_start is None:
+            return 0.0
+        if self.pacer is not None:
+            return self.pacer.span(time.monotonic())
+        return time.monotonic() - self.t_start
+
+    def _counts(self) -> Dict[str, float]:
+        """The late/missing counters, overruns and latency (EpisodeStatus field names)."""
+        c = dict(hip_torques_late=self.n_hip_late, hip_torques_missing=0,
+                 touchdowns_too_late=self.n_td_late,
+                 touchdowns_missing=0, overruns=0, overrun_max=0.0, latency_p50=0.0,
+                 latency_p99=0.0, latency_max=0.0, period=1.0 / self.rate)
+        if self.mode == "realtime":
+            rt, lat = self.rt, self.rt.latency
+            c.update(hip_torques_late=rt.hip_late, hip_torques_missing=rt.hip_missing,
+                     touchdowns_too_late=rt.td_too_late, touchdowns_missing=rt.td_missing,
+                     latency_p50=lat.quantile(0.5), latency_p99=lat.quantile(0.99),
+                     latency_max=lat.max)
+            if self.pacer is not None:
+                c.update(overruns=self.pacer.overruns, overrun_max=self.pacer.overrun_max,
+                         overrun_lost=self.pacer.lost)
+        return c
 
     def _publish_status(self, status: str, reason: str, final: bool = False):
         m = EpisodeStatus()
@@ -806,11 +813,16 @@ class PlantNode(Node):
         if final:
             m.cause = self.final_cause
         m.steps, m.ticks, m.sim_time = self.steps_done, self.plant.k, float(self.plant.S[L.T])
-        m.wall_time = time.monotonic() - self.t_start if self.t_start is not None else 0.0
+        m.wall_time = self.wall_time()
         m.commands_received, m.commands_refused = self.n_received, self.n_refused
         m.commands_foreign = self.n_foreign
-        m.hip_torques_late, m.hip_torques_missing = self.n_hip_late, self.n_hip_missing
-        m.touchdowns_too_late, m.touchdowns_missing = self.n_td_late, self.n_td_missing
+        c = self._counts()
+        m.hip_torques_late, m.hip_torques_missing = c["hip_torques_late"], c["hip_torques_missing"]
+        m.touchdowns_too_late, m.touchdowns_missing = (c["touchdowns_too_late"],
+                                                       c["touchdowns_missing"])
+        m.overruns, m.overrun_max = c["overruns"], c["overrun_max"]
+        m.latency_p50, m.latency_p99, m.latency_max = (c["latency_p50"], c["latency_p99"],
+                                                       c["latency_max"])
         self.pub_status.publish(m)
 
     def flush(self, timeout: float = FLUSH_TIMEOUT):
@@ -833,12 +845,23 @@ class PlantNode(Node):
                 pass
 
 
+def precise_sleep():
+    """Timed sleeps of this thread end within ~1 us of their time, not Linux's default 50 us
+    timer slack (prctl PR_SET_TIMERSLACK); nothing happens where that is not available."""
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(29, 1000, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
 def _stamp():
     from builtin_interfaces.msg import Time
     return Time()
 
 
-def run(node: PlantNode, executor, stop: StopFlag) -> int:
+def run(node: PlantNode, stop: StopFlag) -> int:
+    loop = node.loop
     log = node.get_logger()
     t0 = time.monotonic()
     dt = node.transport["transport.discovery_timeout"]
@@ -858,7 +881,7 @@ def run(node: PlantNode, executor, stop: StopFlag) -> int:
             node.finish("error", f"discovery timeout after {dt} s: still waiting for {_and(missing)}",
                         EpisodeStatus.CAUSE_DISCOVERY_TIMEOUT)
             return 2
-        executor.spin_once(timeout_sec=0.05)
+        loop.spin_once(0.05)
         node.audit(time.monotonic())
     if node.conflict is not None:
         return give_way(node)
@@ -868,29 +891,41 @@ def run(node: PlantNode, executor, stop: StopFlag) -> int:
         return 2
     log.info(f"discovered the controller after {time.monotonic() - t0:.2f} s; "
              f"running {node.scenario.n_steps} steps ({node.mode})")
+    # what start-up made is never garbage: out of the collector's way for the run
+    gc.collect()
+    gc.freeze()
     node.start()
     if node.mode == "lockstep":
         while not node.finished and not stop and node.conflict is None:
-            executor.spin_once(timeout_sec=0.05)
+            loop.spin_once(0.05)
             node.check_wait(time.monotonic())
     else:
-        period = 1.0 / node.rate
         # the wall clock starts once the controller has answered tick 0 (touch-down command
         # for step 0 and hip torque): its start-up is not counted as late commands
+        rt = node.rt
         while not node.finished and not stop and node.conflict is None \
-                and not (0 in node.td and 0 in node.hip):
-            executor.spin_once(timeout_sec=0.05)
+                and not (rt.ready() and 0 in rt.hip):
+            loop.spin_once(0.05)
             node.check_wait(time.monotonic())
-        deadline = time.monotonic()
+        # a robot's fixed-rate loop: sleep to the deadline, take whatever has arrived, tick
+        # (one wake-up per tick; the latency is measured from DDS's reception time)
+        precise_sleep()
+        pacer = node.pacer = Pacer(1.0 / node.rate, time.monotonic())
+        node.t_start = pacer.deadline            # wall_time counts the paced ticks
         while not node.finished and not stop and node.conflict is None:
             now = time.monotonic()
-            if now >= deadline:
-                node.realtime_tick()
-                deadline += period
-            else:
-                executor.spin_once(timeout_sec=deadline - now)
-                if now >= node._next_audit:
-                    node.audit(now)
+            wait = pacer.wait(now)
+            if wait > 0.0:
+                time.sleep(wait)
+                continue
+            loop.take_all()
+            loop.serve()
+            if now >= node._next_audit:
+                node.audit(now)
+            if node.finished or node.conflict is not None:
+                break
+            pacer.started(now)
+            node.realtime_tick()
     if node.conflict is not None and not node.finished:
         return give_way(node)
     if stop and not node.finished:
@@ -916,21 +951,19 @@ def main(args=None) -> int:
 def _main(args=None) -> int:
     stop = StopFlag()
     init_rclpy(args if args is not None else sys.argv)
-    node = executor = None
+    node = None
     try:
         try:
             node = PlantNode()
-            executor = make_executor(node.transport["transport.executor"])
-        except ParameterError as e:
+        except (ParameterError, cdr.CodecError) as e:
             rclpy.logging.get_logger("plant").fatal(str(e))
             return 2
-        executor.add_node(node)
-        code = run(node, executor, stop)
+        code = run(node, stop)
         node.flush()
         return code
     finally:
-        if executor is not None:
-            executor.shutdown()
+        if node is not None:
+            node.loop.destroy()
         if node is not None:
             node.destroy_node()
         shutdown_rclpy()

@@ -78,13 +78,24 @@ class LatencyHistogram:
 
 class Pacer:
     """Deadlines of the realtime ticks; counts overruns (a tick started more than one period
-    after its deadline) and restarts the schedule after one."""
+    after its deadline) and restarts the schedule after one. The paced span (first deadline
+    to the end of the last tick's period) is then the ticks' periods plus `lost`, the sum
+    of the overruns' delays, plus less than one period."""
 
     def __init__(self, period: float, start: float):
         self.period = period
-        self.deadline = start
+        self.start = self.deadline = start
+        self.last_start = None
         self.overruns = 0
         self.overrun_max = 0.0
+        self.lost = 0.0
+
+    def span(self, now: float) -> float:
+        """Wall time from the first deadline to the end of the last started tick's period
+        (to now before the first tick)."""
+        if self.last_start is None:
+            return now - self.start
+        return self.last_start + self.period - self.start
 
     def wait(self, now: float) -> float:
         """Seconds until the next tick is due (<= 0: due now)."""
@@ -93,8 +104,10 @@ class Pacer:
     def started(self, now: float):
         """A tick starts now (at or after its deadline): account for it, set the next deadline."""
         late = now - self.deadline
+        self.last_start = now
         if late > self.period:
             self.overruns += 1
+            self.lost += late
             if late > self.overrun_max:
                 self.overrun_max = late
             self.deadline = now + self.period
@@ -207,3 +220,18 @@ class RealtimeRules:
             elif ev.type == L.EV_APEX:
                 self.holding = False
         return events
+
+
+def realtime_text(c) -> str:
+    """The summary line's part about late commands, overruns and latency (a dict of
+    EpisodeStatus field names, or the message itself)."""
+    g = c.get if isinstance(c, dict) else lambda n: getattr(c, n)
+    text = (f"hip torques: {g('hip_torques_late')} late, {g('hip_torques_missing')} missing; "
+            f"touch-downs: {g('touchdowns_too_late')} too late, {g('touchdowns_missing')} missing")
+    if g("latency_max") > 0 or g("overruns"):
+        lost = c.get("overrun_lost") if isinstance(c, dict) else None
+        text += (f"; overruns: {g('overruns')} (max {1e3 * g('overrun_max'):.2f} ms"
+                 f"{'' if lost is None else ', %.3f s lost in all' % lost}); "
+                 f"state -> hip torque latency p50 {1e3 * g('latency_p50'):.3f} ms, "
+                 f"p99 {1e3 * g('latency_p99'):.3f} ms, max {1e3 * g('latency_max'):.2f} ms")
+    return text

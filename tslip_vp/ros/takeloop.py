@@ -55,14 +55,18 @@ class TakeLoop:
             n += self._drain(sub, handler)
         return n
 
-    def spin_once(self, timeout_s: float, budget_s: Optional[float] = None) -> int:
-        """Wait up to timeout_s for messages; handle all that are ready (for at most budget_s
-        seconds, if given: a stream that arrives as fast as it is taken would otherwise keep
-        the caller from its other duties). Returns their count."""
+    def serve(self):
+        """Serve the node's services and parameters if service_period has passed."""
         now = time.monotonic()
         if now >= self._next_service:
             self._next_service = now + self._service_period
             self._executor.spin_once(timeout_sec=0)
+
+    def spin_once(self, timeout_s: float, budget_s: Optional[float] = None) -> int:
+        """Wait up to timeout_s for messages; handle all that are ready (for at most budget_s
+        seconds, if given: a stream that arrives as fast as it is taken would otherwise keep
+        the caller from its other duties). Returns their count."""
+        self.serve()
         if not self._subs:
             time.sleep(timeout_s)
             return 0

@@ -10,7 +10,7 @@ contract revision) keeps the default of a fresh message object, as in convert.py
 from __future__ import annotations
 
 import operator
-from typing import Dict, Tuple
+from typing import Dict, NamedTuple, Tuple
 
 import numpy as np
 
@@ -18,6 +18,28 @@ from ..core import layout as L
 from ..core.apex import Command
 from . import cdr
 from .convert import FRAME_ID, STATE_FLOATS, tick_time
+
+
+class Hip(NamedTuple):
+    """A decoded HipTorqueCommand (the message's own field names)."""
+    run_id: int
+    controller_id: int
+    tick: int
+    torque: float
+
+
+class Touchdown(NamedTuple):
+    """A decoded TouchdownCommand (the message's own field names: convert.touchdown_to_command
+    takes it as it takes the message)."""
+    run_id: int
+    controller_id: int
+    step: int
+    tick: int
+    theta_td: float
+    r_vp: float
+    theta_vp: float
+    vp_frame: int
+    leg_damping: float
 
 
 class _Layout:
@@ -104,7 +126,7 @@ class ClockWire:
 
 
 class HipWire:
-    """HipTorqueCommand: (run_id, controller_id, tick, torque) <-> bytes."""
+    """HipTorqueCommand: (tick, stamp, torque) -> bytes -> Hip."""
 
     def __init__(self, run_id: int = 0, controller_id: int = 0):
         lay = self._lay = _Layout("tslip_vp_msgs/msg/HipTorqueCommand", (
@@ -127,22 +149,20 @@ class HipWire:
         v[self._i_tau] = torque
         return self._lay.pack(v)
 
-    def decode(self, data: bytes):
+    def decode(self, data: bytes) -> Hip:
         v = self._lay.unpack(data)
-        return v[self._i_run], v[self._i_ctrl], v[self._i_tick], v[self._i_tau]
+        return Hip(v[self._i_run], v[self._i_ctrl], v[self._i_tick], v[self._i_tau])
 
 
 class TouchdownWire:
-    """TouchdownCommand: (run_id, controller_id, tick, Command, leg_damping) <-> bytes."""
-
-    FIELDS = ("step", "theta_td", "r_vp", "theta_vp", "vp_frame")
+    """TouchdownCommand: (Command, tick, stamp, leg_damping) -> bytes -> Touchdown."""
 
     def __init__(self, run_id: int = 0, controller_id: int = 0):
-        lay = self._lay = _Layout("tslip_vp_msgs/msg/TouchdownCommand", (
-            "header.stamp.sec", "header.stamp.nanosec", "run_id", "controller_id", "tick",
-            "leg_damping") + self.FIELDS)
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/TouchdownCommand",
+                                  ("header.stamp.sec", "header.stamp.nanosec") + Touchdown._fields)
         self._v = lay.template
         self._i = lay.i
+        self._get = operator.itemgetter(*(lay.i[f] for f in Touchdown._fields))
         self.set_ids(run_id, controller_id)
 
     def set_ids(self, run_id: int, controller_id: int):
@@ -157,8 +177,5 @@ class TouchdownWire:
                                                             float(c.theta_vp))
         return self._lay.pack(v)
 
-    def decode(self, data: bytes):
-        v, i = self._lay.unpack(data), self._i
-        c = Command(step=v[i["step"]], theta_td=v[i["theta_td"]], r_vp=v[i["r_vp"]],
-                    theta_vp=v[i["theta_vp"]], vp_frame=v[i["vp_frame"]])
-        return v[i["run_id"]], v[i["controller_id"]], v[i["tick"]], c, v[i["leg_damping"]]
+    def decode(self, data: bytes) -> Touchdown:
+        return Touchdown(*self._get(self._lay.unpack(data)))
