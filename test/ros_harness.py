@@ -127,7 +127,7 @@ class Sim:
 
     def __init__(self, tmp_path, scenario_path, namespace: str, controller: bool = True,
                  plant_params: Optional[dict] = None, controller_params: Optional[dict] = None,
-                 exe=None, monitor: bool = True):
+                 exe=None, monitor: bool = True, streams: bool = True):
         from tslip_vp.ros.launch import executable, params_file_for, ros_args
         from tslip_vp.ros.topics import new_id
         self.tmp = Path(tmp_path)
@@ -149,7 +149,7 @@ class Sim:
         if monitor:
             from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
             self.spin = BackgroundSpin(DOMAIN_ID)
-            self.mon = self.spin.add(EpisodeMonitor("test_monitor", namespace=self.ns, streams=True,
+            self.mon = self.spin.add(EpisodeMonitor("test_monitor", namespace=self.ns, streams=streams,
                                                     run_id=self.run_id,
                                                     context=self.spin.context))
             self.spin.start()

@@ -213,6 +213,9 @@ def test_pacer_counts_overruns_and_restarts_the_schedule():
     assert p.overruns == 1 and p.overrun_max == pytest.approx(0.008)
     assert p.deadline == pytest.approx(10.011)
     assert p.wait(10.0105) == pytest.approx(0.0005)
+    p.started(10.0110)
+    # 4 ticks: their periods plus the overrun's delay
+    assert p.lost == pytest.approx(0.008) and p.span(99.0) == pytest.approx(0.004 + 0.008)
 
 
 def test_latency_histogram_quantiles_within_a_bin_and_bounded_memory():

@@ -1,40 +1,125 @@
-"""Realtime mode over real DDS: wall-clock ticks, the last valid command held."""
+"""Realtime mode over real DDS at 1 kHz: wall-clock ticks, the hold rule, late touch-down
+commands applied during flight; the reported counts checked against a recording of the run.
+
+The run is recorded by the recorder node (the bag holds every command the controller sent,
+every state, step summary and refusal); the test's own monitor takes only the statuses and
+step summaries, so no slow Python reader sits on the 1 kHz streams.
+"""
+import math
+import re
+
 from ros_harness import LEVEL, Sim, scenario
 
+RATE = 1000.0
+HOLD = 0.005
 
-def test_realtime_runs_to_the_end_and_reports_late_and_missed_commands(tmp_path):
-    # 250 Hz: a 4 ms budget per round trip, so the test does not depend on how busy the
-    # two cores are; hold a missing torque for up to 5 ticks
-    path = scenario(tmp_path, "rt", n_steps=4, terrain=LEVEL, sim={"control_rate": 250.0})
-    with Sim(tmp_path, path, "realtime", plant_params={"transport.mode": "realtime",
-                                                       "transport.hold_timeout": 0.02}) as sim:
-        final = sim.wait_final(60)
-        # the final status is published before the plant logs its summary: read the log
-        # once the process has ended
-        rc = sim.wait_exit(sim.plant)
+
+def _record(tmp_path, sim):
+    from tslip_vp.bringup import recorder_command
+    from tslip_vp.ros.launch import NodeProcess
+    from ros_harness import env
+    bag = tmp_path / "rt_bag"
+    cmd = recorder_command(bag, sim.ns, sim.params)
+    log = open(tmp_path / "recorder.log", "w")
+    return bag, NodeProcess("recorder", cmd, env=env(), stdout=log, stderr=log)
+
+
+def _read(bag, ns):
+    from rclpy.serialization import deserialize_message
+    from tslip_vp.bag import open_bag
+    from tslip_vp_msgs.msg import (CommandRefusal, EpisodeStatus, HipTorqueCommand, State,
+                                   StepSummary, TouchdownCommand)
+    types = {"state": State, "hip_torque": HipTorqueCommand, "touchdown": TouchdownCommand,
+             "step_summary": StepSummary, "command_refusals": CommandRefusal,
+             "episode_status": EpisodeStatus}
+    out = {name: [] for name in types}
+    for topic, _, _, data in open_bag(bag).messages():
+        name = topic[len(ns) + 1:]
+        if name in types:
+            out[name].append(deserialize_message(data, types[name]))
+    return out
+
+
+def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tmp_path):
+    path = scenario(tmp_path, "rt", n_steps=6, terrain=LEVEL, sim={"control_rate": RATE})
+    plant = {"transport.mode": "realtime", "transport.hold_timeout": HOLD,
+             # the controller, the recorder and this test's monitor
+             "transport.wait_for": ["state:2", "contact:2", "step_summary:2", "clock:2"]}
+    ctrl = {"transport.wait_for": ["hip_torque:2", "touchdown:2"]}      # the plant, the recorder
+    with Sim(tmp_path, path, "rt", plant_params=plant, controller_params=ctrl,
+             streams=False) as sim:
+        bag, rec = _record(tmp_path, sim)
+        try:
+            final = sim.wait_final(120)
+            rc = sim.wait_exit(sim.plant)
+            assert rec.wait(60) == 0, (tmp_path / "recorder.log").read_text()
+        finally:
+            rec.stop()
         log = sim.log("plant")
-        assert final.mode == "realtime" and final.final
-        print(f"realtime: {final.status}, {final.ticks} ticks, {final.hip_torques_late} late, "
-              f"{final.hip_torques_missing} missing, {final.commands_refused} refused")
-        # the end of the episode: its n_steps, unless commands were missed so badly (a
-        # starved machine) that the robot fell, which realtime mode must then report
-        if final.status != "completed":
-            assert final.status == "fall" and final.hip_torques_missing > 0, (final.reason, log)
-            assert rc == 1
-        else:
-            assert final.steps == 4
-            assert rc == 0
-        # one wall-clock tick per control period: the run took about its simulated time
-        assert final.wall_time >= 0.8 * final.sim_time
-        assert abs(final.ticks / 250.0 - final.sim_time) < 1e-9
-        # the counts are reported and add up
-        assert final.commands_received > 0
-        assert final.hip_torques_missing <= final.ticks
-        assert final.hip_torques_late <= final.commands_received
-        assert (f"hip torques: {final.hip_torques_late} late, {final.hip_torques_missing} missing"
-                in log)
-        assert "latency p50" in log
-        # states still one per tick, in order
-        mon = sim.mon
-        assert mon.wait_for(lambda: len(mon.states) == final.ticks + 1, 10)
-        assert [s.tick for s in mon.states] == list(range(final.ticks + 1))
+    print(f"realtime 1 kHz: {final.status}, {final.ticks} ticks in {final.wall_time:.2f} s; hip "
+          f"{final.hip_torques_late} late, {final.hip_torques_missing} missing; touch-downs "
+          f"{final.touchdowns_too_late} too late, {final.touchdowns_missing} missing; "
+          f"{final.overruns} overruns (max {1e3 * final.overrun_max:.1f} ms); latency p50 "
+          f"{1e3 * final.latency_p50:.3f} ms, max {1e3 * final.latency_max:.2f} ms")
+    # no pass on a fall: realtime at 1 kHz must hold the gait
+    assert (final.status, final.steps, rc) == ("completed", 6, 0), (final.reason, log)
+    assert final.mode == "realtime" and final.final
+    n = final.ticks
+    assert abs(n / RATE - final.sim_time) < 1e-9
+    # one tick per period, never faster; slower only by the delays of the overruns it reports
+    lost = float(re.search(r"overruns: \d+ \(max [0-9.]+ ms, ([0-9.]+) s lost in all\)",
+                           log).group(1))
+    assert final.overruns * 1.0 / RATE <= lost <= final.overruns * final.overrun_max + 1e-3
+    assert n / RATE <= final.wall_time <= (n + 1) / RATE + lost + 1e-3, \
+        "the paced ticks took longer than their periods and the reported overruns"
+    assert 0 < final.latency_p50 <= final.latency_p99 <= final.latency_max
+    assert (f"hip torques: {final.hip_torques_late} late, {final.hip_torques_missing} missing"
+            in log) and "latency p50" in log
+
+    got = _read(bag, sim.ns)
+    states = {m.tick: m for m in got["state"]}
+    assert sorted(states) == list(range(n + 1)), "the recording misses states"
+    hip = {m.tick: m.torque for m in got["hip_torque"]}
+    assert sorted(hip) == list(range(n + 1))         # the controller answered every state
+    tds = {m.step: m for m in got["touchdown"]}
+    summaries = {m.step: m for m in got["step_summary"]}
+    assert sorted(summaries) == list(range(6))
+
+    # hip torques: each tick is integrated with its own command or a missing one; every
+    # command received was on time (used for its tick) or late
+    on_time = n - final.hip_torques_missing
+    hip_received = on_time + final.hip_torques_late
+    assert final.hip_torques_late <= final.hip_torques_missing
+    assert n - 1 <= hip_received <= n   # the answer to state n comes after the end, and the
+    #                                     one to state n-1 too if it was late
+    # the torque integrated over each stance tick (State k+1 in stance reports it): its own
+    # command, or the held one (the newest of the last hold_timeout), or zero
+    hold = int(round(HOLD * RATE))
+    not_own = 0
+    for k in range(n):
+        a, b = states[k], states[k + 1]
+        if not (a.phase == b.phase == 1 and a.step == b.step):
+            continue
+        tau = b.hip_torque
+        if tau == hip[k]:
+            continue
+        not_own += 1
+        assert tau == 0.0 or any(tau == hip[j] for j in range(max(0, k - hold), k)), \
+            f"tick {k}: integrated torque {tau} is neither its command nor a held one"
+    assert not_own <= final.hip_torques_missing
+
+    # touch-downs: a step flies on its own command, or on the previous step's held one
+    held = 0
+    for i in range(6):
+        own = tds[i].theta_td
+        used = summaries[i].theta_td
+        if used != own:
+            held += 1
+            assert i > 0 and used == summaries[i - 1].theta_td, (i, used, own)
+    assert final.touchdowns_missing == held
+    too_late = [r for r in got["command_refusals"] if r.cause == r.TOO_LATE]
+    assert final.touchdowns_too_late == len(too_late) <= held
+    # every command the plant counted: the hip torques above and the touch-down commands of
+    # the 6 steps (the one for the apex that ended the run came after the end)
+    assert final.commands_received == hip_received + 6
+    assert math.isfinite(final.latency_max)
