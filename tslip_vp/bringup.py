@@ -117,22 +117,32 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     keep = (lease.fd,) if lease is not None else ()
     os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE")
                        if k in env})
-    from .analysis.table import header, row, write_csv
+    from .analysis.table import CsvRows, header, row
     from .ros import topics as T
     from .ros.common import StopFlag, init_rclpy, shutdown_rclpy
     from .ros.convert import summary_to_result
     from .ros.launch import (NodeProcess, OwnedTmpDir, executable, normalize_namespace,
                              params_file_for, ros_args, stop_all)
     from .ros.monitor import EpisodeMonitor
+    from .ros.realtime import realtime_text
     from rclpy.executors import SingleThreadedExecutor
 
     ns = normalize_namespace(namespace)
     stop = StopFlag()
-    results = []
+    # constant memory however long the run: the rows are printed and written as they come
+    last = {"step": None}
+    try:
+        csv_rows = CsvRows(csv) if csv else None
+    except OSError as e:
+        print(f"bringup: cannot write the per-step table --csv {csv}: {e.strerror}",
+              file=sys.stderr)
+        return 2
 
     def on_summary(msg):
         r = summary_to_result(msg)
-        results.append(r)
+        last["step"] = r.step
+        if csv_rows is not None:
+            csv_rows.write(r)
         if r.step % every == 0 or not r.valid:
             out.write(row(r) + "\n")
             out.flush()
@@ -146,7 +156,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     # one identity for the run, given to every node it starts before any discovery: the
     # controller answers only this plant, this process shows only this run's messages
     run_id = T.new_id()
-    monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary, run_id=run_id)
+    monitor = EpisodeMonitor("bringup", namespace=ns, on_summary=on_summary, run_id=run_id,
+                             keep=False)
     executor = SingleThreadedExecutor()
     executor.add_node(monitor)
     code = 2
@@ -224,7 +235,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                     break
             if recorder is not None and recorder_lost is None and recorder.poll() is not None:
                 recorder_lost = _exit_text(recorder.returncode)
-                if not (results or any(s.status != "starting" for s in monitor.statuses)):
+                if last["step"] is None and not monitor.running:
                     # before tick 0 (it refused the bag, or failed to start): nothing to save
                     print(f"bringup: the recorder {recorder_lost} before the run started"
                           f"{_last_line(child_log, 'recorder: ')}: stopping", file=sys.stderr)
@@ -232,7 +243,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                     break
                 # RECORDING.md: the run goes on unrecorded; the bag is repaired at the end
                 print(f"bringup: the recorder {recorder_lost} after step "
-                      f"{results[-1].step if results else 0}: the run goes on unrecorded; "
+                      f"{last['step'] or 0}: the run goes on unrecorded; "
                       "its bag is repaired at the end", file=sys.stderr, flush=True)
             if timeout is not None and now - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
@@ -273,10 +284,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
                   f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
                   f"{final.wall_time:.2f} s ({final.mode}); commands: {final.commands_refused} "
-                  f"refused, {final.commands_foreign} of strangers refused; hip torques: "
-                  f"{final.hip_torques_late} late, {final.hip_torques_missing} missing; "
-                  f"touch-downs: {final.touchdowns_too_late} too late, "
-                  f"{final.touchdowns_missing} missing",
+                  f"refused, {final.commands_foreign} of strangers refused; "
+                  f"{realtime_text(final)}",
                   file=out, flush=True)
         elif rc is not None and rc < 0:
             print(f"\nbringup: the plant was killed by {signal.Signals(-rc).name}, without a "
@@ -284,14 +293,16 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         else:
             print(f"\nbringup: the plant exited with status {rc} without a final status",
                   file=out, flush=True)
-        if csv:
-            write_csv(results, csv)
+        if csv_rows is not None:
+            csv_rows.close()
             print(f"per-step table written to {csv}", file=out)
         if recorder is not None:
             ok = _finish_bag(record, recorder_lost, final, gif, out)
             code = code if ok else 2
         return code
     finally:
+        if csv_rows is not None:
+            csv_rows.close()
         stop_all(procs, grace=3.0)
         if child_out is not None:
             child_out.close()

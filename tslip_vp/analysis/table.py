@@ -60,8 +60,28 @@ def print_table(results: Iterable[StepResult], out: TextIO, every: int = 1) -> L
 
 
 def write_csv(results: Iterable[StepResult], path) -> None:
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=FIELDS)
-        w.writeheader()
+    with CsvRows(path) as rows:
         for r in results:
-            w.writerow(r.as_dict())
+            rows.write(r)
+
+
+class CsvRows:
+    """The per-step CSV written row by row as the steps come (flushed: a crash keeps them)."""
+
+    def __init__(self, path):
+        self._f = open(path, "w", newline="")
+        self._w = csv.DictWriter(self._f, fieldnames=FIELDS)
+        self._w.writeheader()
+
+    def write(self, r: StepResult):
+        self._w.writerow(r.as_dict())
+        self._f.flush()
+
+    def close(self):
+        self._f.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -27,12 +27,18 @@ KEEP_ALL_LATCHED = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=Reliab
 class EpisodeMonitor(Node):
     def __init__(self, name: str = "monitor", namespace: str = "", streams: bool = False,
                  on_summary: Optional[Callable[[StepSummary], None]] = None, run_id: int = 0,
-                 **kw):
+                 keep: bool = True, **kw):
+        """keep=False: the step summaries and statuses are not kept in lists (a long run in
+        constant memory; on_summary sees each summary, `status` is the latest status)."""
         super().__init__(name, namespace=namespace or None, **kw)
         self.run_id = run_id           # 0: every run's messages
         self.foreign = 0
+        self.keep = keep
         self.summaries: List[StepSummary] = []
         self.statuses: List[EpisodeStatus] = []
+        self.status: Optional[EpisodeStatus] = None
+        self.running = False                     # a status other than STARTING was seen
+        self._bound = False                      # a status naming a bound controller was seen
         self.states: List[State] = []
         self.contacts: List[ContactEvent] = []
         self.refusals: List[CommandRefusal] = []
@@ -71,7 +77,8 @@ class EpisodeMonitor(Node):
         if self._theirs(msg):
             return
         with self.cond:
-            self.summaries.append(msg)
+            if self.keep:
+                self.summaries.append(msg)
             self.cond.notify_all()
         if self.on_summary is not None:
             self.on_summary(msg)
@@ -80,7 +87,11 @@ class EpisodeMonitor(Node):
         if self._theirs(msg):
             return
         with self.cond:
-            self.statuses.append(msg)
+            if self.keep:
+                self.statuses.append(msg)
+            self.status = msg
+            self.running = self.running or msg.code != EpisodeStatus.STARTING
+            self._bound = self._bound or msg.controller_id != 0
             if msg.final:
                 self.final = msg
             self.cond.notify_all()
@@ -88,7 +99,7 @@ class EpisodeMonitor(Node):
     def bound(self) -> bool:
         """The plant has bound a controller (its episode has begun)."""
         with self.cond:
-            return any(s.controller_id for s in self.statuses[-3:])
+            return self._bound
 
     def plant_matched(self) -> bool:
         """The plant's step_summary and episode_status publishers are discovered."""

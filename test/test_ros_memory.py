@@ -1,0 +1,81 @@
+"""Memory stays flat over a long run: the resident memory of bringup, the plant and the
+controller grows by at most 1 MB each over 100,000 ticks (after a warm-up), with bringup
+writing its per-step table as it goes."""
+import dataclasses
+import math
+import subprocess
+import sys
+import time
+
+from ros_harness import DOMAIN_ID, LEVEL, children_of, env, scenario, unique_ns
+
+WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled)
+SPAN = 100_000            # ticks between the readings
+LIMIT_KB = 1024
+
+
+def _rss_kb(pid: int) -> int:
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    raise AssertionError(f"no VmRSS for {pid}")
+
+
+def _role(pid: int) -> str:
+    with open(f"/proc/{pid}/cmdline", "rb") as f:
+        args = f.read().split(b"\0")
+    for name in ("plant", "controller"):
+        if any(a.endswith(name.encode()) or a.endswith(f"{name}_node".encode()) for a in args):
+            return name
+    return ""
+
+
+def test_rss_of_bringup_plant_and_controller_is_flat_over_100k_ticks(tmp_path):
+    from tslip_vp.config import load_scenario
+    from tslip_vp.core.engine import Engine
+    from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
+    path = scenario(tmp_path, "long", n_steps=10, terrain=LEVEL)
+    eng = Engine(load_scenario(path))
+    eng.run()
+    per_step = eng.summary.ticks / eng.summary.steps
+    n_steps = int(math.ceil((WARM_UP + SPAN) / per_step)) + 5
+    path = scenario(tmp_path, "long", n_steps=n_steps, terrain=LEVEL)
+    ns = unique_ns("rss")
+    spin = BackgroundSpin(DOMAIN_ID)
+    mon = spin.add(EpisodeMonitor("rss_monitor", namespace=ns, context=spin.context))
+    spin.start()
+    table = tmp_path / "steps.csv"
+    p = subprocess.Popen([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--namespace",
+                          ns, "--quiet", "--csv", str(table)], env=env(), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        readings = []
+        for threshold in (WARM_UP, WARM_UP + SPAN):
+            # the latched status comes once per step: read the memory as soon as it passes
+            assert mon.wait_for(lambda: mon.statuses and mon.statuses[-1].ticks >= threshold
+                                or mon.final is not None, 900), "the run did not get there"
+            assert mon.final is None, f"the run ended early: {mon.final.status} {mon.final.reason}"
+            ticks = mon.statuses[-1].ticks
+            pids = {_role(k): k for k in children_of(p.pid)}
+            pids["bringup"] = p.pid
+            assert {"plant", "controller", "bringup"} <= set(pids), pids
+            readings.append((ticks, {n: _rss_kb(pids[n]) for n in ("bringup", "plant",
+                                                                   "controller")}))
+        out, err = p.communicate(timeout=300)
+        assert p.returncode == 0, out[-2000:] + err[-2000:]
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+        spin.close()
+    # the table, written row by row, has every step
+    rows = table.read_text().splitlines()
+    assert [int(r.split(",")[0]) for r in rows[1:]] == list(range(n_steps))
+    (t0, a), (t1, b) = readings
+    growth = {n: b[n] - a[n] for n in a}
+    print(f"RSS from tick {t0} to {t1}: " + ", ".join(
+        f"{n} {a[n] / 1024:.1f} -> {b[n] / 1024:.1f} MB ({growth[n]:+d} kB)" for n in a))
+    assert t1 - t0 >= SPAN - 2 * per_step
+    for n, g in growth.items():
+        assert g <= LIMIT_KB, f"{n}: resident memory grew by {g} kB over {t1 - t0} ticks"
