@@ -2,14 +2,15 @@
 extra busy core.
 
     ./tslip-vp exec python bench/bench_realtime.py [--sim-time 60] [--idle 1] [--busy 10]
-                                                   [--prefix "chrt -f 10"]
+                                                   [--prefix "chrt -f 10"] [--record]
 
 Each run starts the plant and controller node processes in realtime mode on the default
 scenario (1 kHz), for as many steps as take about --sim-time seconds of simulated time
 (from the in-process engine's step time), and reads the figures from the plant's final
 EpisodeStatus. A "busy" run also keeps one extra process spinning on a core for the whole
 run. --prefix puts a command before each node's (a scheduling priority, e.g.
-"chrt -f 10" or "nice -n -10"; needs the right to use it).
+"chrt -f 10" or "nice -n -10"; needs the right to use it). --record runs the recorder
+node beside them (every topic to a bag, as `./tslip-vp run --record` does).
 
 Targets (issue 11), idle: <= 0.1 % late hip torques, no touch-down command too late to
 apply, no fall; with one busy core: no fall in >= 9 of 10 runs.
@@ -42,17 +43,29 @@ def steps_for(sc, sim_time: float) -> int:
     return max(1, int(math.ceil(sim_time / per_step)))
 
 
+BUSY = ("import ctypes\n"
+        "ctypes.CDLL(None).prctl(1, 9)   # PR_SET_PDEATHSIG: SIGKILL when this bench dies\n"
+        "while True:\n    pass\n")
+
+
 def busy_process():
-    """One process that keeps a core busy until it is stopped (by its PID)."""
-    return subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    """One process that keeps a core busy until it is stopped (by its PID, or with the bench)."""
+    return subprocess.Popen([sys.executable, "-c", BUSY])
 
 
-def one_run(path, tmp, env, busy: bool, prefix):
+def one_run(path, tmp, env, busy: bool, prefix, record: bool):
     from bench_dds import run_pair
     hog = busy_process() if busy else None
+    plant, ctrl, extra = {"transport.mode": "realtime"}, {}, []
+    if record:     # the recorder node on every topic of the run, as bringup --record starts it
+        from tslip_vp.bringup import recorder_command
+        bag = Path(tempfile.mkdtemp(prefix="bag_", dir=tmp)) / "rt"
+        extra = [("recorder", recorder_command(bag, "", path))]
+        plant["transport.wait_for"] = ["state:2", "contact:2", "step_summary:2", "clock:2"]
+        ctrl["transport.wait_for"] = ["hip_torque:2", "touchdown:2"]
     try:
-        f, cpu = run_pair(path, tmp, env, plant={"transport.mode": "realtime"},
-                          timeout=3600.0, prefix=prefix)
+        f, cpu = run_pair(path, tmp, env, plant=plant, controller=ctrl, timeout=3600.0,
+                          prefix=prefix, extra=extra)
     finally:
         if hog is not None:
             hog.kill()
@@ -85,6 +98,7 @@ def main():
     ap.add_argument("--idle", type=int, default=1, help="runs without an extra load")
     ap.add_argument("--busy", type=int, default=10, help="runs with one extra busy core")
     ap.add_argument("--prefix", default="", help="command before each node's, e.g. 'chrt -f 10'")
+    ap.add_argument("--record", action="store_true", help="record every run (the recorder node)")
     args = ap.parse_args()
 
     from tslip_vp.config import load_scenario, write_scenario
@@ -102,7 +116,8 @@ def main():
     prefix = shlex.split(args.prefix)
     print(f"realtime at {sc.sim.control_rate:.0f} Hz, default scenario, {n} steps "
           f"(~{args.sim_time:.0f} s simulated); {os.cpu_count()} cores"
-          f"{'; nodes started with ' + args.prefix if prefix else ''}", flush=True)
+          f"{'; nodes started with ' + args.prefix if prefix else ''}"
+          f"{'; recorded' if args.record else ''}", flush=True)
     results = {"idle": [], "busy": []}
     for kind, count in (("idle", args.idle), ("busy", args.busy)):
         if not count:
@@ -110,7 +125,7 @@ def main():
         print(f"\n{kind}{' (one extra busy core)' if kind == 'busy' else ''}:\n{HEAD}", flush=True)
         for _ in range(count):
             load = os.getloadavg()[0]
-            r = one_run(path, tmp, env, kind == "busy", prefix)
+            r = one_run(path, tmp, env, kind == "busy", prefix, args.record)
             results[kind].append(r)
             print(ROW.format(**r) + f"   (load {load:.2f})", flush=True)
     print()
