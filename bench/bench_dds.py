@@ -77,8 +77,12 @@ class Spinner:
             from tslip_vp.ros.takeloop import TakeLoop
             self.loop = TakeLoop(node)
         else:
-            from tslip_vp.ros.common import make_executor
-            self.ex = make_executor(args.executor)
+            if args.executor == "events":
+                from rclpy.experimental import EventsExecutor
+                self.ex = EventsExecutor()
+            else:
+                from rclpy.executors import SingleThreadedExecutor
+                self.ex = SingleThreadedExecutor()
             self.ex.add_node(node)
 
     def subscribe(self, msg_type, topic, callback, qos, raw):

@@ -66,13 +66,13 @@ def test_bringup_stops_cleanly_on_ctrl_c_without_orphans(tmp_path):
 def test_bringup_stops_the_plant_when_the_controller_fails_to_start(tmp_path):
     # a controller-only setting the scenario loader does not check: the controller node does
     path = scenario(tmp_path, "badctrl", n_steps=3, terrain=LEVEL,
-                    extra_controller={"transport": {"executor": "bogus"}})
+                    extra_controller={"transport": {"plant_timeout": -1.0}})
     t0 = time.monotonic()
     p = _bringup([str(path), "--namespace", unique_ns("bring_bad"), "--quiet"])
     out, err = p.communicate(timeout=60)
     assert p.returncode == 2, (out, err)
     assert "the controller exited with status 2" in err
-    assert "'transport.executor'" in err            # its own message, shown despite --quiet
+    assert "'transport.plant_timeout'" in err       # its own message, shown despite --quiet
     # the plant's final status (interrupted), unless it was stopped before this process
     # and the plant had even discovered each other
     assert "interrupted" in out or "without a final status" in out

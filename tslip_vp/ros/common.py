@@ -1,4 +1,4 @@
-"""What the plant and controller nodes share: parameters, executor, signals, logging."""
+"""What the plant and controller nodes share: parameters, signals, process life, logging."""
 from __future__ import annotations
 
 import os
@@ -106,16 +106,6 @@ def describe_error(e: Exception, group: str) -> str:
         return f"invalid parameter in '{group}': {msg}"
     return f"invalid parameter: {msg}"
 
-
-def make_executor(kind: str):
-    """'events' (rclpy's EventsExecutor: about 1.6x the round trips) or 'single'."""
-    if kind == "events":
-        from rclpy.experimental import EventsExecutor
-        return EventsExecutor()
-    if kind == "single":
-        from rclpy.executors import SingleThreadedExecutor
-        return SingleThreadedExecutor()
-    raise ParameterError(f"parameter 'transport.executor' = {kind!r} is not one of ['events', 'single']")
 
 
 class StopFlag:
