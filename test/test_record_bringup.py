@@ -25,7 +25,8 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
                         str(bag), "--namespace", "/rec_bringup", "--quiet"],
                        capture_output=True, text=True, timeout=180, env=H.dds_env())
     assert p.returncode == 0, p.stdout + p.stderr
-    assert not keep_last_writers(), "the node suite's stream writers must be KEEP_ALL"
+    # KEEP_LAST writers (no reader can stall the run), lossless by the recorder's progress
+    assert keep_last_writers() == ["STREAM_QOS", "COMMAND_QOS", "CLOCK_QOS"]
     lost = recorder_losses(bag)
     assert not lost, lost
     got, types = H.read_rosbags(bag)                 # every message deserialized

@@ -21,7 +21,9 @@ The nodes die with bringup however it dies (a parent-death signal, see
 ros/common.py die_with_parent); a temporary folder a killed bringup left behind
 is removed by the next one.
 
-Exit status: the plant's: 0 completed, 1 fall or damping limit, 2 error.
+Exit status: the plant's: 0 completed, 1 fall or damping limit, 2 error; with --record
+also 2 when BAG cannot be a new bag (checked before any node starts) or when the
+recording is not the whole run (the recorder died: RECORDING.md, "A recorder that dies").
 """
 from __future__ import annotations
 
@@ -184,6 +186,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                                    pass_fds=keep)
             procs.append(recorder)
             wait_for = list(RECORDER_PLANT_WAIT)
+            pp["transport.expect_recorder"] = True     # its flow control (RECORDING.md)
             cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
         pp["transport.wait_for"] = wait_for
         params_file = params_file_for(scenario, tmp.name, ns, plant=pp, controller=cp)

@@ -107,6 +107,7 @@ class BagWriter:
         self._schemas = {}   # type name -> schema id
         self._start = self._end = None
         self._chunk_start = None  # log time of the first message in the open chunk
+        self.flushed_count = 0    # messages handed to the OS by the last flush
         self._closed = False
         try:
             self.directory.mkdir(parents=True, exist_ok=True)
@@ -182,6 +183,7 @@ class BagWriter:
         self._mcap.flush()  # finishes the chunk and its message indexes, flushes the stream
         self._sync()
         self._chunk_start = None
+        self.flushed_count = self.message_count
         # after the data: metadata.yaml never claims more than the file holds
         write_metadata_yaml(self.directory, self._metadata(), self._fsync)
 
@@ -192,6 +194,7 @@ class BagWriter:
             self._write_rosbag2_record()
             self._mcap.finish()  # last chunk, summary, footer
             self._sync()
+            self.flushed_count = self.message_count
         finally:
             self._file.close()
             self._closed = True

@@ -159,8 +159,11 @@ class MarkersNode:
         keep_all = QoSProfile(history=HistoryPolicy.KEEP_ALL, depth=1,
                               reliability=ReliabilityPolicy.RELIABLE,
                               durability=DurabilityPolicy.VOLATILE)
-        # KEEP_ALL: a recorder that falls behind makes this node wait, it loses nothing
-        self.pub = node.create_publisher(MarkerArray, "markers", keep_all)
+        # KEEP_LAST, deep (about a minute at 30 Hz): a recorder that stops taking (or
+        # dies) cannot stall this node; one that keeps up with the plant loses nothing
+        self.pub = node.create_publisher(MarkerArray, "markers", QoSProfile(
+            history=HistoryPolicy.KEEP_LAST, depth=2000, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.VOLATILE))
         self._stamp = stamp_reader(State)
         self._queue = collections.deque()   # due states waiting for their step's command
         self.hold_ns = int(hold * 1e9)

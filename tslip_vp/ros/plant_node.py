@@ -32,6 +32,14 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.max_ahead          [ticks] a command for a tick beyond the plant's tick + this is
                                refused (TOO_FAR_AHEAD): the buffer of future commands is bounded
                                (default 100)
+  transport.history_depth      samples the stream writers (state, contact, clock, refusals) keep
+                               for a reader that is behind (KEEP_LAST; default 5000)
+  transport.expect_recorder    lockstep: keep within transport.recorder_window ticks of the
+                               run's recorder's progress (recorder_progress; bringup --record
+                               sets it; default false). Realtime never waits for it.
+  transport.recorder_window    [ticks] how far State may run ahead of it (default 1000)
+  transport.recorder_timeout   [s] no progress this long: the recorder is lost, said in the log
+                               and in a status, and the run goes on unrecorded (default 2.0)
 
 Run identity (CONTRACT.md): the plant binds to the controller whose valid touch-down
 command for tick 0 of this run arrives first; every other command (another run_id or
@@ -67,7 +75,7 @@ from ..core.params import ParameterError
 from . import topics as T
 from . import cdr
 from .realtime import Pacer, RealtimeRules, realtime_text
-from .takeloop import TakeLoop, publish_waiting
+from .takeloop import RecorderGate, TakeLoop, publish_waiting
 from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, exit_now,
                      init_rclpy, locate_parameter_error, param_values,
                      plant_defaults, shared_defaults, shutdown_rclpy)
@@ -85,6 +93,10 @@ TRANSPORT_DEFAULTS = {
     "transport.wait_for": [T.STATE, T.CONTACT],
     "transport.run_id": 0,
     "transport.max_ahead": 100,
+    "transport.history_depth": T.HISTORY_DEPTH,
+    "transport.expect_recorder": False,
+    "transport.recorder_window": 1000,
+    "transport.recorder_timeout": 2.0,
 }
 FINAL_CAUSES = {"completed": EpisodeStatus.CAUSE_COMPLETED, "fall": EpisodeStatus.CAUSE_FALL,
                 "damping_limit": EpisodeStatus.CAUSE_DAMPING_LIMIT}
@@ -115,12 +127,22 @@ def check_transport(t: Dict[str, object]) -> None:
         raise ParameterError(f"parameter 'transport.mode' = {t['transport.mode']!r} "
                              "is not one of ['lockstep', 'realtime']")
     for n in ("transport.command_timeout", "transport.wait_log", "transport.discovery_timeout",
-              "transport.hold_timeout"):
+              "transport.hold_timeout", "transport.recorder_timeout"):
         v = t[n]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or v != v \
                 or v == float("inf"):
             raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
     parse_wait_for(t["transport.wait_for"])
+    depth, window = t["transport.history_depth"], t["transport.recorder_window"]
+    for n, v in (("transport.history_depth", depth), ("transport.recorder_window", window)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise ParameterError(f"parameter '{n}' = {v!r} must be an integer >= 1")
+    if window * 2 > depth:   # the unacknowledged samples of a recorder that keeps up
+        raise ParameterError(f"parameter 'transport.recorder_window' = {window} must be at most "
+                             f"half of transport.history_depth = {depth}")
+    if not isinstance(t["transport.expect_recorder"], bool):
+        raise ParameterError(f"parameter 'transport.expect_recorder' = "
+                             f"{t['transport.expect_recorder']!r} must be true or false")
     rid = t["transport.run_id"]
     if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
         raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
@@ -186,17 +208,25 @@ class PlantNode(Node):
         self.mode = self.transport["transport.mode"]
         self.rate = self.scenario.sim.control_rate
 
-        self.pub_clock = self.create_publisher(Clock, T.CLOCK, T.CLOCK_QOS)
-        self.pub_state = self.create_publisher(State, T.STATE, T.STREAM_QOS)
-        self.pub_contact = self.create_publisher(ContactEvent, T.CONTACT, T.STREAM_QOS)
+        stream = T.stream_qos(self.transport["transport.history_depth"])
+        self.pub_clock = self.create_publisher(Clock, T.CLOCK, stream)
+        self.pub_state = self.create_publisher(State, T.STATE, stream)
+        self.pub_contact = self.create_publisher(ContactEvent, T.CONTACT, stream)
         self.pub_summary = self.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
         self.pub_status = self.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
-        self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, T.REFUSAL_QOS)
+        self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, stream)
         self.loop = TakeLoop(self)
         self.sub_hip = self.loop.subscribe(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS,
                                            self._on_hip, raw=True)
         self.sub_td = self.loop.subscribe(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS,
                                           self._on_touchdown, raw=True)
+        self.recorder_gate = None
+        if self.transport["transport.expect_recorder"] and self.mode == "lockstep":
+            self.recorder_gate = RecorderGate(
+                self.loop, T.RECORDER_PROGRESS, lambda: self.run_id,
+                self.transport["transport.recorder_window"],
+                self.transport["transport.recorder_timeout"], self._recorder_lost,
+                self._recorder_news, self._recorder_wait, self.transport["transport.wait_log"])
         # the codec follows the installed .msg files and must match the type support in use
         cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.sub_hip, self.sub_td])
         self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
@@ -392,6 +422,8 @@ class PlantNode(Node):
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
                 apex = True
+        if self.recorder_gate is not None:
+            self.recorder_gate.wait(p.k)   # the run's recorder stays lossless
         publish_waiting(self.pub_clock, self._clock_wire.encode(p.k))
         publish_waiting(self.pub_state, self._state_wire.encode(p.observation(), p.k))
         self._tick_wall = time.monotonic()
@@ -405,6 +437,18 @@ class PlantNode(Node):
             self.finish("completed", "")
         elif apex:                     # the latched status stays current: once per step
             self._publish_status("running", "")
+
+    def _recorder_lost(self, sentence: str):
+        self.get_logger().warning(sentence)
+        self._publish_status("running", sentence)
+
+    def _recorder_news(self, sentence: str):
+        self.get_logger().info(sentence)
+        self._publish_status("running", sentence)
+
+    def _recorder_wait(self, sentence: str):
+        self.get_logger().warning(sentence)
+        self._publish_status("waiting", sentence)
 
     # -- commands -------------------------------------------------------------------
     def _refuse(self, command: int, cause: int, tick: int, step: int, reason, controller_id: int):

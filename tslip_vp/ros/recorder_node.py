@@ -45,6 +45,13 @@ It stops, closes the bag and exits 0
   most 2 s), so what the nodes published just before is not cut off.
 Before closing it takes whatever is still queued.
 
+Flow control (CONTRACT.md, "Flow control"): it publishes tslip_vp_msgs/RecorderProgress on
+`recorder_progress` in its namespace (the highest State tick of its run written, messages
+written and flushed) every 50 ticks written and at least every 0.1 s; a plant that
+expects a recorder keeps within its window of that progress. Its run is parameter
+`run_id`, else the run of the first State it writes. It does not record that topic
+(its own, nor another recorder's).
+
 It checks its own work: gaps in each publisher's sequence numbers (a KEEP_LAST
 writer that overwrote samples the recorder had not acknowledged, or samples
 published before it matched) are counted, reported in its last line ("LOST n
@@ -75,6 +82,9 @@ KNOWN_TYPES = {   # the contract topics (msg_defs/tslip_vp_msgs/CONTRACT.md), re
 LATCHED = ("step_summary", "episode_status")
 IGNORED = ("/rosout", "/parameter_events")
 EPISODE_STATUS_TYPE = "tslip_vp_msgs/msg/EpisodeStatus"
+STATE_TYPE = "tslip_vp_msgs/msg/State"
+PROGRESS_EVERY = 50        # ticks: progress is published at least this often while states come
+PROGRESS_PERIOD = 0.1      # s: and at least this often (RecorderProgress.msg)
 INFINITE_NS = 9223372036854775807
 
 
@@ -148,6 +158,18 @@ def _stamp_in_sequence():
     return read
 
 
+def state_ids_reader():
+    """A function State CDR bytes -> (run_id, tick)."""
+    from .cdr import codec
+    c = codec(STATE_TYPE)
+    i_run, i_tick = c.index("run_id"), c.index("tick")
+
+    def read(data):
+        v = c.unpack(data)
+        return v[i_run], v[i_tick]
+    return read
+
+
 # -- QoS as rosbag2 records it --------------------------------------------------------
 def _duration(d) -> dict:
     ns = d.nanoseconds
@@ -214,7 +236,7 @@ class Recorder:
                  flush_interval: float = 0.5, wall_flush_interval: float = 1.0,
                  compression: str = "zstd", provenance: Optional[dict] = None,
                  stop_at_episode_end: bool = True, stop_when_publishers_gone: bool = True,
-                 end_grace: float = 5.0, fsync: bool = False):
+                 end_grace: float = 5.0, fsync: bool = False, run_id: int = 0):
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from ..bag import BagWriter
         from .takeloop import TakeLoop
@@ -240,6 +262,17 @@ class Recorder:
         self._episode_ended = False
         self._last_message_wall = time.monotonic()
         self.stop_reason = ""
+        # flow control: the progress of this run's states, published for the plant
+        from tslip_vp_msgs.msg import RecorderProgress
+        from .topics import PROGRESS_QOS, RECORDER_PROGRESS
+        self.run_id = int(run_id)
+        self.tick = -1                       # highest State tick of the run written
+        self._progress_topic = self._resolve(RECORDER_PROGRESS)
+        self._progress = RecorderProgress()
+        self._progress_pub = node.create_publisher(RecorderProgress, self._progress_topic,
+                                                   PROGRESS_QOS)
+        self._progress_tick, self._progress_wall = -1, 0.0
+        self._state_ids = state_ids_reader()
         for entry in topics:
             name, _, type_name = entry.partition("=")
             name = self._resolve(name.strip())
@@ -257,7 +290,7 @@ class Recorder:
         return f"{self.namespace}/{name}"
 
     def _in_namespace(self, name: str) -> bool:
-        if name in IGNORED or "/_" in name:
+        if name in IGNORED or "/_" in name or name == self._progress_topic:
             return False
         return name.startswith(self.namespace + "/")
 
@@ -272,7 +305,8 @@ class Recorder:
         qos = self._qos(self._transient if latched else self._volatile)
         entry = {"type": type_name, "stamp": stamp_reader(msg_type), "added": False,
                  "is_status": type_name == EPISODE_STATUS_TYPE, "msg_type": msg_type,
-                 "latched": latched}
+                 "latched": latched,
+                 "is_state": type_name == STATE_TYPE and topic == self._resolve("state")}
         entry["sub"] = self.loop.subscribe(msg_type, topic, qos,
                                            lambda data, info, t=topic: self._on_message(t, data, info))
         self._subs[topic] = entry
@@ -325,11 +359,35 @@ class Recorder:
         self._check_sequence(t, info.get("publication_sequence_number"))
         self._written_since_flush += 1
         self._last_message_wall = time.monotonic()
+        if t["is_state"]:
+            self._on_state(data)
         if t["is_status"] and self.stop_at_episode_end and not self._episode_ended:
             from rclpy.serialization import deserialize_message
             if deserialize_message(bytes(data), t["msg_type"]).final:
                 self._episode_ended = True
                 self.log.info(f"episode ended ({topic}); recording what is still in flight")
+
+    def _on_state(self, data):
+        try:
+            run_id, tick = self._state_ids(data)
+        except Exception:      # not this contract's State layout: no progress from it
+            return
+        if not self.run_id:
+            self.run_id = run_id
+        if run_id == self.run_id and tick > self.tick:
+            self.tick = tick
+            if tick - self._progress_tick >= PROGRESS_EVERY:
+                self.publish_progress()
+
+    def publish_progress(self, final: bool = False):
+        """RecorderProgress: what is written (and flushed) of this run."""
+        m = self._progress
+        m.header.stamp = self.node.get_clock().now().to_msg()
+        m.run_id, m.tick = self.run_id, max(self.tick, 0)
+        m.messages, m.messages_flushed = self.writer.message_count, self.writer.flushed_count
+        m.final = final
+        self._progress_pub.publish(m)
+        self._progress_tick, self._progress_wall = self.tick, time.monotonic()
 
     @staticmethod
     def _check_sequence(t, seq):
@@ -416,6 +474,8 @@ class Recorder:
             # budget: the graph polls and flushes below keep their pace under a steady stream
             self.loop.spin_once(poll_s, budget_s=0.1)
             now = time.monotonic()
+            if now - self._progress_wall >= PROGRESS_PERIOD:
+                self.publish_progress()
             if self.wall_flush_interval and now - last_flush >= self.wall_flush_interval:
                 last_flush = now
                 if self._written_since_flush:
@@ -463,6 +523,10 @@ class Recorder:
             "lost": json.dumps(lost, sort_keys=True), "unchecked": json.dumps(unchecked),
             "qos_inferred": json.dumps(inferred), "stop_reason": self.stop_reason})
         self.writer.close()
+        try:
+            self.publish_progress(final=True)
+        except Exception:  # the context may be shutting down
+            pass
         self.loop.destroy()
         line = (f"recorded {n} messages on {topics} topics to {self.bag_path}"
                 + (f" (stopped: {self.stop_reason})" if self.stop_reason else ""))
@@ -492,6 +556,7 @@ def _declare(node):
     node.declare_parameter("stop_when_publishers_gone", True)
     node.declare_parameter("end_grace", 5.0)
     node.declare_parameter("fsync", False)
+    node.declare_parameter("run_id", 0)
 
 
 def main(args=None) -> int:
@@ -523,7 +588,7 @@ def main(args=None) -> int:
                        compression=p("compression"), provenance=provenance,
                        stop_at_episode_end=p("stop_at_episode_end"),
                        stop_when_publishers_gone=p("stop_when_publishers_gone"),
-                       end_grace=p("end_grace"), fsync=p("fsync"))
+                       end_grace=p("end_grace"), fsync=p("fsync"), run_id=p("run_id"))
         node.get_logger().info(f"recording {namespace.rstrip('/')}/* to {bag}")
         rec.run(lambda: bool(stop) or not rclpy.ok())
         print(f"recorder: {rec.close()}", flush=True)

@@ -123,3 +123,98 @@ def publish_waiting(pub, msg, stop=lambda: False, timeout: float = 60.0):
                 raise TimeoutError(f"{pub.topic_name}: the subscribers took nothing for "
                                    f"{timeout:g} s") from None
             pub.wait_for_all_acked(Duration(nanoseconds=50_000_000))
+
+
+class RecorderGate:
+    """The plant's side of the recorder's flow control (CONTRACT.md, "Flow control").
+
+    The stream writers are KEEP_LAST (transport.history_depth): no reader can stall them.
+    The run's own recorder stays lossless because the plant does not publish State k
+    while k is more than `window` ticks ahead of the recorder's progress
+    (RecorderProgress.tick, the highest State tick it has written; only progress carrying
+    this run's run_id counts). While it waits it takes the progress messages itself (the
+    caller is inside a receive-loop handler); the subscription's callback is the same
+    handler, so progress the plant's TakeLoop takes counts as well.
+
+    Lost: no progress message for `timeout` seconds, or, while the plant waits, no new
+    tick written for `timeout` seconds. Then on_lost(sentence) is called and nothing
+    waits for it any more, until it writes a new tick again (on_back(sentence)). A wait
+    longer than `wait_log` seconds is told once through on_wait(sentence).
+    """
+
+    def __init__(self, loop: "TakeLoop", topic: str, run_id: Callable[[], int], window: int,
+                 timeout: float, on_lost: Callable[[str], None], on_back: Callable[[str], None],
+                 on_wait: Callable[[str], None], wait_log: float = 1.0):
+        from tslip_vp_msgs.msg import RecorderProgress
+        from .topics import PROGRESS_QOS
+        self.node, self.run_id = loop.node, run_id
+        self.window, self.timeout, self.wait_log = int(window), float(timeout), float(wait_log)
+        self.on_lost, self.on_back, self.on_wait = on_lost, on_back, on_wait
+        self.tick = -1                 # the recorder's progress: highest State tick written
+        self.last_message: Optional[float] = None    # wall time of this run's last progress
+        self.last_advance: Optional[float] = None    # ... that showed a new tick
+        self.lost = False
+        self.waited = 0.0              # wall time the plant spent waiting for it [s]
+        self.sub = loop.subscribe(RecorderProgress, topic, PROGRESS_QOS,
+                                  lambda msg, info: self._on_progress(msg), raw=False)
+        self._waitset = None
+
+    def _on_progress(self, msg):
+        if msg.run_id != self.run_id():
+            return              # another run's recorder, or one that has not seen a state yet
+        now = time.monotonic()
+        self.last_message = now
+        if msg.tick > self.tick:
+            self.tick = msg.tick
+            self.last_advance = now
+            if self.lost:
+                self.lost = False
+                self.on_back(f"the recorder is back (it has written state {msg.tick}): the "
+                             f"plant keeps within {self.window} ticks of it again")
+
+    def _take(self, timeout_s: float):
+        """Wait up to timeout_s for progress; handle all there is."""
+        if self._waitset is None:
+            self._waitset = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, self.node.context.handle)
+        ws = self._waitset
+        ws.clear_entities()
+        ws.add_subscription(self.sub.handle)
+        ws.wait(int(timeout_s * 1e9))
+        with self.sub.handle:
+            while True:
+                got = self.sub.handle.take_message(self.sub.msg_type, self.sub.raw)
+                if got is None:
+                    return
+                self._on_progress(got[0])
+
+    def wait(self, tick: int) -> None:
+        """Before State `tick` is published: wait while it is more than the window ahead of
+        the recorder, at most until the recorder counts as lost."""
+        now = time.monotonic()
+        if self.last_message is None:
+            self.last_message = self.last_advance = now   # the clocks start at tick 0
+        if self.lost:
+            if tick % 100 == 0:            # a lost recorder may come back: look now and then
+                self._take(0.0)
+            return
+        if tick - self.tick <= self.window and now - self.last_message <= self.timeout:
+            return
+        self._take(0.0)
+        told = False
+        while tick - self.tick > self.window:
+            t = time.monotonic()
+            if t - max(self.last_advance, now) > self.timeout:
+                break                      # waiting, and it has written nothing new
+            if t - now > self.wait_log and not told:
+                told = True
+                self.on_wait(f"waiting for the recorder: it has written state {self.tick}, "
+                             f"state {tick} would be more than transport.recorder_window = "
+                             f"{self.window} ticks ahead")
+            self._take(0.05)
+        self.waited += time.monotonic() - now
+        t = time.monotonic()
+        if (tick - self.tick > self.window or t - self.last_message > self.timeout):
+            self.lost = True
+            self.on_lost(f"the recorder made no progress for {self.timeout:g} s "
+                         f"(transport.recorder_timeout; it has written state {self.tick}): "
+                         "it is lost, the run goes on unrecorded")

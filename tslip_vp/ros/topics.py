@@ -19,18 +19,31 @@ HIP_TORQUE = "hip_torque"
 TOUCHDOWN = "touchdown"
 
 # Plant -> controller data, controller -> plant commands and the clock: RELIABLE,
-# volatile, KEEP_ALL. A reader that falls behind (a recorder on a loaded machine)
-# makes the writer wait instead of losing messages: its history fills, publish()
-# blocks, and the nodes publish through takeloop.publish_waiting, which waits for
-# the acknowledgements and retries. In lockstep nothing is ever far behind.
-STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+# volatile, KEEP_LAST with a deep history (transport.history_depth): a writer never
+# blocks on a reader, so a reader that stops taking, dies or floods cannot stall the
+# run (CONTRACT.md, "Flow control"). The run's own recorder stays lossless because the
+# plant keeps within transport.recorder_window ticks of its RecorderProgress
+# (takeloop.RecorderGate); any other reader that falls more than the depth behind loses
+# the oldest samples. In lockstep the controller is never far behind.
+HISTORY_DEPTH = 5000
+RECORDER_PROGRESS = "recorder_progress"
+
+
+def stream_qos(depth: int = HISTORY_DEPTH) -> QoSProfile:
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=int(depth),
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+STREAM_QOS = stream_qos()
 COMMAND_QOS = STREAM_QOS
 # /clock: RELIABLE writer (serves rclpy's BEST_EFFORT TimeSource reader too)
 CLOCK_QOS = STREAM_QOS
-# Latched: late joiners get the latest status.
-STATUS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+# Latched: late joiners get the latest statuses (the last is the current one). Depth 50,
+# not 1: a status lost in transport is resent on the writer's next heartbeat (3 s), and
+# with depth 1 the next status (one per step) would have replaced it by then, lost to
+# the recorder.
+STATUS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=50,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
 # Step summaries are few; latched with a deep history so a late reader still
@@ -39,6 +52,10 @@ SUMMARY_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 REFUSAL_QOS = COMMAND_QOS
+# The recorder's progress: only the latest counts.
+PROGRESS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE)
 
 # EpisodeStatus codes <-> names, and the plant's exit status for each final code
 STATUS_NAMES = {0: "starting", 1: "running", 2: "waiting", 3: "completed", 4: "fall",
