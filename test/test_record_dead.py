@@ -69,6 +69,9 @@ def test_a_killed_recorder_is_reported_the_run_goes_on_and_the_bag_is_repaired(t
     # the run went on to its end, never stalled on the dead reader
     assert "completed after 25 steps" in out, out + text
     assert rc == 2, out + text                       # the recording is not the whole run
+    # the plant declared it lost after transport.recorder_timeout (shown with the nodes'
+    # last output: rc 2) and went on
+    assert "the recorder made no progress for 2 s" in text and "it is lost" in text, text
     assert "RECOVERED" in out and "the rest of the run is not recorded" in out, out
     # repaired in place: a complete bag rosbags reads, holding what was flushed before the kill
     got, _ = H.read_rosbags(bag)
