@@ -272,3 +272,35 @@ def test_metadata_yaml_never_counts_messages_not_yet_flushed(tmp_path):
         assert all(n <= readable[t] for t, n in claimed.items()), (bag.name, claimed, readable)
         assert sum(claimed.values()) == sum(readable.values()), (bag.name, claimed, readable)
     assert metadata_counts(tmp_path / "run") == {"/clock": 1200, "/late": 0}
+
+
+def test_a_message_written_late_is_flushed_once_an_interval_older_than_the_newest(tmp_path):
+    """A recorder takes a sparse topic after newer states (take order is per topic): such a
+    message must still be durable once it is flush_interval older than the newest message,
+    as a kill -9 is promised to lose only the last interval."""
+    import shutil
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+    w = BagWriter(tmp_path / "run", PROVENANCE, flush_interval_s=INTERVAL_S)
+    w.add_topic("/clock", "rosgraph_msgs/msg/Clock", default_qos(1))
+    w.add_topic("/late", "rosgraph_msgs/msg/Clock", default_qos(1))
+    late = 600 * MS
+    for i in range(1201):                 # 1.2 s of clock at 1 kHz
+        w.write("/clock", b"\x00\x01\x00\x00" + bytes(8), i * MS)
+        if i == 1002:                     # taken late: after the clock up to 1.002 s
+            w.write("/late", b"\x00\x01\x00\x00" + bytes(8), late)
+    shutil.copytree(tmp_path / "run", tmp_path / "crash")    # what a kill -9 leaves now
+    w.close()
+    channels, times = {}, []
+    with open(tmp_path / "crash" / "run_0.mcap", "rb") as f:
+        try:
+            for rec in StreamReader(f).records:
+                if isinstance(rec, Channel):
+                    channels[rec.id] = rec.topic
+                elif isinstance(rec, Message):
+                    times.append((channels[rec.channel_id], rec.log_time))
+        except Exception:
+            pass                          # the cut
+    durable = [(t, n) for t, n in [("/clock", i * MS) for i in range(1201)] + [("/late", late)]
+               if n <= 1200 * MS - INTERVAL_S * 1e9]
+    assert not [m for m in durable if m not in times], "older than an interval, not flushed"

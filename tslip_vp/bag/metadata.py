@@ -104,8 +104,13 @@ def bag_metadata(file_name, topics, start_ns, end_ns, custom_data):
     }
 
 
+# libyaml's emitter when PyYAML has it: the same text, ~15x faster on the long provenance
+# strings (metadata.yaml is rewritten at every flush)
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
 def dump_metadata(meta: dict) -> str:
-    return yaml.safe_dump(meta, sort_keys=False, default_flow_style=False)
+    return yaml.dump(meta, Dumper=_DUMPER, sort_keys=False, default_flow_style=False)
 
 
 def write_metadata_yaml(directory, meta: dict, fsync=False):

@@ -2,9 +2,10 @@
 
 The bag is a folder holding metadata.yaml and <folder>_0.mcap, as rosbag2
 writes it, so `ros2 bag`, Foxglove and rosbags open it without this project.
-Crash safety: the open chunk is closed, written and flushed to the OS whenever
-it spans `flush_interval_s` of log (simulation) time, so a kill -9 loses at
-most that last interval. metadata.yaml is written at open (a killed run still
+Crash safety: the open chunk is closed, written and flushed to the OS as soon as
+its messages span `flush_interval_s` of log (simulation) time, so a kill -9 loses
+at most that last interval (a message written late, older than that, is flushed
+with the next message an interval newer than it). metadata.yaml is written at open (a killed run still
 has one), rewritten after every flush with what that flush made durable (topics,
 counts, time range: never more than the .mcap holds, so a tool that reads
 metadata.yaml first is not misled after a crash) and at close.
@@ -106,7 +107,7 @@ class BagWriter:
         self._topics = {}    # name -> dict(name, type, qos, type_hash, count, channel)
         self._schemas = {}   # type name -> schema id
         self._start = self._end = None
-        self._chunk_start = None  # log time of the first message in the open chunk
+        self._chunk_min = self._chunk_max = None   # log time range of the open chunk
         self.flushed_count = 0    # messages handed to the OS by the last flush
         self._closed = False
         try:
@@ -166,10 +167,18 @@ class BagWriter:
         t["count"] += 1
         self._start = log_time_ns if self._start is None else min(self._start, log_time_ns)
         self._end = log_time_ns if self._end is None else max(self._end, log_time_ns)
-        if self._chunk_start is None:
-            self._chunk_start = log_time_ns
-        # abs(): a jump back in time (simulation reset) must not postpone the flush.
-        elif self._interval_ns is not None and abs(log_time_ns - self._chunk_start) >= self._interval_ns:
+        if self._interval_ns is None:
+            return
+        # Flushed once the open chunk's messages span flush_interval of log time, in
+        # whatever order they come: a message taken late (a sparse topic, after newer
+        # states) is flushed with the first message an interval newer than it. abs span:
+        # a jump back in time (a simulation reset) does not postpone the flush either.
+        if self._chunk_min is None:
+            self._chunk_min = self._chunk_max = log_time_ns
+        else:
+            self._chunk_min = min(self._chunk_min, log_time_ns)
+            self._chunk_max = max(self._chunk_max, log_time_ns)
+        if self._chunk_max - self._chunk_min >= self._interval_ns:
             self.flush()
 
     def add_metadata(self, name: str, data: dict):
@@ -182,7 +191,7 @@ class BagWriter:
         self._check_open()
         self._mcap.flush()  # finishes the chunk and its message indexes, flushes the stream
         self._sync()
-        self._chunk_start = None
+        self._chunk_min = None
         self.flushed_count = self.message_count
         # after the data: metadata.yaml never claims more than the file holds
         write_metadata_yaml(self.directory, self._metadata(), self._fsync)

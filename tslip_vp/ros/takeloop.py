@@ -79,18 +79,28 @@ class TakeLoop:
             ws.add_subscription(sub.handle)
         ws.wait(int(timeout_s * 1e9))
         ready = set(ws.get_ready_entities("subscription"))
-        until = None if budget_s is None else time.monotonic() + budget_s
-        n = 0
-        for sub, handler in list(self._subs.items()):
-            if sub.handle.pointer in ready:
-                n += self._drain(sub, handler, until)
+        todo = [(sub, h) for sub, h in list(self._subs.items()) if sub.handle.pointer in ready]
+        if budget_s is None:
+            return sum(self._drain(sub, h) for sub, h in todo)
+        # rounds of at most 64 messages per subscription: none waits behind a busy one
+        until, n = time.monotonic() + budget_s, 0
+        while todo:
+            still = []
+            for sub, h in todo:
+                k = self._drain(sub, h, 64)
+                n += k
+                if k == 64:
+                    still.append((sub, h))
+            todo = still
+            if time.monotonic() >= until:
+                break
         return n
 
     @staticmethod
-    def _drain(sub, handler, until: Optional[float] = None) -> int:
+    def _drain(sub, handler, limit: Optional[int] = None) -> int:
         n = 0
         with sub.handle:
-            while until is None or n % 64 or time.monotonic() < until:
+            while limit is None or n < limit:
                 got = sub.handle.take_message(sub.msg_type, sub.raw)
                 if got is None:
                     return n
