@@ -270,8 +270,12 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         t_end = time.monotonic()
         while monitor.final is None and time.monotonic() - t_end < 1.0:
             executor.spin_once(timeout_sec=0.05)
-        for _ in range(5):
-            executor.spin_once(timeout_sec=0.01)
+        # every step summary of the episode, not just those taken before its final status
+        # (another topic: DDS orders nothing across topics); the plant had them acknowledged
+        # before it exited, so they are in this process's reader
+        while (monitor.final is not None and len(results) < _summaries(monitor.final)
+               and time.monotonic() - t_end < 5.0):
+            executor.spin_once(timeout_sec=0.05)
         final = monitor.final
         rc = plant.returncode
         if child_log is not None and (rc not in (0, 1) or any(
@@ -315,6 +319,12 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         tmp.cleanup()
         if lease is not None:
             lease.release()
+
+
+def _summaries(final) -> int:
+    """StepSummaries an episode with this final status published (CONTRACT.md, "Per tick"):
+    one per completed step, and one of the step that ended in a fall or the damping limit."""
+    return final.steps + (1 if final.status in ("fall", "damping_limit") else 0)
 
 
 def _exit_text(rc: Optional[int]) -> str:

@@ -57,7 +57,7 @@ from ..core.engine import Controller
 from ..core.params import ParameterError
 from . import topics as T
 from . import cdr
-from .takeloop import TakeLoop, publish_waiting
+from .takeloop import TakeLoop, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, controller_defaults, declare_all,
                      describe_error, exit_now, init_rclpy,
                      locate_parameter_error, overridden_names, param_values, shared_defaults, shutdown_rclpy)
@@ -340,6 +340,9 @@ def _main(args=None) -> int:
         if node.failure:
             node.get_logger().error(node.failure)
             return 2
+        # the last answers reach every reader (a recorder) before the writers go (at most
+        # 1 s in all: a dead reader never acknowledges)
+        wait_all_acked((node.pub_hip, node.pub_td), 1.0)
         return 0
     finally:
         if node is not None:

@@ -60,7 +60,6 @@ from typing import Dict, List, Optional
 
 import rclpy
 from rcl_interfaces.msg import SetParametersResult
-from rclpy.duration import Duration
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 

@@ -135,6 +135,23 @@ def publish_waiting(pub, msg, stop=lambda: False, timeout: float = 60.0):
             pub.wait_for_all_acked(Duration(nanoseconds=50_000_000))
 
 
+def wait_all_acked(pubs, timeout: float) -> bool:
+    """Until every reader has acknowledged everything on every one of pubs, at most
+    timeout seconds in all (a dead reader is never acknowledged: one deadline for all,
+    not one per publisher). True if all were acknowledged."""
+    from rclpy.duration import Duration
+    deadline = time.monotonic() + timeout
+    todo = list(pubs)
+    while todo:
+        try:
+            todo = [p for p in todo if not p.wait_for_all_acked(Duration(nanoseconds=10_000_000))]
+        except Exception:      # the context may be shutting down
+            return False
+        if todo and time.monotonic() > deadline:
+            return False
+    return True
+
+
 class RecorderGate:
     """The plant's side of the recorder's flow control (CONTRACT.md, "Flow control").
 
