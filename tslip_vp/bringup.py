@@ -62,13 +62,14 @@ RECORDER_PLANT_WAIT = ("clock:2", "state:3", "contact:2", "step_summary:2", "com
 RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:3")
 
 
-def recorder_command(bag_path, namespace: str, scenario) -> Optional[List[str]]:
+def recorder_command(bag_path, namespace: str, scenario, run_id: int = 0) -> Optional[List[str]]:
     import importlib.util
     from .ros.launch import executable, ros_args
     if importlib.util.find_spec("tslip_vp.ros.recorder_node") is None:
         return None
+    # run_id: its progress is for this run's plant (which trusts no other)
     return executable("recorder") + ros_args(namespace=namespace, params={
-        "output": str(bag_path), "config_file": str(scenario)})
+        "output": str(bag_path), "config_file": str(scenario), "run_id": run_id})
 
 
 def setup_environment(env: dict, domain_id: Optional[int] = None):
@@ -178,7 +179,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
               f"run_id {run_id}", file=out, flush=True)
         cp = {"transport.run_id": run_id}
         if record:
-            cmd = recorder_command(record, ns, scenario)
+            cmd = recorder_command(record, ns, scenario, run_id)
             if cmd is None:
                 print("bringup: --record: the recorder node is not available", file=sys.stderr)
                 return 2
