@@ -133,7 +133,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     ns = normalize_namespace(namespace)
     stop = StopFlag()
     # constant memory however long the run: the rows are printed and written as they come
-    last = {"step": None}
+    last = {"step": None, "n": 0}
     try:
         csv_rows = CsvRows(csv) if csv else None
     except OSError as e:
@@ -144,6 +144,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     def on_summary(msg):
         r = summary_to_result(msg)
         last["step"] = r.step
+        last["n"] += 1
         if csv_rows is not None:
             csv_rows.write(r)
         if r.step % every == 0 or not r.valid:
@@ -274,7 +275,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         # every step summary of the episode, not just those taken before its final status
         # (another topic: DDS orders nothing across topics); the plant had them acknowledged
         # before it exited, so they are in this process's reader
-        while (monitor.final is not None and len(results) < _summaries(monitor.final)
+        while (monitor.final is not None and last["n"] < _summaries(monitor.final)
                and time.monotonic() - t_end < 5.0):
             executor.spin_once(timeout_sec=0.05)
         final = monitor.final
