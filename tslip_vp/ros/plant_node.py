@@ -74,7 +74,7 @@ from ..core.params import ParameterError
 from . import topics as T
 from . import cdr
 from .realtime import Pacer, RealtimeRules, realtime_text
-from .takeloop import RecorderGate, TakeLoop, publish_waiting
+from .takeloop import RecorderGate, TakeLoop, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, exit_now,
                      init_rclpy, locate_parameter_error, param_values,
                      plant_defaults, shared_defaults, shutdown_rclpy)
@@ -876,16 +876,8 @@ class PlantNode(Node):
         well within the bound; a dead reader (a killed viewer whose participant has not
         timed out yet) never does, and only costs the bound: the plant exits within about
         `timeout` of the end of its episode whoever has died."""
-        deadline = time.monotonic() + timeout
-        for pub in (self.pub_status, self.pub_summary, self.pub_state, self.pub_contact,
-                    self.pub_clock):
-            left = deadline - time.monotonic()
-            if left <= 0:
-                break
-            try:
-                pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9)))
-            except Exception:
-                pass
+        wait_all_acked((self.pub_status, self.pub_summary, self.pub_state, self.pub_contact,
+                        self.pub_clock), timeout)
 
 
 def precise_sleep():
