@@ -7,9 +7,11 @@ from ros_harness import LEVEL, Sim, assert_bit_equal, reference, scenario
 def test_a_reader_that_never_spins_cannot_stall_the_plant(tmp_path):
     """A subscriber on state (and contact, clock) that never takes a message: the plant's
     writers never wait for it, the run completes and the final status is published."""
-    path = scenario(tmp_path, "stuck", n_steps=20, terrain=LEVEL)    # > 5000 states: more than a writer keeps
+    # long enough to stall KEEP_ALL writers (the reader takes samples into its own history
+    # until that is full, the writer keeps 5000 more): measured, 6.4k states did not, 11.4k did
+    path = scenario(tmp_path, "stuck", n_steps=36, terrain=LEVEL)
     ref = reference(path)
-    assert len(ref.states) > 6000
+    assert len(ref.states) > 11000, len(ref.states)
     with Sim(tmp_path, path, "stuck",
              plant_params={"transport.wait_for": ["state:3", "contact:3",
                                                   "step_summary:1"]}) as sim:
