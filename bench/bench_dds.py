@@ -317,6 +317,27 @@ def run_pingpong(scenario_path, executor, env, raw=False):
         stop_all([ping, pong])
 
 
+_LEASE = None      # the private domain of this benchmark process
+
+
+def bench_environment(prefix: str):
+    """(env, tmp) for a benchmark's node processes: a private domain (held until this process
+    exits) unless ROS_DOMAIN_ID is set, localhost discovery, ROS logs in a temporary folder;
+    also put into this process's environment (its own monitor node)."""
+    from tslip_vp.ros.launch import allocate_domain
+    env = dict(os.environ)
+    if not env.get("ROS_DOMAIN_ID"):
+        global _LEASE
+        _LEASE = allocate_domain()        # held until this process exits
+        env["ROS_DOMAIN_ID"] = str(_LEASE.domain_id)
+    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    env.setdefault("ROS_LOG_DIR", os.path.join(tmp, "log"))
+    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                                           "ROS_LOG_DIR")})
+    return env, tmp
+
+
 def subprocess_devnull():
     return open(os.devnull, "w")
 
@@ -337,16 +358,7 @@ def main():
 
     import dataclasses
     from tslip_vp.config import load_scenario, write_scenario
-    from tslip_vp.ros.launch import allocate_domain
-    env = dict(os.environ)
-    if not env.get("ROS_DOMAIN_ID"):
-        lease = allocate_domain()        # held until this process exits
-        env["ROS_DOMAIN_ID"] = str(lease.domain_id)
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    tmp = tempfile.mkdtemp(prefix="bench_dds_")
-    env.setdefault("ROS_LOG_DIR", os.path.join(tmp, "log"))
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                                           "ROS_LOG_DIR")})
+    env, tmp = bench_environment("bench_dds_")
     sc = load_scenario(REPO / "config" / "default.yaml")
     path = write_scenario(dataclasses.replace(sc, n_steps=args.steps), Path(tmp) / "bench.yaml")
     kinds = ("lockstep", "object ping-pong", "bytes ping-pong")

@@ -102,14 +102,8 @@ def main():
     args = ap.parse_args()
 
     from tslip_vp.config import load_scenario, write_scenario
-    from tslip_vp.ros.launch import private_domain_id
-    env = dict(os.environ)
-    env.setdefault("ROS_DOMAIN_ID", str(private_domain_id()))
-    env.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-    tmp = tempfile.mkdtemp(prefix="bench_realtime_")
-    env.setdefault("ROS_LOG_DIR", os.path.join(tmp, "log"))
-    os.environ.update({k: env[k] for k in ("ROS_DOMAIN_ID", "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                                           "ROS_LOG_DIR")})
+    from bench_dds import bench_environment
+    env, tmp = bench_environment("bench_realtime_")
     sc = load_scenario(REPO / "config" / "default.yaml")
     n = steps_for(sc, args.sim_time)
     path = write_scenario(dataclasses.replace(sc, n_steps=n), Path(tmp) / "bench_rt.yaml")

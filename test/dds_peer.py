@@ -40,9 +40,10 @@ def main() -> int:
     ap.add_argument("--tick", type=int, default=0)
     ap.add_argument("--torque", type=float, default=5.0)
     ap.add_argument("--duration", type=float, default=600.0)
-    ap.add_argument("--readers", type=int, default=2,
+    ap.add_argument("--readers", type=int, default=1,
                     help="hip_torque readers to be matched with before publishing (the "
-                         "plant has two: its controller's and the strangers')")
+                         "plant has one; a second, for the strangers' commands, once they "
+                         "flood)")
     a = ap.parse_args()
 
     import rclpy

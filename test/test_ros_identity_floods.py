@@ -55,20 +55,24 @@ def test_a_strangers_future_tick_command_is_refused_and_the_run_is_untouched(tmp
             peer.close()
 
 
-@pytest.mark.parametrize("kind", ["valid", "nan"])
-def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_path, kind):
+@pytest.mark.parametrize("kind,filters", [("valid", False), ("nan", False), ("valid", True)])
+def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_path, kind,
+                                                                         filters):
     """valid: finite torques for the next ticks from a second controller of this run; nan:
     NaN torques for the current tick with no identity. Either way the run completes, equal to
     the engine's in every float, the plant's memory stays bounded, the refusals are counted
-    one by one and published rate-limited."""
+    one by one and published rate-limited; with transport.dds_filters or without."""
     from tslip_vp.ros.topics import new_id
     path = scenario(tmp_path, f"flood_{kind}", n_steps=6, terrain=LEVEL)
     ref = reference(path)
-    with Sim(tmp_path, path, f"flood_{kind}",
-             plant_params=WAIT_FOR_PEER) as sim:
+    opt = {"transport.dds_filters": filters}
+    with Sim(tmp_path, path, f"flood_{kind}", plant_params=dict(WAIT_FOR_PEER, **opt),
+             controller_params=opt) as sim:
+        # with the filters the plant has a second hip torque reader, for the strangers'
         peer = Peer("flood", sim.ns, "--kind", kind, "--rate", 10000, "--run-id",
                     sim.run_id if kind == "valid" else 0, "--controller-id",
-                    new_id() if kind == "valid" else 0, tmp=tmp_path)
+                    new_id() if kind == "valid" else 0, "--readers", 2 if filters else 1,
+                    tmp=tmp_path)
         try:
             peer.wait_ready()
             mon = sim.mon
@@ -88,7 +92,8 @@ def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_pat
             assert len(sim.log("plant").splitlines()) < 40 + 2 * final.wall_time
             # memory: nothing of the flood is kept
             assert rss1 - rss0 < 4096, (rss0, rss1)
-            print(f"flood {kind}: {final.commands_foreign} refused in {final.wall_time:.2f} s "
+            print(f"flood {kind}{' (DDS filters)' if filters else ''}: "
+                  f"{final.commands_foreign} refused in {final.wall_time:.2f} s "
                   f"({final.ticks / final.wall_time:.0f} ticks/s), RSS {rss0} -> {rss1} KiB")
         finally:
             peer.close()

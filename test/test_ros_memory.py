@@ -7,19 +7,12 @@ import subprocess
 import sys
 import time
 
+from identity_harness import rss_kib
 from ros_harness import DOMAIN_ID, LEVEL, children_of, env, scenario, unique_ns
 
 WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled)
 SPAN = 100_000            # ticks between the readings
 LIMIT_KB = 1024
-
-
-def _rss_kb(pid: int) -> int:
-    with open(f"/proc/{pid}/status") as f:
-        for line in f:
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1])
-    raise AssertionError(f"no VmRSS for {pid}")
 
 
 def _role(pid: int) -> str:
@@ -60,7 +53,7 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_100k_ticks(tmp_path):
             pids = {_role(k): k for k in children_of(p.pid)}
             pids["bringup"] = p.pid
             assert {"plant", "controller", "bringup"} <= set(pids), pids
-            readings.append((ticks, {n: _rss_kb(pids[n]) for n in ("bringup", "plant",
+            readings.append((ticks, {n: rss_kib(pids[n]) for n in ("bringup", "plant",
                                                                    "controller")}))
         out, err = p.communicate(timeout=300)
         assert p.returncode == 0, out[-2000:] + err[-2000:]

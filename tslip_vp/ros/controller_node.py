@@ -32,6 +32,9 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
   transport.plant_timeout      [s] give up (exit 2) when its plant has been silent this long
                                (default 10); a plant that leaves the graph (killed: its
                                participant lease, 2 s) ends the controller sooner
+  transport.dds_filters        true: other runs' states are also kept off the state reader
+                               inside DDS (a content filter: CPU per tick in the plant);
+                               default false: checked here
 
 Exit status: 0 the episode ended (or Ctrl-C / SIGTERM), 2 invalid parameter, no plant,
 plant lost or silent.
@@ -71,7 +74,9 @@ TRANSPORT_DEFAULTS = {
                       "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN],
                       "transport.run_id": 0,
                       "transport.discovery_timeout": 30.0,
-                      "transport.plant_timeout": 10.0}
+                      "transport.plant_timeout": 10.0,
+                      "transport.dds_filters": False}
+PER_SUB = 64            # messages taken from one subscription before the next one's turn
 PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often whether it left
 
 
@@ -85,6 +90,9 @@ def check_transport(node) -> Dict[str, object]:
         v = t[n]
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < float("inf"):
             raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
+    if not isinstance(t["transport.dds_filters"], bool):
+        raise ParameterError(f"parameter 'transport.dds_filters' = {t['transport.dds_filters']!r} "
+                             "must be true or false")
     return t
 
 
@@ -103,7 +111,7 @@ class ControllerNode(Node):
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
         self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
-        self.loop = TakeLoop(self)
+        self.loop = TakeLoop(self, per_sub=PER_SUB)
         self.sub_state = self.loop.subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
                                              raw=True)
         self.sub_contact = self.loop.subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
@@ -116,8 +124,8 @@ class ControllerNode(Node):
         self.n_undecodable = 0
         self.ctrl = None
         self.controller_id = T.new_id()
-        # the plant run it answers: given, or that of the first State of tick 0; filtered
-        # in DDS too (filters.py), so another run's flood never reaches this process
+        # the plant run it answers: given, or that of the first State of tick 0; its contact
+        # events and statuses filtered in DDS too (filters.py), its states checked here
         self.run_id = self.transport["transport.run_id"]
         self._hip_wire.set_ids(self.run_id, self.controller_id)
         self._td_wire.set_ids(self.run_id, self.controller_id)
@@ -222,8 +230,14 @@ class ControllerNode(Node):
         self._drain()
 
     def _filter_run(self, first: bool = False):
+        # `state` only with transport.dds_filters: a filter there costs the plant a
+        # deserialization of every State it writes (about +100 us per tick), and the run_id
+        # check after decoding is two integer compares
         ids = (self.run_id, self.run_id) if self.run_id else (1, U64_MAX)
-        for sub in (self.sub_state, self.sub_contact, self.sub_status):
+        subs = [self.sub_contact, self.sub_status]
+        if self.transport["transport.dds_filters"]:
+            subs.insert(0, self.sub_state)
+        for sub in subs:
             if not set_filter(sub.handle, RUN, ids) and first:
                 break                         # no content filtering here: the checks remain
 

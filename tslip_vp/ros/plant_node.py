@@ -40,6 +40,9 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.recorder_window    [ticks] how far State may run ahead of it (default 1000)
   transport.recorder_timeout   [s] no progress this long: the recorder is lost, said in the log
                                and in a status, and the run goes on unrecorded (default 2.0)
+  transport.dds_filters        true: strangers' commands are also kept off the command readers
+                               inside DDS (content filters), at a CPU cost per tick on both
+                               sides (default false: refused by the plant's own checks)
 
 Run identity (CONTRACT.md): the plant binds to the controller whose valid touch-down
 command for tick 0 of this run arrives first; every other command (another run_id or
@@ -96,6 +99,7 @@ TRANSPORT_DEFAULTS = {
     "transport.expect_recorder": False,
     "transport.recorder_window": 1000,
     "transport.recorder_timeout": 2.0,
+    "transport.dds_filters": False,
 }
 FINAL_CAUSES = {"completed": EpisodeStatus.CAUSE_COMPLETED, "fall": EpisodeStatus.CAUSE_FALL,
                 "damping_limit": EpisodeStatus.CAUSE_DAMPING_LIMIT}
@@ -113,6 +117,7 @@ FLUSH_TIMEOUT = 1.0       # [s] at the end: wait at most this long for acknowled
 SETTLE_TIMEOUT = 0.5      # [s] before tick 0: wait at most this long to hear from another plant
                           # whose status writer is matched but whose status has not arrived
 STRANGER_FLOOD = 1000     # refused strangers' commands during a command timeout: a flood
+PER_SUB = 64              # messages taken from one subscription before the next one's turn
 AUDIT_PERIOD = 0.05       # [s] the strangers' commands are taken this often,
 AUDIT_MAX = 1000          # at most this many per topic each time (a faster flood is throttled
                           # by the reliable protocol: its writer waits for this plant)
@@ -146,6 +151,9 @@ def check_transport(t: Dict[str, object]) -> None:
     if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
         raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
                              "(0: a random one)")
+    if not isinstance(t["transport.dds_filters"], bool):
+        raise ParameterError(f"parameter 'transport.dds_filters' = {t['transport.dds_filters']!r} "
+                             "must be true or false")
     ma = t["transport.max_ahead"]
     if isinstance(ma, bool) or not isinstance(ma, int) or ma < 0:
         raise ParameterError(f"parameter 'transport.max_ahead' = {ma!r} must be an integer >= 0 "
@@ -214,7 +222,7 @@ class PlantNode(Node):
         self.pub_summary = self.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
         self.pub_status = self.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
         self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, stream)
-        self.loop = TakeLoop(self)
+        self.loop = TakeLoop(self, per_sub=PER_SUB)
         self.sub_hip = self.loop.subscribe(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS,
                                            self._on_hip, raw=True)
         self.sub_td = self.loop.subscribe(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS,
@@ -229,15 +237,21 @@ class PlantNode(Node):
         # the codec follows the installed .msg files and must match the type support in use
         cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.sub_hip, self.sub_td])
         self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
-        # identity inside DDS (filters.py): these pass only the run's (bound) controller; the
-        # strangers' commands arrive apart, on subscriptions the plant drains at its own pace
-        # (set with the run's identity from the start: no filter a writer may still hold
-        # ever turns the run's own controller away)
+        # the run's identity is checked here, on every command (two integer compares after
+        # the decode). With transport.dds_filters also inside DDS (filters.py): these readers
+        # then pass only the run's (bound) controller, and the strangers' commands arrive
+        # apart, on subscriptions the plant drains at its own pace (set with the run's
+        # identity from the start: no filter a writer may still hold ever turns the run's own
+        # controller away). Off by default: a filter costs every matched writer a
+        # deserialization per sample, about +100 us CPU per tick on each side of the pair
+        # (CONTRACT.md, "Performance"); without, a flood of strangers' commands costs this
+        # process their takes (PER_SUB keeps it from holding up the other topic).
         self.run_id = self.transport["transport.run_id"] or T.new_id()
         self.controller_id = UNBOUND
         ids = self._identity()
-        self.filtered = (set_filter(self.sub_hip.handle, IDENTITY, ids)
-                         and set_filter(self.sub_td.handle, IDENTITY, ids))
+        self.filtered = bool(self.transport["transport.dds_filters"]) and \
+            set_filter(self.sub_hip.handle, IDENTITY, ids) and \
+            set_filter(self.sub_td.handle, IDENTITY, ids)
         self.audit_subs = []
         if self.filtered:
             for msg_type, topic in ((HipTorqueCommand, T.HIP_TORQUE),

@@ -23,8 +23,12 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 
 
 class TakeLoop:
-    def __init__(self, node, service_period: float = 0.1):
+    def __init__(self, node, service_period: float = 0.1, per_sub: Optional[int] = None):
+        """per_sub: take at most this many messages of one subscription before the next
+        one's turn (in rounds until all are empty): a stream that arrives as fast as it is
+        taken, a flood, cannot keep the others' messages waiting. None: each one emptied."""
         self.node = node
+        self._per_sub = per_sub
         self._subs: Dict[object, Callable] = {}   # Subscription -> handler(data, info)
         self._waitset = None
         self._executor = SingleThreadedExecutor(context=node.context)
@@ -45,14 +49,15 @@ class TakeLoop:
         self._waitset = None
 
     def take(self, sub) -> int:
-        """Take and handle what one subscription holds, without waiting."""
-        return self._drain(sub, self._subs[sub])
+        """Take and handle what one subscription holds (at most per_sub), without waiting."""
+        return self._drain(sub, self._subs[sub], self._per_sub)
 
     def take_all(self) -> int:
-        """Take and handle every message already received, without waiting."""
+        """Take and handle every message already received (at most per_sub of each), without
+        waiting."""
         n = 0
         for sub, handler in list(self._subs.items()):
-            n += self._drain(sub, handler)
+            n += self._drain(sub, handler, self._per_sub)
         return n
 
     def serve(self):
@@ -80,19 +85,21 @@ class TakeLoop:
         ws.wait(int(timeout_s * 1e9))
         ready = set(ws.get_ready_entities("subscription"))
         todo = [(sub, h) for sub, h in list(self._subs.items()) if sub.handle.pointer in ready]
-        if budget_s is None:
+        if budget_s is None and self._per_sub is None:
             return sum(self._drain(sub, h) for sub, h in todo)
-        # rounds of at most 64 messages per subscription: none waits behind a busy one
-        until, n = time.monotonic() + budget_s, 0
+        # rounds of at most per_sub (64) messages per subscription: none waits behind a busy one
+        per = self._per_sub or 64
+        until = None if budget_s is None else time.monotonic() + budget_s
+        n = 0
         while todo:
             still = []
             for sub, h in todo:
-                k = self._drain(sub, h, 64)
+                k = self._drain(sub, h, per)
                 n += k
-                if k == 64:
+                if k == per:
                     still.append((sub, h))
             todo = still
-            if time.monotonic() >= until:
+            if until is not None and time.monotonic() >= until:
                 break
         return n
 
