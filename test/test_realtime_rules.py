@@ -173,6 +173,7 @@ def test_hold_rule_holds_the_newest_torque_for_hold_timeout_then_zero(on_time):
     r = run.rules
     assert (r.hip_missing, r.hip_late) == (len(gap), 1)
     assert r.hip_late + (run.plant.k - r.hip_missing) == len(run.sent_hip)
+    assert r.hip_newest == max(run.sent_hip) == run.plant.k - 1    # the newest one received
     for k in range(td + 1, run.plant.k):
         if k in gap:
             # the newest torque by tick that had arrived, while at most 5 ticks old; else zero

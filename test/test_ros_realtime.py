@@ -90,8 +90,12 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     on_time = n - final.hip_torques_missing
     hip_received = on_time + final.hip_torques_late
     assert final.hip_torques_late <= final.hip_torques_missing
-    assert n - 1 <= hip_received <= n   # the answer to state n comes after the end, and the
-    #                                     one to state n-1 too if it was late
+    # the plant never waits: at the end the answers to the last states may still be on the
+    # way (as many as the controller lags behind). One writer delivers in order, so the
+    # commands received are exactly those up to the newest one (none lost or dropped)
+    newest = int(re.search(r"hip torques: \d+ late, \d+ missing \(received up to tick "
+                           r"(-?\d+)\)", log).group(1))
+    assert hip_received == newest + 1 and newest < n, (hip_received, newest, n)
     # the torque integrated over each stance tick (State k+1 in stance reports it): its own
     # command, or the held one (the newest of the last hold_timeout), or zero
     hold = int(round(HOLD * RATE))

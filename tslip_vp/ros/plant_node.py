@@ -78,9 +78,9 @@ from . import topics as T
 from . import cdr
 from .realtime import Pacer, RealtimeRules, realtime_text
 from .takeloop import RecorderGate, TakeLoop, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, declare_all, describe_error, exit_now,
-                     init_rclpy, locate_parameter_error, param_values,
-                     plant_defaults, shared_defaults, shutdown_rclpy)
+from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
+                     declare_all, describe_error, exit_now, init_rclpy, locate_parameter_error,
+                     param_values, plant_defaults, shared_defaults, shutdown_rclpy)
 from .convert import event_to_contact, result_to_summary, tick_stamp, touchdown_to_command
 from .wire import ClockWire, HipWire, StateWire, TouchdownWire
 from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, deserialize,
@@ -130,12 +130,9 @@ def check_transport(t: Dict[str, object]) -> None:
     if t["transport.mode"] not in ("lockstep", "realtime"):
         raise ParameterError(f"parameter 'transport.mode' = {t['transport.mode']!r} "
                              "is not one of ['lockstep', 'realtime']")
-    for n in ("transport.command_timeout", "transport.wait_log", "transport.discovery_timeout",
-              "transport.hold_timeout", "transport.recorder_timeout"):
-        v = t[n]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0 or v != v \
-                or v == float("inf"):
-            raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
+    check_seconds(t, ("transport.command_timeout", "transport.wait_log",
+                      "transport.discovery_timeout", "transport.hold_timeout",
+                      "transport.recorder_timeout"))
     parse_wait_for(t["transport.wait_for"])
     depth, window = t["transport.history_depth"], t["transport.recorder_window"]
     for n, v in (("transport.history_depth", depth), ("transport.recorder_window", window)):
@@ -144,16 +141,9 @@ def check_transport(t: Dict[str, object]) -> None:
     if window * 2 > depth:   # the unacknowledged samples of a recorder that keeps up
         raise ParameterError(f"parameter 'transport.recorder_window' = {window} must be at most "
                              f"half of transport.history_depth = {depth}")
-    if not isinstance(t["transport.expect_recorder"], bool):
-        raise ParameterError(f"parameter 'transport.expect_recorder' = "
-                             f"{t['transport.expect_recorder']!r} must be true or false")
-    rid = t["transport.run_id"]
-    if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
-        raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
-                             "(0: a random one)")
-    if not isinstance(t["transport.dds_filters"], bool):
-        raise ParameterError(f"parameter 'transport.dds_filters' = {t['transport.dds_filters']!r} "
-                             "must be true or false")
+    check_flag(t, "transport.expect_recorder")
+    check_run_id(t, "a random one")
+    check_flag(t, "transport.dds_filters")
     ma = t["transport.max_ahead"]
     if isinstance(ma, bool) or not isinstance(ma, int) or ma < 0:
         raise ParameterError(f"parameter 'transport.max_ahead' = {ma!r} must be an integer >= 0 "
@@ -852,6 +842,7 @@ class PlantNode(Node):
         if self.mode == "realtime":
             rt, lat = self.rt, self.rt.latency
             c.update(hip_torques_late=rt.hip_late, hip_torques_missing=rt.hip_missing,
+                     hip_newest=rt.hip_newest,
                      touchdowns_too_late=rt.td_too_late, touchdowns_missing=rt.td_missing,
                      latency_p50=lat.quantile(0.5), latency_p99=lat.quantile(0.99),
                      latency_max=lat.max)

@@ -127,6 +127,8 @@ class RealtimeRules:
         self.command: Optional[Command] = None     # the touch-down command in force
         self.holding = False     # this step flies on the previous step's command
         self.hip_late = self.hip_missing = 0
+        self.hip_newest = -1     # the newest tick of a valid hip torque received (one writer
+                                 # delivers in order: every tick up to it has arrived)
         self.td_too_late = self.td_missing = 0
         self.latency = LatencyHistogram()
         self._sent_tick = [-1] * self.SENT_RING
@@ -148,6 +150,8 @@ class RealtimeRules:
         k = p.k
         if tick > k:
             return Refusal("NOT_DUE", f"hip torque for tick {tick}: the plant is at tick {k}")
+        if tick > self.hip_newest:
+            self.hip_newest = tick
         j = tick % self.SENT_RING
         if self._sent_tick[j] == tick:
             self.latency.add(wall - self._sent_wall[j])
@@ -226,7 +230,9 @@ def realtime_text(c) -> str:
     """The summary line's part about late commands, overruns and latency (a dict of
     EpisodeStatus field names, or the message itself)."""
     g = c.get if isinstance(c, dict) else lambda n: getattr(c, n)
-    text = (f"hip torques: {g('hip_torques_late')} late, {g('hip_torques_missing')} missing; "
+    newest = c.get("hip_newest") if isinstance(c, dict) else None     # the plant's own line
+    text = (f"hip torques: {g('hip_torques_late')} late, {g('hip_torques_missing')} missing"
+            f"{'' if newest is None else ' (received up to tick %d)' % newest}; "
             f"touch-downs: {g('touchdowns_too_late')} too late, {g('touchdowns_missing')} missing")
     if g("latency_max") > 0 or g("overruns"):
         lost = c.get("overrun_lost") if isinstance(c, dict) else None
