@@ -70,6 +70,22 @@ def rss_kib(pid: int) -> int:
     raise AssertionError(f"no VmRSS for {pid}")
 
 
+def flock_holders(path) -> List[int]:
+    """PIDs that took the flock(2) locks now held on path (/proc/locks). A lock belongs to
+    its open file: after its taker died, children that inherited the descriptor still hold
+    it, listed under the taker's PID; another process's lock on the same file is listed
+    under that process's PID."""
+    ino = os.stat(path).st_ino
+    out = []
+    with open("/proc/locks") as f:
+        for line in f:
+            fields = line.split()        # 1: FLOCK ADVISORY WRITE <pid> <maj:min:inode> 0 EOF
+            if len(fields) > 5 and fields[1] == "FLOCK" \
+                    and int(fields[5].rsplit(":", 1)[1]) == ino:
+                out.append(int(fields[4]))
+    return out
+
+
 EXIT_AFTER_END = 2.0      # [s] issue 9: every node exits this soon after its episode's end
 
 

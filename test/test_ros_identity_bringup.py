@@ -6,7 +6,7 @@ import subprocess
 import sys
 import time
 
-from identity_harness import bringup, reference_rows, table_rows
+from identity_harness import bringup, flock_holders, reference_rows, table_rows
 from ros_harness import (LEVEL, Sim, alive, assert_bit_equal, children_of, env, reference,
                          scenario, unique_ns)
 
@@ -149,15 +149,24 @@ def test_bringup_refuses_to_start_when_no_private_domain_is_free(tmp_path):
 
 
 def test_the_nodes_of_a_killed_bringup_die_with_it_and_free_its_domain(tmp_path):
-    from tslip_vp.ros.launch import clean_stale_tmpdirs, domain_lock_dir, try_lock
+    from tslip_vp.ros.launch import DOMAIN_LOCK_DIR_ENV, clean_stale_tmpdirs, domain_lock_dir
     path = scenario(tmp_path, "orphan", n_steps=200, terrain=LEVEL)
-    p = bringup([str(path), "--namespace", unique_ns("orphan")], environ=_private_env())
+    # its temporary folder in a base of its own: any other bringup on the machine (another
+    # test run) cleans the stale folders of /tmp when it starts; the domain locks are the
+    # machine's, as for every run
+    base = tmp_path / "tmp"
+    base.mkdir()
+    p = bringup([str(path), "--namespace", unique_ns("orphan")],
+                environ=_private_env(TMPDIR=str(base),
+                                     **{DOMAIN_LOCK_DIR_ENV: str(domain_lock_dir())}))
     try:
         lines = _wait_first_row(p)
         domain = "".join(lines).split("ROS_DOMAIN_ID=")[1].split(",")[0]
+        lock = domain_lock_dir() / f"{domain}.lock"
+        assert flock_holders(lock) == [p.pid]       # bringup took it; its nodes share it
         kids = children_of(p.pid)
         assert len(kids) >= 2, kids
-        tmp_dirs = [d for d in os.listdir("/tmp") if d.startswith(f"tslip_vp_bringup_{p.pid}_")]
+        tmp_dirs = [d for d in os.listdir(base) if d.startswith(f"tslip_vp_bringup_{p.pid}_")]
         assert len(tmp_dirs) == 1, tmp_dirs
         os.kill(p.pid, signal.SIGKILL)
         t_kill = time.monotonic()
@@ -169,13 +178,12 @@ def test_the_nodes_of_a_killed_bringup_die_with_it_and_free_its_domain(tmp_path)
     finally:
         p.kill()
         p.communicate()
-    # the domain's lock went with the last of them; the folder it left is stale
-    fd = try_lock(domain_lock_dir() / f"{domain}.lock")
-    assert fd is not None, f"domain {domain} is still locked"
-    os.close(fd)
-    removed = clean_stale_tmpdirs("tslip_vp_bringup_")
-    assert any(d.name == tmp_dirs[0] for d in removed), removed
-    assert not os.path.exists(f"/tmp/{tmp_dirs[0]}")
+    # the domain's lock went with the last of them (another run may have taken the domain
+    # since: its lock is listed under its own PID); the folder it left is stale
+    assert p.pid not in flock_holders(lock), f"domain {domain} is still locked by this run"
+    removed = clean_stale_tmpdirs("tslip_vp_bringup_", base)
+    assert [d.name for d in removed] == tmp_dirs, removed
+    assert not (base / tmp_dirs[0]).exists()
 
 
 def test_sigterm_to_bringup_is_the_reason_the_plant_gives(tmp_path):
