@@ -108,6 +108,28 @@ def describe_error(e: Exception, group: str) -> str:
 
 
 
+# -- transport.* values both nodes check (ParameterError names the parameter) ----------------
+def check_seconds(t: Dict[str, Any], names: Iterable[str]) -> None:
+    """Each named value is a finite number > 0 (a timeout, a period)."""
+    for n in names:
+        v = t[n]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < float("inf"):
+            raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
+
+
+def check_run_id(t: Dict[str, Any], zero: str) -> None:
+    """transport.run_id is an integer >= 0; `zero` says what 0 means for this node."""
+    rid = t["transport.run_id"]
+    if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
+        raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
+                             f"(0: {zero})")
+
+
+def check_flag(t: Dict[str, Any], name: str) -> None:
+    if not isinstance(t[name], bool):
+        raise ParameterError(f"parameter '{name}' = {t[name]!r} must be true or false")
+
+
 class StopFlag:
     """SIGINT/SIGTERM set a flag the node's loop polls (rclpy's own handlers are off, so the
     node can still publish its final status before it shuts down)."""

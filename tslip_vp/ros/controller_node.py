@@ -61,9 +61,10 @@ from ..core.params import ParameterError
 from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, controller_defaults, declare_all,
-                     describe_error, exit_now, init_rclpy,
-                     locate_parameter_error, overridden_names, param_values, shared_defaults, shutdown_rclpy)
+from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
+                     controller_defaults, declare_all, describe_error, exit_now, init_rclpy,
+                     locate_parameter_error, overridden_names, param_values, shared_defaults,
+                     shutdown_rclpy)
 from .convert import contact_to_apex
 from .filters import RUN, U64_MAX, set_filter
 from .wire import HipWire, StateWire, TouchdownWire
@@ -82,17 +83,9 @@ PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often wheth
 
 def check_transport(node) -> Dict[str, object]:
     t = {n: node.get_parameter(n).value for n in TRANSPORT_DEFAULTS}
-    rid = t["transport.run_id"]
-    if isinstance(rid, bool) or not isinstance(rid, int) or rid < 0:
-        raise ParameterError(f"parameter 'transport.run_id' = {rid!r} must be an integer >= 0 "
-                             "(0: the run of the first State of tick 0)")
-    for n in ("transport.discovery_timeout", "transport.plant_timeout"):
-        v = t[n]
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v < float("inf"):
-            raise ParameterError(f"parameter '{n}' = {v!r} must be a finite number > 0")
-    if not isinstance(t["transport.dds_filters"], bool):
-        raise ParameterError(f"parameter 'transport.dds_filters' = {t['transport.dds_filters']!r} "
-                             "must be true or false")
+    check_run_id(t, "the run of the first State of tick 0")
+    check_seconds(t, ("transport.discovery_timeout", "transport.plant_timeout"))
+    check_flag(t, "transport.dds_filters")
     return t
 
 
