@@ -17,8 +17,7 @@ nodes' own identity checks (two integer compares per message) are all there is.
 from __future__ import annotations
 
 import ctypes
-import struct
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Sequence
 
 U64_MAX = 2 ** 64 - 1
 
@@ -124,29 +123,3 @@ class HiddenSubscription:
         if self.handle is not None:
             self.handle.destroy_when_not_in_use()
             self.handle = None
-
-
-def deserialize(data: bytes, msg_type):
-    from rclpy.serialization import deserialize_message
-    return deserialize_message(data, msg_type)
-
-
-
-_U32, _U64X2 = struct.Struct("<I"), struct.Struct("<QQ")
-
-
-def peek_identity(data: bytes) -> Optional[Tuple[int, int]]:
-    """(run_id, controller_id) of a serialized HipTorqueCommand or TouchdownCommand, read
-    from the CDR bytes without deserializing (a flood is looked at this cheaply).
-
-    Both messages begin with std_msgs/Header (stamp: 2 x 4 bytes, frame_id: a 4-byte
-    length and its characters) followed by the two uint64, aligned to 8 bytes from the
-    start of the data (after the 4-byte encapsulation header). None when the bytes are not
-    little-endian CDR (then deserialize)."""
-    if len(data) < 24 or data[1] != 0x01:
-        return None
-    n = _U32.unpack_from(data, 12)[0]
-    o = (12 + n + 7) & ~7
-    if 4 + o + 16 > len(data):
-        return None
-    return _U64X2.unpack_from(data, 4 + o)

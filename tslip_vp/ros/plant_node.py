@@ -83,8 +83,7 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check
                      param_values, plant_defaults, shared_defaults, shutdown_rclpy)
 from .convert import event_to_contact, result_to_summary, tick_stamp, touchdown_to_command
 from .wire import ClockWire, HipWire, StateWire, TouchdownWire
-from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, deserialize,
-                      peek_identity, set_filter)
+from .filters import IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter
 
 TRANSPORT_DEFAULTS = {
     "transport.mode": "lockstep",
@@ -646,7 +645,7 @@ class PlantNode(Node):
 
     def audit(self, now: float, force: bool = False):
         """Take the strangers' commands (filtered apart in DDS): count them all, refuse them
-        rate-limited (only those published or logged are deserialized)."""
+        rate-limited (decoded by the same wire codec as the run's own commands)."""
         if (now < self._next_audit and not force) or not self.audit_subs:
             return
         self._next_audit = now + AUDIT_PERIOD
@@ -654,24 +653,20 @@ class PlantNode(Node):
             data = sub.take(AUDIT_MAX)
             if not data or self.finished and not force:
                 continue
-            command = (CommandRefusal.HIP_TORQUE if sub.msg_type is HipTorqueCommand
-                       else CommandRefusal.TOUCHDOWN)
+            hip = sub.msg_type is HipTorqueCommand
+            command, wire, topic = ((CommandRefusal.HIP_TORQUE, self._hip_wire, T.HIP_TORQUE)
+                                    if hip else
+                                    (CommandRefusal.TOUCHDOWN, self._td_wire, T.TOUCHDOWN))
             run, bound = self.run_id, self.controller_id
             for raw in data:
-                ids = peek_identity(raw)
-                if ids is None:
-                    m = deserialize(raw, sub.msg_type)
-                    ids = (m.run_id, m.controller_id)
-                if ids[0] == run and (ids[1] == bound or bound == UNBOUND and ids[1]):
+                m = self._decode(wire, raw, topic)
+                if m is None:
+                    continue
+                if m.run_id == run and (m.controller_id == bound or bound == UNBOUND
+                                        and m.controller_id):
                     continue      # the run's: the other subscription has it too (a filter
                                   # was being changed when it was sent)
-                if not (self._pub_bucket.available() or self._log_bucket.available()):
-                    self.n_foreign += 1
-                    self._suppressed += 1
-                    self._log_suppressed += 1
-                    continue
-                m = deserialize(raw, sub.msg_type)
-                step = m.step if command == CommandRefusal.TOUCHDOWN else self.plant.step
+                step = self.plant.step if hip else m.step
                 self._refuse(command, CommandRefusal.STRANGER, m.tick, step,
                              self._stranger_reason(m.run_id, m.controller_id), m.controller_id)
 
