@@ -210,7 +210,10 @@ def assert_bit_equal(sim: Sim, ref: Reference):
     mon = sim.mon
     # the final status is published after the last state: all are in once the counts match
     assert mon.wait_for(lambda: len(mon.states) >= final.ticks + 1
-                        and len(mon.summaries) >= len(ref.results), 10.0)
+                        and len(mon.summaries) >= len(ref.results), 10.0), \
+        (f"the monitor has {len(mon.states)} states of {final.ticks + 1}, {len(mon.summaries)} "
+         f"step summaries of {len(ref.results)} ({mon.foreign} of other runs); "
+         f"executor: {sim.spin.error or 'spinning'}")
     states, contacts, results = collected(sim)
     assert [s[0] for s in states] == list(range(len(states))), "states missing or out of order"
     assert len(states) == len(ref.states), (len(states), len(ref.states))

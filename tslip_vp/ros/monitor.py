@@ -6,6 +6,7 @@ status or step summary of another run in the same namespace (an earlier run, a s
 simulation) is counted in `foreign` and dropped."""
 from __future__ import annotations
 
+import sys
 import threading
 import time
 from typing import Callable, List, Optional
@@ -130,6 +131,7 @@ class BackgroundSpin:
         self.executor = SingleThreadedExecutor(context=self.context)
         self._thread = None
         self.nodes = []
+        self.error = ""          # the exception that stopped the executor, if one did
 
     def add(self, node):
         self.nodes.append(node)
@@ -146,8 +148,13 @@ class BackgroundSpin:
         try:
             while self.context.ok():
                 self.executor.spin_once(timeout_sec=0.05)
-        except (ExternalShutdownException, Exception):
+        except ExternalShutdownException:
             pass
+        except Exception:
+            if self.context.ok():        # not the shutdown of close(): the nodes stop hearing
+                import traceback
+                self.error = traceback.format_exc()
+                sys.stderr.write(f"BackgroundSpin: the executor stopped: {self.error}")
 
     def close(self):
         self.context.try_shutdown()
