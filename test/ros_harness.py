@@ -203,6 +203,20 @@ def collected(sim: Sim):
     return states, contacts, results
 
 
+def _missing_ticks(states, last: int) -> str:
+    have = {m.tick for m in list(states)}
+    gone = [k for k in range(last + 1) if k not in have]
+    if not gone:
+        return "(none missing)"
+    runs, start = [], gone[0]
+    for a, b in zip(gone, gone[1:] + [None]):
+        if b != a + 1:
+            runs.append(f"{start}..{a}" if a > start else f"{a}")
+            if b is not None:
+                start = b
+    return f"(missing ticks {', '.join(runs[:10])}{' ...' if len(runs) > 10 else ''})"
+
+
 def assert_bit_equal(sim: Sim, ref: Reference):
     """Every float of every State, ContactEvent and StepSummary equals the engine's, bit for bit."""
     from tslip_vp.ros.convert import bits
@@ -211,8 +225,9 @@ def assert_bit_equal(sim: Sim, ref: Reference):
     # the final status is published after the last state: all are in once the counts match
     assert mon.wait_for(lambda: len(mon.states) >= final.ticks + 1
                         and len(mon.summaries) >= len(ref.results), 10.0), \
-        (f"the monitor has {len(mon.states)} states of {final.ticks + 1}, {len(mon.summaries)} "
-         f"step summaries of {len(ref.results)} ({mon.foreign} of other runs); "
+        (f"the monitor has {len(mon.states)} states of {final.ticks + 1} "
+         f"{_missing_ticks(mon.states, final.ticks)}, {len(mon.summaries)} step summaries of "
+         f"{len(ref.results)} ({mon.foreign} of other runs); "
          f"executor: {sim.spin.error or 'spinning'}")
     states, contacts, results = collected(sim)
     assert [s[0] for s in states] == list(range(len(states))), "states missing or out of order"
