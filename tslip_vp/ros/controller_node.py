@@ -293,6 +293,8 @@ class ControllerNode(Node):
     # -- a plant missing, silent or gone ------------------------------------------------
     def check_plant(self, now: float):
         """Give up (self.failure) when no plant run shows up, or the bound one has gone."""
+        if self.finished:
+            return              # the final status is in: the plant may leave, as it does
         if self.last_tick != self._heard_tick:
             self._heard, self._heard_tick = now, self.last_tick
             return

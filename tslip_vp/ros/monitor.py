@@ -120,7 +120,15 @@ class EpisodeMonitor(Node):
 
 
 class BackgroundSpin:
-    """Spin nodes of their own rclpy context in a thread (tests, benchmarks)."""
+    """Spin nodes of their own rclpy context in a thread (tests, benchmarks).
+
+    Their subscriptions are received as the plant and controller receive theirs (one wait
+    set, every ready message taken at once: takeloop.TakeLoop): rclpy's executor wakes
+    once per message, and a monitor of a 1 kHz run on a loaded machine fell seconds behind
+    the run it watched. Anything else of the nodes (services, events) is served by the
+    executor between waits."""
+
+    SERVICE_PERIOD = 0.1     # [s]
 
     def __init__(self, domain_id: int):
         import rclpy
@@ -131,7 +139,7 @@ class BackgroundSpin:
         self.executor = SingleThreadedExecutor(context=self.context)
         self._thread = None
         self.nodes = []
-        self.error = ""          # the exception that stopped the executor, if one did
+        self.error = ""          # the exception that stopped the receiving, if one did
 
     def add(self, node):
         self.nodes.append(node)
@@ -146,15 +154,39 @@ class BackgroundSpin:
     def _spin(self):
         from rclpy.executors import ExternalShutdownException
         try:
-            while self.context.ok():
-                self.executor.spin_once(timeout_sec=0.05)
+            self._receive()
         except ExternalShutdownException:
             pass
         except Exception:
             if self.context.ok():        # not the shutdown of close(): the nodes stop hearing
                 import traceback
                 self.error = traceback.format_exc()
-                sys.stderr.write(f"BackgroundSpin: the executor stopped: {self.error}")
+                sys.stderr.write(f"BackgroundSpin: receiving stopped: {self.error}")
+
+    def _receive(self):
+        from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+        from .takeloop import TakeLoop
+        ws, subs, next_service = None, [], 0.0
+        while self.context.ok():
+            now = time.monotonic()
+            if now >= next_service:
+                next_service = now + self.SERVICE_PERIOD
+                self.executor.spin_once(timeout_sec=0)
+            current = [s for n in list(self.nodes) for s in n.subscriptions]
+            if current != subs or ws is None:
+                subs = current
+                ws = _rclpy.WaitSet(len(subs), 0, 0, 0, 0, 0, self.context.handle)
+            if not subs:
+                time.sleep(0.05)
+                continue
+            ws.clear_entities()
+            for sub in subs:
+                ws.add_subscription(sub.handle)
+            ws.wait(50_000_000)
+            ready = set(ws.get_ready_entities("subscription"))
+            for sub in subs:
+                if sub.handle.pointer in ready:
+                    TakeLoop._drain(sub, lambda msg, info, cb=sub.callback: cb(msg))
 
     def close(self):
         self.context.try_shutdown()
