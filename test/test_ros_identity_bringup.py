@@ -61,24 +61,30 @@ def test_a_second_run_in_the_same_namespace_is_refused(tmp_path):
 
 def test_two_plants_started_together_one_gives_way(tmp_path):
     """Started within one discovery period: the tie-break (the earlier start, then the lower
-    run_id; a plant that already ticks keeps the namespace) lets exactly one run."""
+    run_id) lets exactly one run. The plants start with their monitors only, so neither can
+    tick before the tie-break (each waits for a controller); the winner's controller starts
+    once the loser has gone (with both controllers, a loser that gives way early takes its
+    controller with it, and the winner, which cannot tell its own watchers from the other
+    run's, would wait for readers that have left)."""
     from tslip_vp_msgs.msg import EpisodeStatus
+    from tslip_vp.ros.launch import ros_args
     path = scenario(tmp_path, "together", n_steps=6, terrain=LEVEL)
     ref = reference(path)
     for d in ("a", "b"):
         (tmp_path / d).mkdir()
-    # each plant starts once it sees both controllers and both monitors (in one namespace
-    # a plant cannot tell its own watchers from the other run's)
-    wait = {"transport.wait_for": ["state:4", "contact:4", "step_summary:2"]}
-    a = Sim(tmp_path / "a", path, "together", plant_params=wait)
-    b = Sim(tmp_path / "b", path, "together", plant_params=wait)
+    # the winner's controller and both monitors: all that is left once the loser has gone
+    wait = {"transport.wait_for": ["state:3", "contact:3", "step_summary:2"]}
+    a = Sim(tmp_path / "a", path, "together", plant_params=wait, controller=False)
+    b = Sim(tmp_path / "b", path, "together", plant_params=wait, controller=False)
     try:
-        codes = {}
-        for s in (a, b):
-            codes[s] = s.wait_exit(s.plant, 120)
-        assert sorted(codes.values()) == [0, 2], (codes, a.log("plant"), b.log("plant"))
-        winner = a if codes[a] == 0 else b
-        loser = b if winner is a else a
+        deadline = time.monotonic() + 60
+        while a.plant.popen.poll() is None and b.plant.popen.poll() is None \
+                and time.monotonic() < deadline:
+            time.sleep(0.02)
+        loser = a if a.plant.popen.poll() is not None else b
+        winner = b if loser is a else a
+        assert loser.wait_exit(loser.plant, 1) == 2, (a.log("plant"), b.log("plant"))
+        assert winner.plant.popen.poll() is None, winner.log("plant")
         # its sentence (a plant refused before its watchers are matched exits before they
         # get its final status: the log is where it is sure to be)
         text = loser.log("plant")
@@ -86,12 +92,43 @@ def test_two_plants_started_together_one_gives_way(tmp_path):
         assert f"run_id {winner.run_id}" in text and f"namespace '{loser.ns}'" in text
         if loser.mon.final is not None:
             assert loser.mon.final.cause == EpisodeStatus.CAUSE_PLANT_CONFLICT
+        winner.controller = winner._start("controller", ros_args(winner.params, winner.ns,
+                                                                 clock_remap=True))
+        assert winner.wait_exit(winner.plant, 120) == 0, winner.log("plant")
         winner.wait_final(20)
         assert_bit_equal(winner, ref)
         assert winner.wait_exit(winner.controller, 30) == 0
     finally:
         a.close()
         b.close()
+
+
+def test_the_tie_break_between_two_plants_of_a_namespace_picks_one():
+    """Both plants evaluate it on the other's status: whatever each knows, exactly one of them
+    gives way; a plant that ticks keeps the namespace over one starting, else the earlier
+    start, then the lower run_id."""
+    from types import SimpleNamespace
+    from tslip_vp_msgs.msg import EpisodeStatus
+    from tslip_vp.ros.plant_node import PlantNode
+
+    def status(p):
+        m = EpisodeStatus()
+        m.code = EpisodeStatus.RUNNING if p.started else EpisodeStatus.STARTING
+        m.start_time, m.run_id = p.start_time, p.run_id
+        return m
+
+    for sa, sb in ((False, False), (False, True), (True, False), (True, True)):
+        for (ta, ra), (tb, rb) in (((1.0, 7), (2.0, 3)), ((2.0, 3), (1.0, 7)),
+                                   ((1.0, 3), (1.0, 7)), ((1.0, 7), (1.0, 3))):
+            a = SimpleNamespace(started=sa, start_time=ta, run_id=ra)
+            b = SimpleNamespace(started=sb, start_time=tb, run_id=rb)
+            a_yields = PlantNode._gives_way_to(a, status(b))
+            b_yields = PlantNode._gives_way_to(b, status(a))
+            assert a_yields != b_yields, (a, b)
+            if sa != sb:
+                assert a_yields == sb                    # the one not ticking yields
+            else:
+                assert a_yields == ((tb, rb) < (ta, ra))  # the later, then the higher run_id
 
 
 # forks until a child's pid has the given residue modulo 101; that child execs the command

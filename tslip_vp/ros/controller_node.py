@@ -109,8 +109,8 @@ class ControllerNode(Node):
                                              raw=True)
         self.sub_contact = self.loop.subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
                                                self._on_contact, raw=False)
-        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
-                                              self._on_status, raw=False)
+        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS,
+                                              T.STATUS_QOS, self._on_status, raw=False)
         # the codec follows the installed .msg files and must match the type support in use
         cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state])
         self._state_wire, self._hip_wire, self._td_wire = StateWire(), HipWire(), TouchdownWire()

@@ -252,8 +252,8 @@ class PlantNode(Node):
                 self.audit_subs.append(sub)
         self._next_audit = 0.0
         # other plants of this namespace announce themselves on the latched status
-        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
-                                              self._on_status, raw=False)
+        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS,
+                                              T.STATUS_QOS, self._on_status, raw=False)
         self.start_time = time.time()
         self.rivals: Dict[tuple, EpisodeStatus] = {}     # (run_id, start_time) -> latest status
         self.conflict: Optional[EpisodeStatus] = None    # the plant this one gives way to
