@@ -218,8 +218,11 @@ def use_dds_profile():
 
 
 def init_rclpy(args=None):
+    import faulthandler
     import rclpy
     from rclpy.signals import SignalHandlerOptions
+    # a crash in native code (rcl, Fast DDS) leaves the Python traceback in the node's log
+    faulthandler.enable()
     die_with_parent()
     use_dds_profile()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
