@@ -69,7 +69,7 @@ def recorder_command(bag_path, namespace: str, scenario, run_id: int = 0) -> Opt
         return None
     # run_id: its progress is for this run's plant (which trusts no other)
     return executable("recorder") + ros_args(namespace=namespace, params={
-        "output": str(bag_path), "config_file": str(scenario), "run_id": run_id})
+        "output": str(bag_path), "config_file": str(scenario), "transport.run_id": run_id})
 
 
 def setup_environment(env: dict, domain_id: Optional[int] = None):
@@ -194,7 +194,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         params_file = params_file_for(scenario, tmp.name, ns, plant=pp, controller=cp)
         if record:
             procs.append(NodeProcess("markers", executable("markers") + ros_args(
-                params_file, ns, params={"wait_for_subscribers": 1}),
+                params_file, ns, params={"wait_for_subscribers": 1, "transport.run_id": run_id}),
                 env=env, stdout=child_out, stderr=child_out, pass_fds=keep))
         plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
                             env=env, stdout=child_out, stderr=child_out, pass_fds=keep)

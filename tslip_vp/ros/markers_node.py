@@ -18,7 +18,9 @@ Parameters: rate, grf_scale, head (trunk top above the CoM [m]), model.m and
 model.g (body weight; a scenario file's `/**` section sets them),
 stop_when_publishers_gone (exit once the state publisher has left; default true),
 wait_for_subscribers (take no state before `markers` has that many subscribers, e.g.
-1 for a recorder; default 0) and wait_timeout.
+1 for a recorder; default 0) and wait_timeout; transport.run_id: draw only that run's
+states and commands (filtered in DDS where the RMW can, and checked here; bringup sets
+it), 0 (default): the run of the first state taken.
 It takes states with the recorder's fast receive loop and deserializes only the
 ones it draws, so it keeps up with the lockstep loop.
 """
@@ -142,11 +144,11 @@ class DisplayClock:
 
 class MarkersNode:
     def __init__(self, node, rate=30.0, body_weight=80.0 * 9.81, grf_scale=0.25, head=0.4,
-                 hold=2.0):
+                 hold=2.0, run_id=0):
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from tslip_vp_msgs.msg import State, TouchdownCommand
         from visualization_msgs.msg import MarkerArray
-        from .recorder_node import stamp_reader
+        from .recorder_node import stamp_reader, state_ids_reader
         from .takeloop import TakeLoop
         self.node = node
         self.State = State
@@ -168,10 +170,34 @@ class MarkersNode:
         self._queue = collections.deque()   # due states waiting for their step's command
         self.hold_ns = int(hold * 1e9)
         # commands first: the loop drains its subscriptions in this order
-        self.loop.subscribe(TouchdownCommand, "touchdown", keep_all, self._on_command, raw=False)
+        self.cmd_sub = self.loop.subscribe(TouchdownCommand, "touchdown", keep_all,
+                                           self._on_command, raw=False)
         self.state_sub = self.loop.subscribe(State, "state", keep_all, self._on_state, raw=True)
+        # one run: given, or that of the first state taken; the other runs' messages are
+        # filtered out in DDS (before anything matched) and checked here all the same
+        self.run_id = int(run_id)
+        # unbound: commands by run until the first state says which run is drawn
+        self._unbound = None if self.run_id else {}
+        self._state_ids = state_ids_reader()
+        self.n_foreign = 0
+        self._filter_run()
+
+    def _filter_run(self):
+        from .filters import RUN, U64_MAX, set_filter
+        # unbound: every run passes (run_id 0 too: an in-process run's bag played back);
+        # the first call, before anything matched, re-creates the reader, later ones do not
+        ids = (self.run_id, self.run_id) if self.run_id else (0, U64_MAX)
+        for sub in (self.cmd_sub, self.state_sub):
+            if not set_filter(sub.handle, RUN, ids):
+                break                         # no content filtering here: the checks remain
 
     def _on_command(self, msg, info):
+        if msg.run_id != self.run_id:
+            if self._unbound is not None and msg.run_id:   # before the first state of a run
+                self._unbound.setdefault(msg.run_id, {})[msg.step] = msg
+            else:
+                self.n_foreign += 1           # another run's
+            return
         self.commands[msg.step] = msg
         self._draw_queued()
 
@@ -183,6 +209,16 @@ class MarkersNode:
 
     def _on_state(self, data, info):
         from rclpy.serialization import deserialize_message
+        run_id, _ = self._state_ids(data)
+        if run_id != self.run_id:
+            if self.run_id:                   # another run's
+                self.n_foreign += 1
+                return
+            self.run_id = run_id              # the first state's run
+            self._filter_run()
+            self.commands = self._unbound.pop(run_id, {})
+            self.n_foreign += sum(map(len, self._unbound.values()))
+            self._unbound = None
         self.received += 1
         stamp = self._stamp(data)
         if stamp is None or not self.clock.due(stamp):
@@ -252,17 +288,23 @@ def main(args=None) -> int:
         for name, value in (("rate", 30.0), ("grf_scale", 0.25), ("head", 0.4),
                             ("model.m", 80.0), ("model.g", 9.81),
                             ("stop_when_publishers_gone", True), ("wait_for_subscribers", 0),
-                            ("wait_timeout", 30.0)):
+                            ("wait_timeout", 30.0), ("transport.run_id", 0)):
             node.declare_parameter(name, value)
         p = lambda n: node.get_parameter(n).value  # noqa: E731
         if not p("rate") > 0 or not p("model.m") > 0 or not p("model.g") > 0:
             print("markers: rate, model.m and model.g must be positive", file=sys.stderr)
             return 2
-        m = MarkersNode(node, p("rate"), p("model.m") * p("model.g"), p("grf_scale"), p("head"))
+        if not isinstance(p("transport.run_id"), int) or p("transport.run_id") < 0:
+            print("markers: transport.run_id must be an integer >= 0", file=sys.stderr)
+            return 2
+        m = MarkersNode(node, p("rate"), p("model.m") * p("model.g"), p("grf_scale"), p("head"),
+                        run_id=p("transport.run_id"))
         why = m.run(lambda: bool(stop) or not rclpy.ok(), p("stop_when_publishers_gone"),
                     p("wait_for_subscribers"), p("wait_timeout"))
         m.pub.wait_for_all_acked(Duration(seconds=5))
-        print(f"markers: published {m.published} marker arrays ({why})", flush=True)
+        print(f"markers: published {m.published} marker arrays of run {m.run_id} ({why})"
+              + (f"; {m.n_foreign} messages of other runs ignored" if m.n_foreign else ""),
+              flush=True)
         return 0
     finally:
         node.destroy_node()

@@ -49,8 +49,15 @@ Flow control (CONTRACT.md, "Flow control"): it publishes tslip_vp_msgs/RecorderP
 `recorder_progress` in its namespace (the highest State tick of its run written, messages
 written and flushed) every 50 ticks written and at least every 0.1 s; a plant that
 expects a recorder keeps within its window of that progress. Its run is parameter
-`run_id`, else the run of the first State it writes. It does not record that topic
-(its own, nor another recorder's).
+`transport.run_id`, else the run of the first State it writes. It does not record that
+topic (its own, nor another recorder's).
+
+One run (`transport.run_id` given, as bringup does): of the topics whose messages carry a
+`run_id` (the contract's but clock and markers) it records only that run's, filtered in
+DDS (ros/filters.py; by the message's own field where the RMW cannot filter), so an
+earlier run's latched statuses and summaries, an orphan's or a stranger's messages are
+not in the bag and another run's final status does not end the recording. Topics without
+a run_id are recorded as they come (one plant per namespace: CONTRACT.md). 0: every run.
 
 It checks its own work: gaps in each publisher's sequence numbers (a KEEP_LAST
 writer that overwrote samples the recorder had not acknowledged, or samples
@@ -307,9 +314,18 @@ class Recorder:
                  "is_status": type_name == EPISODE_STATUS_TYPE, "msg_type": msg_type,
                  "latched": latched,
                  "is_state": type_name == STATE_TYPE and topic == self._resolve("state")}
-        entry["sub"] = self.loop.subscribe(msg_type, topic, qos,
-                                           lambda data, info, t=topic: self._on_message(t, data, info))
+        entry["run_field"] = self.run_id and "run_id" in msg_type.get_fields_and_field_types()
         self._subs[topic] = entry
+        self._make_sub(topic, entry, qos)
+
+    def _make_sub(self, topic: str, entry: dict, qos):
+        """The entry's subscription; one run only: a content filter on its run_id, or, where
+        the RMW has none, the check in _on_message."""
+        from .filters import RUN, set_filter
+        entry["sub"] = self.loop.subscribe(entry["msg_type"], topic, qos,
+                                           lambda data, info, t=topic: self._on_message(t, data, info))
+        entry["check_run"] = bool(entry["run_field"]) and not set_filter(
+            entry["sub"].handle, RUN, (self.run_id, self.run_id))
 
     def discover_topics(self):
         """Subscribe every new topic under the namespace (its first type, if it has several)."""
@@ -340,13 +356,13 @@ class Recorder:
                 return   # it matched a latched publisher after all: keep it
             self.loop.unsubscribe(entry["sub"])
             entry["latched"] = False
-            entry["sub"] = self.loop.subscribe(
-                entry["msg_type"], name, self._qos(self._volatile),
-                lambda data, info, t=name: self._on_message(t, data, info))
+            self._make_sub(name, entry, self._qos(self._volatile))
 
     # -- messages ---------------------------------------------------------------------
     def _on_message(self, topic, data, info):
         t = self._subs[topic]
+        if t["check_run"] and self._deserialize(data, t).run_id != self.run_id:
+            return                          # another run's (no content filter in this RMW)
         stamp = t["stamp"](data)
         if stamp is None:
             stamp = self._last_clock_ns
@@ -362,10 +378,14 @@ class Recorder:
         if t["is_state"]:
             self._on_state(data)
         if t["is_status"] and self.stop_at_episode_end and not self._episode_ended:
-            from rclpy.serialization import deserialize_message
-            if deserialize_message(bytes(data), t["msg_type"]).final:
+            if self._deserialize(data, t).final:
                 self._episode_ended = True
                 self.log.info(f"episode ended ({topic}); recording what is still in flight")
+
+    @staticmethod
+    def _deserialize(data, t):
+        from rclpy.serialization import deserialize_message
+        return deserialize_message(bytes(data), t["msg_type"])
 
     def _on_state(self, data):
         try:
@@ -556,7 +576,7 @@ def _declare(node):
     node.declare_parameter("stop_when_publishers_gone", True)
     node.declare_parameter("end_grace", 5.0)
     node.declare_parameter("fsync", False)
-    node.declare_parameter("run_id", 0)
+    node.declare_parameter("transport.run_id", 0)
 
 
 def main(args=None) -> int:
@@ -588,7 +608,8 @@ def main(args=None) -> int:
                        compression=p("compression"), provenance=provenance,
                        stop_at_episode_end=p("stop_at_episode_end"),
                        stop_when_publishers_gone=p("stop_when_publishers_gone"),
-                       end_grace=p("end_grace"), fsync=p("fsync"), run_id=p("run_id"))
+                       end_grace=p("end_grace"), fsync=p("fsync"),
+                       run_id=p("transport.run_id"))
         node.get_logger().info(f"recording {namespace.rstrip('/')}/* to {bag}")
         rec.run(lambda: bool(stop) or not rclpy.ok())
         print(f"recorder: {rec.close()}", flush=True)
