@@ -227,6 +227,36 @@ def wait_until(cond, timeout, what):
         time.sleep(0.02)
 
 
+def stream_counts(mcap_file):
+    """{topic: messages} an independent reader (mcap's own stream reader, front to back,
+    chunk CRCs checked) gets out of a file that may be cut short: up to the first
+    record it cannot read."""
+    from collections import Counter
+    from mcap.records import Channel, Message
+    from mcap.stream_reader import StreamReader
+    channels, counts = {}, Counter()
+    with open(mcap_file, "rb") as f:
+        try:
+            for rec in StreamReader(f, validate_crcs=True).records:
+                if isinstance(rec, Channel):
+                    channels[rec.id] = rec.topic
+                elif isinstance(rec, Message):
+                    counts[channels[rec.channel_id]] += 1
+        except Exception:   # the cut: whatever came before it is what can be read
+            pass
+    return counts
+
+
+def metadata_counts(bag):
+    """{topic: message count} of a bag's metadata.yaml."""
+    import yaml
+    info = yaml.safe_load((Path(bag) / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    per_topic = {t["topic_metadata"]["name"]: t["message_count"]
+                 for t in info["topics_with_message_count"]}
+    assert info["message_count"] == sum(per_topic.values())
+    return per_topic
+
+
 def flushed_count(bag_dir, topic) -> int:
     """Messages on topic that a recording bag's metadata.yaml says are flushed (0 if none)."""
     import yaml

@@ -24,6 +24,8 @@ from rosgraph_msgs.msg import Clock  # noqa: E402
 
 from tslip_vp.bag import BagError, BagWriter, default_qos, open_bag, repair  # noqa: E402
 
+from record_harness import metadata_counts, stream_counts  # noqa: E402
+
 REPO = Path(__file__).resolve().parents[1]
 MS = 1_000_000
 INTERVAL_S = 0.5
@@ -205,33 +207,6 @@ def test_repair_of_a_complete_bag_copies_it_and_refuses_to_overwrite(complete, t
         repair(path, path)
     with pytest.raises(BagError, match="already exists"):
         repair(path, tmp_path / "copy")
-
-
-def stream_counts(mcap_file):
-    """{topic: messages} an independent reader (mcap's own stream reader, front to back,
-    chunk CRCs checked) gets out of a file that may be cut short: up to the first
-    record it cannot read."""
-    from mcap.records import Channel, Message
-    from mcap.stream_reader import StreamReader
-    channels, counts = {}, Counter()
-    with open(mcap_file, "rb") as f:
-        try:
-            for rec in StreamReader(f, validate_crcs=True).records:
-                if isinstance(rec, Channel):
-                    channels[rec.id] = rec.topic
-                elif isinstance(rec, Message):
-                    counts[channels[rec.channel_id]] += 1
-        except Exception:   # the cut: whatever came before it is what can be read
-            pass
-    return counts
-
-
-def metadata_counts(bag):
-    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
-    per_topic = {t["topic_metadata"]["name"]: t["message_count"]
-                 for t in info["topics_with_message_count"]}
-    assert info["message_count"] == sum(per_topic.values())
-    return per_topic
 
 
 def test_a_killed_bags_metadata_yaml_claims_what_was_flushed(killed):
