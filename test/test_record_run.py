@@ -9,7 +9,6 @@ publisher sends a whole other run first (its final status included), then the ru
 import dataclasses
 import math
 
-import pytest
 import record_harness as H
 
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
@@ -37,18 +36,28 @@ def com_points(arrays):
     return out
 
 
-@pytest.mark.parametrize("where", ["dds", "python"])
-def test_the_recorder_and_markers_of_a_run_take_only_that_run(tmp_path, monkeypatch, where):
-    """where: filtered in DDS (Fast DDS content filters), or by the nodes' own checks alone
-    (an RMW without content filtering)."""
+def test_run_ids_read_from_the_bytes_are_the_messages_own():
+    from rclpy.serialization import serialize_message
+    from tslip_vp.ros.recorder_node import run_id_reader
+    seen = set()
+    for name, msg, _ in of_run(engine_messages(H.short_scenario(n_steps=1)), 2 ** 64 - 3):
+        read = run_id_reader(type(msg))
+        if hasattr(msg, "run_id"):
+            msg.header.frame_id = "w" * (len(seen) % 8)     # every alignment of what follows
+            assert read(serialize_message(msg)) == 2 ** 64 - 3, name
+            seen.add(name)
+        else:
+            assert read is None, name
+    assert seen == {"state", "contact", "hip_torque", "touchdown", "step_summary",
+                    "episode_status"}
+
+
+def test_the_recorder_and_markers_of_a_run_take_only_that_run(tmp_path):
     import rclpy
     from rclpy.context import Context
     from rclpy.duration import Duration
     from tslip_vp.ros.markers_node import MarkersNode
     from tslip_vp.ros.recorder_node import KNOWN_TYPES, Recorder
-    if where == "python":
-        from tslip_vp.ros import filters
-        monkeypatch.setattr(filters, "set_filter", lambda *a: False)
     sc = H.short_scenario(n_steps=2)
     mine = of_run(engine_messages(sc), MINE)
     # the other run 10 m further on: its states and markers differ from ours
@@ -83,8 +92,7 @@ def test_the_recorder_and_markers_of_a_run_take_only_that_run(tmp_path, monkeypa
             take()
             assert rec.writer.message_count == 0 and markers.published == 0
             assert not rec._episode_ended, "another run's final status ended the recording"
-            # filtered out in DDS, or seen and ignored by the node's own check
-            assert (markers.n_foreign > 0) == (where == "python"), markers.n_foreign
+            assert markers.n_foreign > 0 and rec.n_foreign > 0     # seen, and ignored
             n = pubs.publish_run(mine)
             pubs.wait_acked()
             take()

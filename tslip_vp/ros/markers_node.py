@@ -19,8 +19,8 @@ model.g (body weight; a scenario file's `/**` section sets them),
 stop_when_publishers_gone (exit once the state publisher has left; default true),
 wait_for_subscribers (take no state before `markers` has that many subscribers, e.g.
 1 for a recorder; default 0) and wait_timeout; transport.run_id: draw only that run's
-states and commands (filtered in DDS where the RMW can, and checked here; bringup sets
-it), 0 (default): the run of the first state taken.
+states and commands (by their run_id; bringup sets it), 0 (default): the run of the
+first state taken.
 It takes states with the recorder's fast receive loop and deserializes only the
 ones it draws, so it keeps up with the lockstep loop.
 """
@@ -148,7 +148,7 @@ class MarkersNode:
         from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
         from tslip_vp_msgs.msg import State, TouchdownCommand
         from visualization_msgs.msg import MarkerArray
-        from .recorder_node import stamp_reader, state_ids_reader
+        from .recorder_node import run_id_reader, stamp_reader
         from .takeloop import TakeLoop
         self.node = node
         self.State = State
@@ -173,23 +173,13 @@ class MarkersNode:
         self.cmd_sub = self.loop.subscribe(TouchdownCommand, "touchdown", keep_all,
                                            self._on_command, raw=False)
         self.state_sub = self.loop.subscribe(State, "state", keep_all, self._on_state, raw=True)
-        # one run: given, or that of the first state taken; the other runs' messages are
-        # filtered out in DDS (before anything matched) and checked here all the same
+        # one run: given, or that of the first state taken (by the messages' run_id; not a
+        # DDS content filter: see recorder_node, "One run")
         self.run_id = int(run_id)
         # unbound: commands by run until the first state says which run is drawn
         self._unbound = None if self.run_id else {}
-        self._state_ids = state_ids_reader()
+        self._run_of = run_id_reader(State)
         self.n_foreign = 0
-        self._filter_run()
-
-    def _filter_run(self):
-        from .filters import RUN, U64_MAX, set_filter
-        # unbound: every run passes (run_id 0 too: an in-process run's bag played back);
-        # the first call, before anything matched, re-creates the reader, later ones do not
-        ids = (self.run_id, self.run_id) if self.run_id else (0, U64_MAX)
-        for sub in (self.cmd_sub, self.state_sub):
-            if not set_filter(sub.handle, RUN, ids):
-                break                         # no content filtering here: the checks remain
 
     def _on_command(self, msg, info):
         if msg.run_id != self.run_id:
@@ -209,13 +199,12 @@ class MarkersNode:
 
     def _on_state(self, data, info):
         from rclpy.serialization import deserialize_message
-        run_id, _ = self._state_ids(data)
+        run_id = self._run_of(data)
         if run_id != self.run_id:
             if self.run_id:                   # another run's
                 self.n_foreign += 1
                 return
             self.run_id = run_id              # the first state's run
-            self._filter_run()
             self.commands = self._unbound.pop(run_id, {})
             self.n_foreign += sum(map(len, self._unbound.values()))
             self._unbound = None

@@ -921,7 +921,9 @@ def run(node: PlantNode, stop: StopFlag) -> int:
     if node.conflict is not None:
         return give_way(node)
     if stop:
-        node.finish("error", f"interrupted by {stop.describe()} before tick 0",
+        missing = node.discovery_missing()      # what held tick 0 back (a slow peer?)
+        node.finish("error", f"interrupted by {stop.describe()} before tick 0"
+                    + (f" (still waiting for {_and(missing)})" if missing else ""),
                     SIGNAL_CAUSES.get(stop.name))
         return 2
     log.info(f"discovered the controller after {time.monotonic() - t0:.2f} s; "

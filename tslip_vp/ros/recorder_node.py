@@ -53,11 +53,13 @@ expects a recorder keeps within its window of that progress. Its run is paramete
 topic (its own, nor another recorder's).
 
 One run (`transport.run_id` given, as bringup does): of the topics whose messages carry a
-`run_id` (the contract's but clock and markers) it records only that run's, filtered in
-DDS (ros/filters.py; by the message's own field where the RMW cannot filter), so an
-earlier run's latched statuses and summaries, an orphan's or a stranger's messages are
-not in the bag and another run's final status does not end the recording. Topics without
-a run_id are recorded as they come (one plant per namespace: CONTRACT.md). 0: every run.
+`run_id` (the contract's but clock and markers) it records only that run's, by the
+message's own field, so an earlier run's latched statuses and summaries, an orphan's or a
+stranger's messages are not in the bag and another run's final status does not end the
+recording. Topics without a run_id are recorded as they come (one plant per namespace:
+CONTRACT.md). 0: every run. (Not a DDS content filter, ros/filters.py: the first filter
+set on a subscription re-creates its reader, and a publisher that matched the first one
+may send it what the second never gets.)
 
 It checks its own work: gaps in each publisher's sequence numbers (a KEEP_LAST
 writer that overwrote samples the recorder had not acknowledged, or samples
@@ -163,6 +165,28 @@ def _stamp_in_sequence():
         sec, nsec = pair.unpack_from(data, 8)
         return sec * 1_000_000_000 + nsec if sec >= 0 else None
     return read
+
+
+_LE_U64, _BE_U64 = struct.Struct("<Q"), struct.Struct(">Q")
+
+
+def run_id_reader(msg_type):
+    """A function CDR bytes -> the message's run_id, or None if the type has no run_id.
+
+    The contract's messages that begin with a std_msgs/Header and then `uint64 run_id` have
+    it right after the header's frame_id, aligned to 8 (read without deserializing: a
+    recorder takes every tick's messages); any other layout is deserialized."""
+    fields = list(msg_type.get_fields_and_field_types().items())
+    if "run_id" not in dict(fields):
+        return None
+    if len(fields) > 1 and fields[0][1] == "std_msgs/Header" and fields[1] == ("run_id", "uint64"):
+        def read(data):
+            u32 = _endian(data)[1]
+            o = 4 + ((12 + u32.unpack_from(data, 12)[0] + 7) & ~7)   # after frame_id
+            return (_LE_U64 if data[1] & 1 else _BE_U64).unpack_from(data, o)[0]
+        return read
+    from rclpy.serialization import deserialize_message
+    return lambda data: deserialize_message(bytes(data), msg_type).run_id
 
 
 def state_ids_reader():
@@ -273,6 +297,7 @@ class Recorder:
         from tslip_vp_msgs.msg import RecorderProgress
         from .topics import PROGRESS_QOS, RECORDER_PROGRESS
         self.run_id = int(run_id)
+        self.n_foreign = 0                   # messages of other runs not recorded
         self.tick = -1                       # highest State tick of the run written
         self._progress_topic = self._resolve(RECORDER_PROGRESS)
         self._progress = RecorderProgress()
@@ -314,18 +339,14 @@ class Recorder:
                  "is_status": type_name == EPISODE_STATUS_TYPE, "msg_type": msg_type,
                  "latched": latched,
                  "is_state": type_name == STATE_TYPE and topic == self._resolve("state")}
-        entry["run_field"] = self.run_id and "run_id" in msg_type.get_fields_and_field_types()
+        # one run: its run_id read from each message (None: every run, or a type without one)
+        entry["run_of"] = run_id_reader(msg_type) if self.run_id else None
         self._subs[topic] = entry
         self._make_sub(topic, entry, qos)
 
     def _make_sub(self, topic: str, entry: dict, qos):
-        """The entry's subscription; one run only: a content filter on its run_id, or, where
-        the RMW has none, the check in _on_message."""
-        from .filters import RUN, set_filter
         entry["sub"] = self.loop.subscribe(entry["msg_type"], topic, qos,
                                            lambda data, info, t=topic: self._on_message(t, data, info))
-        entry["check_run"] = bool(entry["run_field"]) and not set_filter(
-            entry["sub"].handle, RUN, (self.run_id, self.run_id))
 
     def discover_topics(self):
         """Subscribe every new topic under the namespace (its first type, if it has several)."""
@@ -361,8 +382,9 @@ class Recorder:
     # -- messages ---------------------------------------------------------------------
     def _on_message(self, topic, data, info):
         t = self._subs[topic]
-        if t["check_run"] and self._deserialize(data, t).run_id != self.run_id:
-            return                          # another run's (no content filter in this RMW)
+        if t["run_of"] is not None and t["run_of"](data) != self.run_id:
+            self.n_foreign += 1             # another run's
+            return
         stamp = t["stamp"](data)
         if stamp is None:
             stamp = self._last_clock_ns
@@ -541,7 +563,8 @@ class Recorder:
         import json
         self.writer.add_metadata("tslip_vp_recorder", {
             "lost": json.dumps(lost, sort_keys=True), "unchecked": json.dumps(unchecked),
-            "qos_inferred": json.dumps(inferred), "stop_reason": self.stop_reason})
+            "qos_inferred": json.dumps(inferred), "stop_reason": self.stop_reason,
+            "run_id": str(self.run_id), "other_runs_ignored": str(self.n_foreign)})
         self.writer.close()
         try:
             self.publish_progress(final=True)
@@ -549,7 +572,8 @@ class Recorder:
             pass
         self.loop.destroy()
         line = (f"recorded {n} messages on {topics} topics to {self.bag_path}"
-                + (f" (stopped: {self.stop_reason})" if self.stop_reason else ""))
+                + (f" (stopped: {self.stop_reason})" if self.stop_reason else "")
+                + (f"; {self.n_foreign} messages of other runs ignored" if self.n_foreign else ""))
         if lost:
             line += (f"; LOST {sum(lost.values())} messages the publishers sent ("
                      + ", ".join(f"{k}: {v}" for k, v in sorted(lost.items()))
