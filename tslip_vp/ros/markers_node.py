@@ -31,7 +31,7 @@ import math
 import sys
 import time
 
-from .takeloop import publish_waiting
+from .takeloop import publish_waiting, wait_all_acked
 
 FRAME_ID = "world"
 NAMESPACES = ("trunk", "com", "leg", "foot", "grf", "vp", "vp_line", "ground", "label")
@@ -267,7 +267,6 @@ class MarkersNode:
 
 def main(args=None) -> int:
     import rclpy
-    from rclpy.duration import Duration
 
     from .common import StopFlag, init_rclpy, shutdown_rclpy
     init_rclpy(args)
@@ -290,7 +289,10 @@ def main(args=None) -> int:
                         run_id=p("transport.run_id"))
         why = m.run(lambda: bool(stop) or not rclpy.ok(), p("stop_when_publishers_gone"),
                     p("wait_for_subscribers"), p("wait_timeout"))
-        m.pub.wait_for_all_acked(Duration(seconds=5))
+        # the last arrays reach the recorder before the writer goes, at most 1 s (as the
+        # plant and the controller: a dead reader never acknowledges, and every node exits
+        # within 2 s of the end of its episode whoever has died)
+        wait_all_acked((m.pub,), 1.0)
         print(f"markers: published {m.published} marker arrays of run {m.run_id} ({why})"
               + (f"; {m.n_foreign} messages of other runs ignored" if m.n_foreign else ""),
               flush=True)
