@@ -98,7 +98,7 @@ def reference(path) -> Reference:
 
     # the plant node's view of the same run
     plant = Plant.from_scenario(sc)
-    ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation())
+    ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation(), sc.model.c)
     states, command_ticks, apex, steps = [], [], None, 0
     while True:
         obs = plant.observation()

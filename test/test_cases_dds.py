@@ -1,5 +1,7 @@
 """A shipped step-down case and a shipped downhill case over DDS, recorded to a bag:
-the bag's per-step numbers equal the in-process engine's, every float."""
+the bag's per-step numbers equal the in-process engine's, every float. Downhill, the
+leg damping is the controller's command (the plant's scenario holds no damping schedule):
+each step ran with the damping its TouchdownCommand carried."""
 import dataclasses
 import subprocess
 import sys
@@ -8,7 +10,8 @@ import pytest
 
 import record_harness as H
 
-from tslip_vp.analysis.bagtable import step_results
+from tslip_vp.analysis.bagtable import TOUCHDOWN, decoded, step_results, topic_of
+from tslip_vp.bag import open_bag
 from tslip_vp.config import load_scenario, write_scenario
 from tslip_vp.core.engine import Engine
 from tslip_vp.gait.tuner import CASES_DIR
@@ -29,3 +32,11 @@ def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_pat
     assert over_dds == in_process
     # the perturbation is in it: the ground changed under the run
     assert {r["ground_height"] for r in in_process} != {0.0}
+    # the damping of every step is the one its touch-down command carried over DDS
+    assert "damping" not in sc.__dataclass_fields__
+    b = open_bag(bag)
+    commanded = {m.step: m.leg_damping for _, m in decoded(b, topic_of(b, TOUCHDOWN, required=True))}
+    assert [r["leg_damping"] for r in over_dds] == [commanded[r["step"]] for r in over_dds]
+    if case.startswith("dh_"):          # downhill: commanded up from the level value
+        c = [r["leg_damping"] for r in over_dds]
+        assert c[0] == sc.model.c and c[-1] > 5 * sc.model.c

@@ -14,6 +14,7 @@ from tslip_vp.core.params import (ApexState, ControllerParams, ModelParams, Para
 from tslip_vp.core.terrain import Terrain
 
 BAD_NUMBERS = [float("nan"), float("inf"), "1.0", None]
+C0 = 1000.0                 # the level leg damping the apex laws command [N s/m^2]
 
 
 def _numeric_fields(cls):
@@ -118,24 +119,24 @@ def test_apex_laws_hold_a_periodic_gait():
     cp = ControllerParams(theta_td=1.17, r_vp=-0.3, theta_vp=0.0, xdot_des=5.0, theta_des=1.5,
                           k_y=0.3, k_xdot0=0.05, k_xdot=0.02, k_theta=0.0, k_theta_bar=0.4,
                           k_r=0.1, k_theta_vp=0.7)
-    laws = ApexLaws(cp, _apex(0))
+    laws = ApexLaws(cp, _apex(0), C0)
     for i in range(1, 4):
         c = laws.on_apex(_apex(i))
         assert (c.step, c.theta_td, c.r_vp, c.theta_vp) == (i, 1.17, -0.3, 0.0)
     # downhill periodic gait: apex and ground drop together -> no k_y action
-    laws = ApexLaws(cp, _apex(0))
+    laws = ApexLaws(cp, _apex(0), C0)
     for i in range(1, 4):
         c = laws.on_apex(_apex(i, y=1.0 - 0.1 * i, ground=-0.1 * i))
         assert c.theta_td == 1.17
     # ... while the world-frame reading reacts to every drop
-    laws = ApexLaws(dataclasses.replace(cp, ky_reference="world"), _apex(0))
+    laws = ApexLaws(dataclasses.replace(cp, ky_reference="world"), _apex(0), C0)
     assert laws.on_apex(_apex(1, y=0.9, ground=-0.1)).theta_td == pytest.approx(1.17 - 0.03)
 
 
 def test_apex_law_terms_and_signs():
     base = ControllerParams(theta_td=1.2, r_vp=-0.3, xdot_des=5.0, theta_des=1.5)
     def one(**gains):
-        laws = ApexLaws(dataclasses.replace(base, **gains), _apex(0))
+        laws = ApexLaws(dataclasses.replace(base, **gains), _apex(0), C0)
         return laws.on_apex(_apex(1, y=1.05, x_dot=4.9, theta=1.45, mean=1.46, mean_st=1.44,
                                   thd_to=0.6))
     assert one(k_y=2.0).theta_td == pytest.approx(1.2 + 2.0 * 0.05)
@@ -154,8 +155,10 @@ def test_apex_law_terms_and_signs():
 
 def test_controller_parameters_hold_no_step_index():
     # the controller learns of a drop from the APEX event, never from a step number
+    # (the one integer, slope_window, is a number of apexes to average over: a length)
     names = {f.name: f.type for f in dataclasses.fields(ControllerParams)}
-    assert not [n for n, t in names.items() if t == "int" or "i_sd" in n or "step" in n]
+    assert not [n for n, t in names.items() if (t == "int" and n != "slope_window")
+                or "i_sd" in n or "step" in n]
 
 
 OFFSETS = dict(r_vp_offset=(-0.08, 0.03, -0.01), theta_vp_offset=(0.02, -0.01, 0.004),
@@ -177,7 +180,7 @@ def test_offsets_fire_where_the_ground_changes_each_relative_to_its_steps_law_va
     rng = random.Random(3)
     apexes = [_apex(i, x_dot=5.0 + 0.01 * rng.uniform(-1, 1), mean_st=1.5 + 0.01 * rng.uniform(-1, 1),
                     ground=g) for i, g in enumerate(ground)]
-    with_off, without = ApexLaws(cp, apexes[0]), ApexLaws(law, apexes[0])
+    with_off, without = ApexLaws(cp, apexes[0], C0), ApexLaws(law, apexes[0], C0)
     r_expect = 0.3
     for i in range(1, len(ground)):
         a, b = with_off.on_apex(apexes[i]), without.on_apex(apexes[i])
@@ -199,7 +202,7 @@ def test_downhill_offsets_do_not_accumulate():
     cp = ControllerParams(theta_td=1.2, r_vp=-0.3, theta_des=1.5, k_y=0.5, **OFFSETS)
     law = dataclasses.replace(cp, r_vp_offset=(0, 0, 0), theta_vp_offset=(0, 0, 0),
                               theta_td_offset=(0, 0, 0))
-    a, b = ApexLaws(cp, _apex(0)), ApexLaws(law, _apex(0))
+    a, b = ApexLaws(cp, _apex(0), C0), ApexLaws(law, _apex(0), C0)
     for i in range(1, 60):        # a periodic downhill gait: apex and ground drop together
         ap = _apex(i, y=1.0 - 0.1 * i, ground=-0.1 * i)
         ca, cb = a.on_apex(ap), b.on_apex(ap)

@@ -272,7 +272,7 @@ def test_compiled_engine_equals_tick_by_tick_plant_and_controller():
 
     plant = Plant(sc.model, sc.sim, sc.terrain, sc.initial,
                   Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame))
-    ctrl = Controller(cp, sc.model.d_hip, plant.observation())
+    ctrl = Controller(cp, sc.model.d_hip, plant.observation(), sc.model.c)
     slow = []
     while len(slow) < sc.n_steps and not plant.done:
         for ev in plant.tick(ctrl.hip_torque(plant.observation())):

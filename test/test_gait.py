@@ -165,7 +165,7 @@ def test_closed_loop_matrix_of_the_realised_branch_predicts_one_step():
                             Command(0, z[4], -z[5], z[6], L.FRAME_WORLD))
         a0 = ApexInfo(0, z[0], z[1], z[2], thd_to, 0.0, 0.0, 0.0, 0.0)
         # eq. 3 integrates from theta_td of step 0; eq. 4a averages the radius of step 0
-        laws = ApexLaws(dataclasses.replace(cp, theta_td=z[4]), a0)
+        laws = ApexLaws(dataclasses.replace(cp, theta_td=z[4]), a0, 0.0)
         laws.command = Command(0, z[4], -z[5], z[6], cp.frame)
         c1 = laws.on_apex(ApexInfo(1, nxt[0], nxt[1], nxt[2], nxt[3], 0.0,
                                    res.mean_theta_step, res.mean_theta_stance, nxt[3]))

@@ -33,7 +33,7 @@ class Run:
         rate = sc.sim.control_rate
         self.plant = plant = Plant.from_scenario(sc)
         self.rules = rules = RealtimeRules(plant, rate, hold_timeout)
-        ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation())
+        ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation(), sc.model.c)
         self.states, self.events, self.refusals, self.tau = [], [], [], []
         self.sent_td = {}                      # step -> command sent
         self.sent_hip = {}                     # tick -> hip torque sent
@@ -192,7 +192,7 @@ def test_step_zero_waits_for_its_command_and_counts_add_up():
     plant = Plant.from_scenario(sc)
     rules = RealtimeRules(plant, sc.sim.control_rate, HOLD)
     assert not rules.ready()
-    ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation())
+    ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation(), sc.model.c)
     assert rules.on_hip(0, 0.0, 0.0) is None
     assert rules.on_hip(5, 0.0, 0.0).cause == "NOT_DUE"              # a tick not published
     assert rules.on_hip(0, float("nan"), 0.0).cause == "INVALID"

@@ -12,6 +12,7 @@ from tslip_vp.analysis import paper_figures
 from tslip_vp.config import load_scenario
 from tslip_vp.core.engine import Engine
 from tslip_vp.core.metrics import StepResult
+from tslip_vp.core.params import offset_value
 from tslip_vp.gait import sweep
 from tslip_vp.gait.cases import case_by_name
 from tslip_vp.gait.library import load_library, save_library
@@ -77,7 +78,10 @@ def test_table_rows_are_the_case_files_runs(reproduced):
         assert r["peak_grf_y_bw"] == at.peak_grf_y_bw
         assert r["net_hip_work_J"] == at.work_hip_pos + at.work_hip_neg
         assert r["delta_E_P_J"] == pytest.approx(sc.model.m * sc.model.g * case.height)
-        assert r["c"] == (sc.damping.values[-1] if case.kind == "downhill" else sc.model.c)
+        # downhill: the damping the controller commands on the slope (CONVENTIONS.md)
+        assert r["c"] == pytest.approx(
+            sc.model.c + offset_value(sc.controller.leg_damping_offset, -case.height)
+            if case.kind == "downhill" else sc.model.c, rel=1e-12)
     with open(out / "reproduction.csv") as f:
         table = list(csv.DictReader(f))
     assert [t["case"] for t in table] == CASES and list(table[0]) == sweep.COLUMNS

@@ -3,6 +3,7 @@ import dataclasses
 import math
 
 import numpy as np
+import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 
 from tslip_vp_msgs.msg import ContactEvent, State, StepSummary, TouchdownCommand
@@ -54,9 +55,11 @@ def test_touchdown_command_round_trip():
     from tslip_vp.core.apex import Command
     from tslip_vp.ros.convert import command_to_touchdown, touchdown_to_command
     c = Command(step=7, theta_td=1.1737910536322367, r_vp=-0.3000000000000001,
-                theta_vp=-1e-17, vp_frame=1)
+                theta_vp=-1e-17, vp_frame=1, leg_damping=1234.5678901234567)
     m = deserialize_message(serialize_message(command_to_touchdown(c, 2222)), TouchdownCommand)
     assert m.tick == 2222 and touchdown_to_command(m) == c
+    with pytest.raises(ValueError, match="without a leg damping"):
+        command_to_touchdown(dataclasses.replace(c, leg_damping=None), 2222)
 
 
 def test_step_summary_round_trip_keeps_nan_and_every_bit():

@@ -57,7 +57,7 @@ class FakeController:
         from tslip_vp.ros import topics as T
         sc = load_scenario(scenario_path)
         p = Plant.from_scenario(sc)
-        self.command = Controller(sc.controller, sc.model.d_hip, p.observation()).command
+        self.command = Controller(sc.controller, sc.model.d_hip, p.observation(), sc.model.c).command
         node = sim.mon
         self.hip = node.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.td = node.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)

@@ -83,7 +83,7 @@ def test_plant_integrates_a_tick_only_with_every_command_due_either_order(ros):
     from tslip_vp.core.engine import Controller, Plant
     sc = load_scenario(ros)
     p0 = Plant.from_scenario(sc)
-    cmd = Controller(sc.controller, sc.model.d_hip, p0.observation()).command
+    cmd = Controller(sc.controller, sc.model.d_hip, p0.observation(), sc.model.c).command
     finals = []
     for hip_first in (False, True):
         node = PlantNode()

@@ -60,10 +60,11 @@ def test_command_and_clock_bytes_equal_the_message_path():
         data = h.encode(k, (stamp.sec, stamp.nanosec), -12.25)
         assert _same_but_padding(data, hip_torque_msg(k, -12.25, stamp, 7, 2**62 + 3))
         assert h.decode(data) == (7, 2**62 + 3, k, -12.25)
-        c = Command(step=k % 50, theta_td=1.17, r_vp=-0.3, theta_vp=0.02, vp_frame=1)
+        c = Command(step=k % 50, theta_td=1.17, r_vp=-0.3, theta_vp=0.02, vp_frame=1,
+                    leg_damping=10.5)
         t = TouchdownWire(7, 9)
-        data = t.encode(c, k, (stamp.sec, stamp.nanosec), 10.5)
-        assert _same_but_padding(data, command_to_touchdown(c, k, stamp, 7, 9, 10.5))
+        data = t.encode(c, k, (stamp.sec, stamp.nanosec))
+        assert _same_but_padding(data, command_to_touchdown(c, k, stamp, 7, 9))
         d = t.decode(data)
         assert (d.run_id, d.controller_id, d.tick, d.leg_damping) == (7, 9, k, 10.5)
         assert touchdown_to_command(d) == c

@@ -31,12 +31,11 @@ from typing import Any, Dict
 import yaml
 
 from .core.engine import Scenario
-from .core.params import (ApexState, ControllerParams, DampingSchedule, ModelParams,
-                          ParameterError, SimParams, from_mapping)
+from .core.params import (ApexState, ControllerParams, ModelParams, ParameterError, SimParams,
+                          from_mapping)
 from .core.terrain import Terrain
 
-PLANT_GROUPS = {"sim": SimParams, "terrain": Terrain, "initial": ApexState,
-                "damping": DampingSchedule}
+PLANT_GROUPS = {"sim": SimParams, "terrain": Terrain, "initial": ApexState}
 # node-only settings (transport, timeouts) that the physics ignores
 TRANSPORT_KEYS = {"transport", "use_sim_time"}
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "config"
@@ -58,9 +57,8 @@ def scenario_from_sections(shared: dict, plant: dict, controller: dict) -> Scena
     groups = {}
     for key, cls in PLANT_GROUPS.items():
         data = dict(plant.get(key, {}) or {})
-        for key_list in ("heights", "steps", "values"):
-            if key_list in data:
-                data[key_list] = tuple(data[key_list])
+        if "heights" in data:
+            data["heights"] = tuple(data["heights"])
         groups[key] = from_mapping(cls, data, key)
     unknown = sorted(set(plant) - set(PLANT_GROUPS) - {"n_steps"} - TRANSPORT_KEYS)
     if unknown:
@@ -99,9 +97,7 @@ def scenario_to_doc(sc: Scenario, extra_plant: Dict[str, Any] = None,
             if isinstance(v, tuple):
                 if not v:
                     continue          # ROS cannot type an empty list parameter
-                # an integer array stays one (damping.steps), everything else is double
-                ints = all(isinstance(x, int) and not isinstance(x, bool) for x in v)
-                v = [int(x) if ints else float(x) for x in v]
+                v = [float(x) for x in v]
             out[k] = v
         return out
     plant = {"n_steps": sc.n_steps}

@@ -37,13 +37,6 @@ plant:
       x_dot: 2.0
       theta: 1.3805320679772324
       theta_dot: 0.3607400885121817
-    damping:
-      steps:
-      - 2
-      - 7
-      values:
-      - 1291.729054365656
-      - 12011.186055928458
 controller:
   ros__parameters:
     vp_type: vp_b
@@ -75,6 +68,11 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+    leg_damping_offset:
+    - 14292.609335417072
+    - 0.0
+    - 0.0
+    slope_window: 5
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

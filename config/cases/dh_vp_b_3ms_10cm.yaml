@@ -37,13 +37,6 @@ plant:
       x_dot: 3.0
       theta: 1.4182958707084612
       theta_dot: 0.4001490375651565
-    damping:
-      steps:
-      - 2
-      - 7
-      values:
-      - 999.7121828191758
-      - 7558.375594477264
 controller:
   ros__parameters:
     vp_type: vp_b
@@ -75,6 +68,11 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+    leg_damping_offset:
+    - 26234.653646632352
+    - 0.0
+    - 0.0
+    slope_window: 5
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

@@ -37,13 +37,6 @@ plant:
       x_dot: 4.0
       theta: 1.429532414320896
       theta_dot: 0.41106510924356493
-    damping:
-      steps:
-      - 2
-      - 7
-      values:
-      - 775.5211743629246
-      - 7767.179416690345
 controller:
   ros__parameters:
     vp_type: vp_b
@@ -75,6 +68,11 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+    leg_damping_offset:
+    - 9322.210989769896
+    - 0.0
+    - 0.0
+    slope_window: 5
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

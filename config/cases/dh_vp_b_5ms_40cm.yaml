@@ -37,13 +37,6 @@ plant:
       x_dot: 5.0
       theta: 1.4298387322060915
       theta_dot: 0.4185252572343212
-    damping:
-      steps:
-      - 2
-      - 7
-      values:
-      - 608.8975170504683
-      - 5915.158639904539
 controller:
   ros__parameters:
     vp_type: vp_b
@@ -75,6 +68,11 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+    leg_damping_offset:
+    - 5306.261122854071
+    - 0.0
+    - 0.0
+    slope_window: 5
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

@@ -7,7 +7,9 @@ engine both use this class. Readings of the paper: CONVENTIONS.md.
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
+from typing import Optional
 
 from .params import ControllerParams, offset_value
 
@@ -34,6 +36,9 @@ class Command:
     r_vp: float
     theta_vp: float
     vp_frame: int
+    # the bilinear leg damping c for this step's stance [N s/m^2]; None: the plant's model
+    # value (the gait solver's one-step maps; a controller always sets it)
+    leg_damping: Optional[float] = None
 
 
 class ApexLaws:
@@ -41,16 +46,32 @@ class ApexLaws:
     from the radius in force over the last step; eq. 4b has no memory. The step offsets
     are functions of the ground change perceived at this apex, added to this step's law
     values: theta_td's and theta_vp's act on this step only, r_vp's then relaxes through
-    4a's average (halving every step), as in the paper. None accumulates (CONVENTIONS.md)."""
+    4a's average (halving every step), as in the paper. None accumulates (CONVENTIONS.md).
+    The leg damping is commanded from the running estimate of the ground change per step
+    (a single drop raises it for a few steps, a downhill for as long as it lasts)."""
 
-    def __init__(self, cp: ControllerParams, apex0: ApexInfo):
-        """apex0: the initial apex (t = 0); its pitch rate is the reference of eq. 4a."""
+    def __init__(self, cp: ControllerParams, apex0: ApexInfo, leg_damping: float):
+        """apex0: the initial apex (t = 0); its pitch rate is the reference of eq. 4a.
+        leg_damping: the robot's level damping c (the model's), commanded on level ground."""
         self.cp = cp
-        self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame)
+        self.leg_damping = leg_damping
+        self._changes = deque([0.0] * cp.slope_window, maxlen=cp.slope_window)
+        self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame,
+                               self._damping())
         self._theta_td = cp.theta_td        # eq. 3's state: the law's value without offsets
         self._prev = apex0
         self._ground_before_prev = apex0.ground
         self._theta_dot0 = apex0.theta_dot
+
+    @property
+    def slope(self) -> float:
+        """The estimate of the ground change per step: the mean of the last slope_window
+        perceived changes (a downhill ramps it up over that many steps, a single drop
+        raises it for that many steps)."""
+        return sum(self._changes) / len(self._changes)
+
+    def _damping(self) -> float:
+        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope))
 
     def perceived_drop(self, a: ApexInfo) -> float:
         """The ground change the controller perceives at apex i: the ground of step i (in
@@ -95,7 +116,9 @@ class ApexLaws:
         theta_vp = (cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
                     + offset_value(cp.theta_vp_offset, dy))
 
+        self._changes.append(dy)
+
         self._ground_before_prev = self._prev.ground
         self._prev = a
-        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame)
+        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame, self._damping())
         return self.command

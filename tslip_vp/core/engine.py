@@ -19,8 +19,8 @@ from . import kernel as K
 from . import layout as L
 from .apex import ApexInfo, ApexLaws, Command
 from .metrics import StepResult, step_means, step_result
-from .params import (ApexState, ControllerParams, DampingSchedule, ModelParams, ParameterError,
-                     SimParams, pack_params)
+from .params import (ApexState, ControllerParams, ModelParams, ParameterError, SimParams,
+                     pack_params)
 from .terrain import Terrain
 from .vp import sampled_hip_torque
 
@@ -67,12 +67,12 @@ class Plant:
     """The TSLIP plant, one control tick at a time (or one step in continuous mode)."""
 
     def __init__(self, model: ModelParams, sim: SimParams, terrain: Terrain, initial: ApexState,
-                 command: Optional[Command] = None, damping: DampingSchedule = DampingSchedule()):
+                 command: Optional[Command] = None):
         """Without a command the plant starts awaiting the touch-down command for step 0
-        (what the plant node does: the controller sends it in answer to tick 0)."""
-        self.model, self.sim, self.terrain, self.damping = model, sim, terrain, damping
+        (what the plant node does: the controller sends it in answer to tick 0). The leg
+        damping of a step is its command's (the model's c where a command leaves it None)."""
+        self.model, self.sim, self.terrain = model, sim, terrain
         self.P = pack_params(model, sim)
-        self.P[L.P_C] = damping.c(0, model.c)
         self.S = np.zeros(L.N_S)
         self.Q = np.zeros(L.N_S)
         self.E = np.zeros((L.MAX_EVENTS, L.N_E))
@@ -96,12 +96,14 @@ class Plant:
 
     @classmethod
     def from_scenario(cls, sc: "Scenario", command: Optional[Command] = None) -> "Plant":
-        """The plant a scenario describes (model, sim, terrain, initial apex, damping)."""
-        return cls(sc.model, sc.sim, sc.terrain, sc.initial, command, damping=sc.damping)
+        """The plant a scenario describes (model, sim, terrain, initial apex)."""
+        return cls(sc.model, sc.sim, sc.terrain, sc.initial, command)
 
     # -- commands ---------------------------------------------------------
     def _set_command(self, c: Command):
         K.set_command(self.S, c.theta_td, c.r_vp, c.theta_vp, c.vp_frame)
+        # the damper acts in stance only: the step's damping, set in its flight
+        self.P[L.P_C] = self.model.c if c.leg_damping is None else c.leg_damping
 
     @property
     def awaiting_command(self) -> bool:
@@ -125,6 +127,9 @@ class Plant:
             raise CommandRefused(f"touch-down command theta_td = {c.theta_td!r} is outside (0, pi)")
         if c.r_vp == 0.0:
             raise CommandRefused("touch-down command r_vp = 0.0 puts the VP on the CoM")
+        if c.leg_damping is not None and not (math.isfinite(c.leg_damping) and c.leg_damping >= 0.0):
+            raise CommandRefused(f"touch-down command leg_damping = {c.leg_damping!r} is not "
+                                 "a finite value >= 0")
         if c.vp_frame not in (L.FRAME_BODY, L.FRAME_WORLD):
             raise CommandRefused(f"touch-down command vp_frame = {c.vp_frame!r} is unknown")
         if c.step != self.step:
@@ -215,10 +220,8 @@ class Plant:
                 res = step_result(self.Q, obs, self._apex_obs, self.model, valid=True,
                                   c=float(self.P[L.P_C]))
                 self._apex_obs = obs
-                # the ground that becomes current at the apex after this one, and
-                # the damping of the step that begins here (stance has not begun)
+                # the ground that becomes current at the apex after this one
                 self.S[L.GROUND_NEXT] = self.terrain.ground(int(obs[L.O_STEP]) + 1)
-                self.P[L.P_C] = self.damping.c(int(obs[L.O_STEP]), self.model.c)
             elif etype in (L.EV_FALL, L.EV_DAMPING):
                 self.Q[:] = self.S
                 res = step_result(self.Q, obs, self._apex_obs, self.model, valid=False,
@@ -235,11 +238,13 @@ _NO_REC = np.zeros((0, L.N_O))
 class Controller:
     """VP controller: the sampled hip law every tick, the apex laws every apex."""
 
-    def __init__(self, cp: ControllerParams, d_hip: float, initial_obs: np.ndarray):
+    def __init__(self, cp: ControllerParams, d_hip: float, initial_obs: np.ndarray,
+                 leg_damping: float):
+        """d_hip, leg_damping: the robot's (the model's d_hip and level damping c)."""
         self.cp, self.d_hip = cp, d_hip
         apex0 = apex_info_from_obs(initial_obs, float(initial_obs[L.O_TH]),
                                    float(initial_obs[L.O_TH]), float(initial_obs[L.O_THD]))
-        self.laws = ApexLaws(cp, apex0)
+        self.laws = ApexLaws(cp, apex0, leg_damping)
 
     @property
     def command(self) -> Command:
@@ -262,7 +267,6 @@ class Scenario:
     initial: ApexState = ApexState()
     controller: ControllerParams = ControllerParams()
     n_steps: int = 20
-    damping: DampingSchedule = DampingSchedule()
 
     def __post_init__(self):
         if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int) or self.n_steps < 1:
@@ -289,7 +293,7 @@ class Engine:
         self.scenario = sc = scenario
         self.plant = Plant.from_scenario(sc)
         self._obs0 = self.plant.observation()        # tick 0, before any command
-        self.controller = Controller(sc.controller, sc.model.d_hip, self._obs0)
+        self.controller = Controller(sc.controller, sc.model.d_hip, self._obs0, sc.model.c)
         self.plant.apply_command(self.controller.command)
         self.summary: Optional[RunSummary] = None
         self.on_event, self.on_ticks = on_event, on_ticks

@@ -158,6 +158,12 @@ class ControllerParams:
     r_vp_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)      # on |r_vp| [m]
     theta_vp_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad]
     theta_td_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [rad]
+    # the leg damping the controller commands for a step (TouchdownCommand.leg_damping):
+    # max(0, c + f(s)) with c the model's (the robot's level damping) and f of the same form
+    # at the controller's estimate s of the ground change per step: the mean of the ground
+    # changes perceived at the last slope_window apexes (CONVENTIONS.md, "Leg damping")
+    leg_damping_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [N s/m^2]
+    slope_window: int = 1            # apexes [1]
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
     ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world' | 'signed'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
@@ -170,8 +176,10 @@ class ControllerParams:
                   "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp"):
             _check(n, getattr(self, n))
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
-        for n in OFFSETS:
+        for n in OFFSETS + ("leg_damping_offset",):
             object.__setattr__(self, n, _coefficients(n, getattr(self, n)))
+        _check("slope_window", self.slope_window, integer=True, lo=1)
+        object.__setattr__(self, "slope_window", int(self.slope_window))
         if self.r_vp == 0.0:
             raise ParameterError("parameter 'r_vp' = 0.0: the VP must not sit on the CoM")
         _check("ky_reference", self.ky_reference, choices={"ground_next", "ground_last", "world",
@@ -183,37 +191,6 @@ class ControllerParams:
     @property
     def frame(self) -> int:
         return L.FRAME_BODY if self.vp_type == "vp_a" else L.FRAME_WORLD
-
-
-@dataclass(frozen=True)
-class DampingSchedule:
-    """Leg damping per step: linear between (steps[j], values[j]), held outside.
-
-    Empty: the model's c on every step. Used for the downhill transition (c ramped
-    up over a few steps) and for a damping boost after a step-down. The value for
-    step i applies from apex i (damping acts in stance only).
-    """
-    steps: Tuple[int, ...] = ()
-    values: Tuple[float, ...] = ()
-
-    def __post_init__(self):
-        object.__setattr__(self, "steps", tuple(self.steps))
-        object.__setattr__(self, "values", tuple(float(v) for v in self.values))
-        if len(self.steps) != len(self.values):
-            raise ParameterError(f"parameter 'damping.steps' has {len(self.steps)} entries but "
-                                 f"'damping.values' has {len(self.values)}")
-        for j, (i, v) in enumerate(zip(self.steps, self.values)):
-            _check(f"damping.steps[{j}]", i, integer=True, lo=0)
-            _check(f"damping.values[{j}]", v, nonneg=True)
-            if j and not i > self.steps[j - 1]:
-                raise ParameterError(f"parameter 'damping.steps[{j}]' = {i!r} must be larger "
-                                     f"than the step before it")
-        object.__setattr__(self, "steps", tuple(int(i) for i in self.steps))
-
-    def c(self, i: int, c0: float) -> float:
-        if not self.steps:
-            return c0
-        return float(np.interp(i, self.steps, self.values))
 
 
 def pack_params(model: ModelParams, sim: SimParams) -> np.ndarray:
@@ -242,5 +219,5 @@ def from_mapping(cls, data: dict, where: str = ""):
 
 
 __all__ = ["ParameterError", "ModelParams", "SimParams", "ApexState", "ControllerParams",
-           "DampingSchedule", "OFFSET_DROP_SCALE", "OFFSETS", "offset_value",
+           "OFFSET_DROP_SCALE", "OFFSETS", "offset_value",
            "pack_params", "from_mapping", "asdict", "replace"]

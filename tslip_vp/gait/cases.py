@@ -3,8 +3,9 @@
 A case starts on its level gait (config/gaits.yaml). Step-down: the ground
 drops by h at step I_SD; the controller perceives it at that apex (the APEX
 event carries the new ground) and adds its step offsets there. Downhill:
-from step I_SD on the ground drops by h at every apex and the leg damping
-ramps from the level value to the downhill gait's over RAMP_STEPS steps.
+from step I_SD on the ground drops by h at every apex; the controller commands the leg
+damping from its estimate of the ground change per step (the mean over the last
+DOWNHILL_SLOPE_WINDOW apexes), so it rises from the level value to the downhill gait's.
 
 Recovered (the issue's criterion): from step I_SD + 50 on, for 500 steps, the
 apex speed is within 1 % and the mean trunk pitch within 1 deg of the initial
@@ -22,14 +23,17 @@ import numpy as np
 from ..core.engine import Engine, Scenario
 from ..core.metrics import StepResult
 from ..core.params import (OFFSET_DROP_SCALE, OFFSETS, ApexState, ControllerParams,
-                           DampingSchedule, ModelParams, SimParams)
+                           ModelParams, SimParams)
 from ..core.terrain import Terrain
 from .library import DROPS, R_VP, SPEEDS, gait_key
 
 I_SD = 3                    # the perturbed step
 RECOVER_WITHIN = 50         # steps after I_SD
 HOLD_FOR = 500              # ... and still recovered this many steps later
-RAMP_STEPS = 5              # downhill: damping ramp length
+# downhill: the controller's estimate of the ground change per step, which its damping
+# follows, is the mean over this many apexes: a downhill ramps the damping up linearly
+# over 5 steps (what the plant's damping schedule did before damping became a command)
+DOWNHILL_SLOPE_WINDOW = 5
 SPEED_TOL = 0.01            # relative
 PITCH_TOL = math.radians(1.0)
 
@@ -39,10 +43,9 @@ STEP_DOWN_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", 
                    "r_vp_offset", "theta_vp_offset")
 DOWNHILL_GAINS = STEP_DOWN_GAINS[:7]
 # the smallest extension beyond the paper's structure, tried only where the paper's
-# fails: a touch-down-angle offset for the step-down step and a damping boost for
-# the step-down step and the BOOST_STEPS - 1 after it
-EXTENSION_GAINS = ("theta_td_offset", "c_boost")
-BOOST_STEPS = 3
+# fails: a touch-down-angle offset and a damping boost (commanded by the controller) for
+# the step-down step
+EXTENSION_GAINS = ("theta_td_offset", "leg_damping_offset")
 
 
 @dataclass(frozen=True)
@@ -118,8 +121,18 @@ def on_gait(cp: ControllerParams, rec: dict, r_vp: Optional[float] = None) -> Co
 
 
 def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> ControllerParams:
-    laws = {k: float(v) for k, v in gains.items() if k != "c_boost" and k not in OFFSETS}
-    offsets = {k: offset_function(float(gains[k]), case.height) for k in OFFSETS if k in gains}
+    """The case's controller: its gains, its offsets as values at its drop; downhill, the
+    damping that reaches the downhill gait's c at the downhill's ground change per step."""
+    offs = OFFSETS + ("leg_damping_offset",)
+    laws = {k: float(v) for k, v in gains.items() if k not in offs}
+    offsets = {k: offset_function(float(gains[k]), case.height) for k in offs if k in gains}
+    if "leg_damping_offset" in offsets:                  # the extension: the drop step only
+        offsets["leg_damping_offset"] = offset_function(abs(gains["leg_damping_offset"]),
+                                                        case.height)
+    if case.kind == "downhill":
+        c_dh, c0 = target_record(case, lib)["c"], level_record(case, lib)["c"]
+        offsets["leg_damping_offset"] = offset_function(c_dh - c0, case.height)
+        laws["slope_window"] = DOWNHILL_SLOPE_WINDOW
     # the radius of the gait the run settles on (downhill at 3 m/s, 40 cm: -0.25 m)
     return on_gait(ControllerParams(vp_type=case.vp_type, **laws, **offsets),
                    level_record(case, lib), r_vp=target_record(case, lib)["r_vp"])
@@ -129,21 +142,12 @@ def scenario_for(case: Case, lib: dict, gains: Dict[str, float],
                  sim: SimParams = SimParams(), n_steps: Optional[int] = None) -> Scenario:
     lv = level_record(case, lib)
     model = ModelParams(c=lv["c"])
-    damping = DampingSchedule()
     if case.kind == "step_down":
         terrain = Terrain(kind="step_down", step_height=-case.height, i_sd=I_SD)
-        boost = abs(gains.get("c_boost", 0.0))
-        if boost:
-            c0 = lv["c"]
-            damping = DampingSchedule(steps=(I_SD - 1, I_SD, I_SD + BOOST_STEPS - 1, I_SD + BOOST_STEPS),
-                                      values=(c0, c0 + boost, c0 + boost, c0))
     else:
         terrain = Terrain(kind="downhill", drop_per_step=-case.height, i_start=I_SD)
-        c_dh = target_record(case, lib)["c"]
-        damping = DampingSchedule(steps=(I_SD - 1, I_SD - 1 + RAMP_STEPS), values=(lv["c"], c_dh))
     return Scenario(model=model, sim=sim, terrain=terrain, initial=ApexState(**lv["initial"]),
-                    controller=controller_for(case, lib, gains), damping=damping,
-                    n_steps=n_steps or case.n_steps)
+                    controller=controller_for(case, lib, gains), n_steps=n_steps or case.n_steps)
 
 
 @dataclass

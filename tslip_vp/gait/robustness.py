@@ -217,8 +217,8 @@ def foot_clearance(gait: dict, model: ModelParams = ModelParams()) -> float:
 class MisperceivingController(Controller):
     """A controller whose APEX events carry the ground + `error` from apex `step` on."""
 
-    def __init__(self, cp, d_hip, obs0, step: int, error: float):
-        super().__init__(cp, d_hip, obs0)
+    def __init__(self, cp, d_hip, obs0, c, step: int, error: float):
+        super().__init__(cp, d_hip, obs0, c)
         self._step, self._error = step, error
 
     def on_apex(self, apex):
@@ -266,7 +266,7 @@ def run_spec(spec: Spec, gait: dict, gains: GainFile) -> dict:
         # the perceived ground is the true one minus the error in the drop's height
         eng.controller = MisperceivingController(sc.controller, sc.model.d_hip,
                                                  Plant.from_scenario(sc).observation(),
-                                                 spec.step, -spec.error)
+                                                 sc.model.c, spec.step, -spec.error)
     results = []
     start = spec.last_change + RECOVER_WITHIN
     tol_v, target_th = SPEED_TOL * spec.speed, gait["mean_theta_step"]

@@ -65,7 +65,8 @@ def run_case(case_name: str, cases_dir: str = str(CASES_DIR),
             "rho_open": max(target_record(case, lib).get("open_loop_eigenvalues", [float("nan")])),
             "rho_closed": tuning.get("rho_linear", float("nan")),
             "steps": [s.as_dict() for s in steps], "c_level": sc.model.c,
-            "c_final": (sc.damping.values[-1] if sc.damping.values else sc.model.c),
+            # the damping the controller commanded for the last step (downhill: the gait's)
+            "c_final": steps[-1].leg_damping if steps else sc.model.c,
             "m": sc.model.m, "g": sc.model.g}
 
 

@@ -41,7 +41,7 @@ RUNS_DIR = ROOT / "runs" / "tune"
 # search scale of each gain (one CMA-ES unit)
 SCALE = {"k_y": 0.1, "k_xdot0": 0.03, "k_xdot": 0.08, "k_theta": 0.02, "k_theta_bar": 0.03,
          "k_r": 0.03, "k_theta_vp": 0.03, "r_vp_offset": 0.03, "theta_vp_offset": 0.03,
-         "theta_td_offset": 0.02, "c_boost": 1000.0}
+         "theta_td_offset": 0.02, "leg_damping_offset": 1000.0}
 SIGMA0 = 0.3              # CMA-ES initial step size, in search units
 OBJECTIVE = ("cases.evaluate: fall -> 1e4 + 1e4 (1 - fraction of the run survived); else "
              "mean(min(e,100)^2 over the 50 steps after the drop)/100 + (not recovered: 100 + "
@@ -82,8 +82,8 @@ class CaseTuner:
     def gains(self, u) -> Dict[str, float]:
         g = {n: float(v) for n, v in zip(self.names, np.asarray(u) * self.scale)}
         g["k_r"] = abs(g.get("k_r", 0.0))        # eq. 4a: k_r >= 0
-        if "c_boost" in g:
-            g["c_boost"] = abs(g["c_boost"])      # damping only goes up
+        if "leg_damping_offset" in g:
+            g["leg_damping_offset"] = abs(g["leg_damping_offset"])  # damping only goes up
         return g
 
     def rho(self, gains: Dict[str, float]) -> float:

@@ -27,8 +27,7 @@ def shared_defaults() -> Dict[str, Any]:
 def plant_defaults() -> Dict[str, Any]:
     flat = flatten(scenario_to_doc(Scenario())["plant"]["ros__parameters"])
     # empty tuples: no typed ROS default
-    for name in ("terrain.heights", "damping.steps", "damping.values"):
-        flat.setdefault(name, None)
+    flat.setdefault("terrain.heights", None)
     return flat
 
 

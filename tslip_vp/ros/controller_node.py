@@ -156,7 +156,7 @@ class ControllerNode(Node):
         import numpy as np
         obs = np.zeros(L.N_O)
         obs[L.O_Y], obs[L.O_TH] = 1.0, 1.5
-        c = Controller(self.cp, self.d_hip, obs)
+        c = Controller(self.cp, self.d_hip, obs, self.c_model)
         obs[L.O_PHASE], obs[L.O_FX], obs[L.O_FY], obs[L.O_FAX] = 1.0, 0.1, 0.0, 100.0
         c.hip_torque(obs)
 
@@ -261,7 +261,7 @@ class ControllerNode(Node):
                 if tick != 0:
                     self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
                                               "not match the in-process engine")
-                self.ctrl = Controller(self.cp, self.d_hip, obs)
+                self.ctrl = Controller(self.cp, self.d_hip, obs, self.c_model)
                 self._plant_gids = self._state_writers()
                 self.last_step = step
                 self._send(self.pub_td, self._touchdown(self.ctrl.command, tick, stamp))
@@ -277,7 +277,7 @@ class ControllerNode(Node):
             q.popleft()
 
     def _touchdown(self, cmd, tick, stamp) -> bytes:
-        return self._td_wire.encode(cmd, tick, stamp, self.c_model)
+        return self._td_wire.encode(cmd, tick, stamp)
 
     def _on_status(self, msg: EpisodeStatus, info=None):
         if msg.run_id != self.run_id or not self.run_id:

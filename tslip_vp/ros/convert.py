@@ -126,12 +126,15 @@ def contact_floats(m: ContactEvent) -> tuple:
 
 # -- commands -----------------------------------------------------------------
 def command_to_touchdown(c: Command, tick: int, stamp=None, run_id: int = 0,
-                         controller_id: int = 0, leg_damping: float = 0.0) -> TouchdownCommand:
+                         controller_id: int = 0) -> TouchdownCommand:
+    if c.leg_damping is None:
+        raise ValueError("a touch-down command without a leg damping cannot be sent "
+                         "(TouchdownCommand.leg_damping is the stance's damping)")
     m = TouchdownCommand()
     if stamp is not None:
         m.header.stamp = stamp
     m.run_id, m.controller_id = run_id, controller_id
-    m.leg_damping = float(leg_damping)
+    m.leg_damping = float(c.leg_damping)
     m.step = int(c.step)
     m.tick = int(tick)
     m.theta_td = float(c.theta_td)
@@ -143,7 +146,7 @@ def command_to_touchdown(c: Command, tick: int, stamp=None, run_id: int = 0,
 
 def touchdown_to_command(m: TouchdownCommand) -> Command:
     return Command(step=int(m.step), theta_td=m.theta_td, r_vp=m.r_vp, theta_vp=m.theta_vp,
-                   vp_frame=int(m.vp_frame))
+                   vp_frame=int(m.vp_frame), leg_damping=m.leg_damping)
 
 
 def hip_torque_msg(tick: int, torque: float, stamp=None, run_id: int = 0,

@@ -317,7 +317,7 @@ class PlantNode(Node):
         from ..core.engine import Controller
         sc = self.scenario
         p = Plant.from_scenario(sc)
-        p.apply_command(Controller(sc.controller, sc.model.d_hip, p.observation()).command)
+        p.apply_command(Controller(sc.controller, sc.model.d_hip, p.observation(), sc.model.c).command)
         p.tick(0.0)
         p.observation()
 

@@ -27,6 +27,7 @@ the node only converts messages, publishes and waits.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Dict, List, NamedTuple, Optional
 
@@ -204,8 +205,7 @@ class RealtimeRules:
             if self.command is None:
                 raise CommandRefused(f"no touch-down command for step {p.step} to hold")
             last = self.command
-            p.apply_command(Command(p.step, last.theta_td, last.r_vp, last.theta_vp,
-                                    last.vp_frame))
+            p.apply_command(dataclasses.replace(last, step=p.step))
             self.holding = True
         tau = self.hip.pop(k, None)
         if tau is not None:

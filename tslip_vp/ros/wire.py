@@ -155,7 +155,8 @@ class HipWire:
 
 
 class TouchdownWire:
-    """TouchdownCommand: (Command, tick, stamp, leg_damping) -> bytes -> Touchdown."""
+    """TouchdownCommand: (Command, tick, stamp) -> bytes -> Touchdown; the command's
+    leg_damping is the message's."""
 
     def __init__(self, run_id: int = 0, controller_id: int = 0):
         lay = self._lay = _Layout("tslip_vp_msgs/msg/TouchdownCommand",
@@ -168,10 +169,12 @@ class TouchdownWire:
     def set_ids(self, run_id: int, controller_id: int):
         self._v[self._i["run_id"]], self._v[self._i["controller_id"]] = run_id, controller_id
 
-    def encode(self, c: Command, tick: int, stamp: tuple, leg_damping: float) -> bytes:
+    def encode(self, c: Command, tick: int, stamp: tuple) -> bytes:
+        if c.leg_damping is None:
+            raise ValueError("a touch-down command without a leg damping cannot be sent")
         v, i = self._v, self._i
         v[i["header.stamp.sec"]], v[i["header.stamp.nanosec"]] = stamp
-        v[i["tick"]], v[i["leg_damping"]] = tick, float(leg_damping)
+        v[i["tick"]], v[i["leg_damping"]] = tick, float(c.leg_damping)
         v[i["step"]], v[i["vp_frame"]] = int(c.step), int(c.vp_frame)
         v[i["theta_td"]], v[i["r_vp"]], v[i["theta_vp"]] = (float(c.theta_td), float(c.r_vp),
                                                             float(c.theta_vp))
