@@ -26,7 +26,7 @@ import numpy as np
 from ..core import layout as L
 from ..core.engine import Engine
 from ..core.metrics import StepResult
-from .cases import I_SD, RAMP_STEPS, Case, all_cases, case_by_name
+from .cases import DOWNHILL_SLOPE_WINDOW, I_SD, Case, all_cases, case_by_name
 from .parallel import run_tasks
 from .tuner import CASES_DIR
 
@@ -103,8 +103,9 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
                            target_record(case, load_library()), full=True).recovered
     return {"case": case.name, "status": eng.summary.status, "steps": [r.as_dict() for r in results],
             "detail": detail, "plain_drop_step": plain, "recovered_without_offsets": no_offsets, "m": sc.model.m, "g": sc.model.g, "l0": sc.model.l0,
-            "c_level": sc.damping.values[0] if sc.damping.values else sc.model.c,
-            "c_final": sc.damping.values[-1] if sc.damping.values else sc.model.c}
+            # the level damping, and the one the controller commanded for the last step
+            "c_level": sc.model.c,
+            "c_final": results[-1].leg_damping if results else sc.model.c}
 
 
 def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print) -> Dict[str, dict]:
@@ -439,7 +440,7 @@ def compare(details: Dict[str, dict]) -> List[dict]:
         f"up to {max(c.at.peak_grf_y_bw for c in dh):.2f}; above 5.4 in {len(above)}/{len(dh)}: "
         + ", ".join(f"{c.case.name[8:]} {c.at.peak_grf_y_bw:.2f}" for c in above),
         "**no match**: above the paper's largest" if above else "**match**")
-    window = slice(I_SD, I_SD + RAMP_STEPS + 10)
+    window = slice(I_SD, I_SD + DOWNHILL_SLOPE_WINDOW + 10)
     trans = {c.case.name: max(r.peak_grf_y_bw for r in c.steps[window]) for c in dh}
     over = sorted(n for n, v in trans.items() if v > 5.45)
     add(S, "transient peak vertical GRF while the damping ramps [BW]", "bound 5.4 (periodic)",
@@ -447,7 +448,8 @@ def compare(details: Dict[str, dict]) -> List[dict]:
         + ", ".join(f"{n[8:]} {trans[n]:.2f}" for n in over),
         "**no match**: above the paper's bound" if over else "**within**",
         f"steps {window.start}-{window.stop - 1}: the damping ramps from the level to the "
-        f"downhill value over {RAMP_STEPS} steps (cases.py); the paper reports only periodic gaits")
+        f"downhill value over {DOWNHILL_SLOPE_WINDOW} steps (the controller's damping command "
+        "follows its slope estimate, cases.py); the paper reports only periodic gaits")
     for h, paper in ((10, "0.9-1.3"), (40, "1.3-1.6")):
         rng(S, f"vertical impulse at {h} cm/step [m sqrt(g l0)]", paper,
             [c.at.impulse_y / c.imp for c in dh if round(c.case.height * 100) == h])
