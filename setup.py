@@ -13,6 +13,8 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', sorted(glob('config/*.yaml'))),
+        ('share/' + package_name + '/config/cases', sorted(glob('config/cases/*.yaml'))),
+        ('share/' + package_name + '/launch', sorted(glob('launch/*.launch.py'))),
     ],
     # the ROS-free core, gaits, tuner and sweeps (what a Dask worker needs; no colcon)
     install_requires=['numpy', 'numba', 'scipy', 'pyyaml', 'cma'],
@@ -23,11 +25,11 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'plant = tslip_vp.ros.plant_node:main',
-            'controller = tslip_vp.ros.controller_node:main',
-            'recorder = tslip_vp.ros.recorder_node:main',
-            'player = tslip_vp.ros.player_node:main',
-            'markers = tslip_vp.ros.markers_node:main',
+            'plant = tslip_vp.ros.entry:plant',
+            'controller = tslip_vp.ros.entry:controller',
+            'recorder = tslip_vp.ros.entry:recorder',
+            'player = tslip_vp.ros.entry:player',
+            'markers = tslip_vp.ros.entry:markers',
             'bringup = tslip_vp.bringup:main',
             'tslip-vp = tslip_vp.cli:main',
         ],

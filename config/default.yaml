@@ -2,17 +2,7 @@
 # step-down at step 3 (only the plant's terrain knows where: the controller perceives the
 # drop in the APEX event); 60 steps. It is config/cases/sd_vp_b_5ms_20cm.yaml (gait from
 # config/gaits.yaml, gains tuned by ./tslip-vp tune) with fewer steps.
-/**:
-  ros__parameters:
-    model:
-      m: 80.0
-      J: 4.58
-      l0: 1.0
-      k: 20000.0
-      d_hip: 0.1
-      g: 9.81
-      c: 608.8975170504683
-plant:
+/**/plant:
   ros__parameters:
     n_steps: 60
     sim:
@@ -38,7 +28,7 @@ plant:
       x_dot: 5.0
       theta: 1.4298387322060915
       theta_dot: 0.4185252572343212
-controller:
+/**/controller:
   ros__parameters:
     vp_type: vp_b
     r_vp: -0.3
@@ -62,3 +52,14 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 608.8975170504683

@@ -92,9 +92,9 @@ def test_scenario_file_round_trip_and_errors(tmp_path):
     p = write_scenario(sc, tmp_path / "s.yaml")
     assert load_scenario(p) == sc
     # unknown keys are refused by name, bad values name the parameter and the file
-    for section, key, value, needle in [("plant", "bogus", 1, "'bogus'"),
-                                        ("controller", "k_yy", 1.0, "'k_yy'"),
-                                        ("/**", "model", {"k": -5.0}, "'k' = -5.0")]:
+    for section, key, value, needle in [("/**/plant", "bogus", 1, "'bogus'"),
+                                        ("/**/controller", "k_yy", 1.0, "'k_yy'"),
+                                        ("/**", "model", {"k": -5.0}, "'model.k' = -5.0")]:
         doc = scenario_to_doc(sc)
         doc[section]["ros__parameters"][key] = value
         import yaml

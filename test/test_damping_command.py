@@ -59,15 +59,15 @@ def test_invalid_damping_command_is_refused(bad):
 def test_the_scenario_holds_no_damping_schedule(tmp_path):
     assert "damping" not in {f.name for f in dataclasses.fields(Scenario)}
     doc = scenario_to_doc(Scenario())
-    assert "damping" not in doc["plant"]["ros__parameters"]
+    assert "damping" not in doc["/**/plant"]["ros__parameters"]
     import yaml
-    doc["plant"]["ros__parameters"]["damping"] = {"steps": [2, 7], "values": [600.0, 5000.0]}
+    doc["/**/plant"]["ros__parameters"]["damping"] = {"steps": [2, 7], "values": [600.0, 5000.0]}
     path = tmp_path / "old.yaml"
     path.write_text(yaml.safe_dump(doc))
-    with pytest.raises(ConfigError, match="unknown plant parameter 'damping'"):
+    with pytest.raises(ConfigError, match="unknown plant parameters 'damping.steps'"):
         load_scenario(path)
     for p in CASES_DIR.glob("*.yaml"):           # the shipped files follow
-        assert "damping" not in yaml.safe_load(p.read_text())["plant"]["ros__parameters"]
+        assert "damping" not in yaml.safe_load(p.read_text())["/**/plant"]["ros__parameters"]
 
 
 def test_damping_law_level_downhill_single_drop_and_step_up():

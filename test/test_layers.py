@@ -5,7 +5,7 @@ import ast
 from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "tslip_vp"
-LAYER = {"__init__": -1, "core": 0, "bag": 0, "provenance": 0, "config": 1, "gait": 2,
+LAYER = {"__init__": -1, "core": 0, "bag": 0, "provenance": 0, "parameters": 0, "rclyaml": 0, "config": 1, "gait": 2,
          "analysis": 3, "ros": 4, "bringup": 5, "cli": 6}
 
 

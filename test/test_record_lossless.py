@@ -86,8 +86,9 @@ def test_bag_layout_qos_and_provenance(recorded):
     assert len(prov["git_revision"]) >= 40 or prov["git_revision"] == "unknown"
     assert "rosbags" in prov["packages"] and "ros-jazzy-rclpy" in prov["packages"]
     scen = prov["config"]["scenario"]
-    assert scen["plant"]["ros__parameters"]["n_steps"] == 60       # config/default.yaml in full
-    assert "model" in scen["/**"]["ros__parameters"]
+    from tslip_vp.config import section
+    assert section(scen, "plant")["n_steps"] == 60       # config/default.yaml in full
+    assert "model" in section(scen, "/**")
     assert prov["recorder"]["flush_interval"] <= 1.0
     with Reader(bag) as r:                       # rosbags' rosbag2 reader: folder + metadata
         assert r.message_count == n

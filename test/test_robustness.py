@@ -24,10 +24,11 @@ def judged_by_simulate(tmp_path, out, index):
     scen = tmp_path / f"row{index}.yaml"
     p = cli("robustness", "--out", str(out), "--scenario-of", str(index), "--write", str(scen))
     assert p.returncode == 0, p.stdout + p.stderr
+    from tslip_vp.config import section
     doc = yaml.safe_load(scen.read_text())
-    ctrl = doc["controller"]["ros__parameters"]
-    heights = doc["plant"]["ros__parameters"]["terrain"]["heights"]
-    n_steps = doc["plant"]["ros__parameters"]["n_steps"]
+    ctrl = section(doc, "controller")
+    heights = section(doc, "plant")["terrain"]["heights"]
+    n_steps = section(doc, "plant")["n_steps"]
     last = max(i for i in range(1, len(heights)) if heights[i] != heights[i - 1])
     assert n_steps == last + RECOVER_WITHIN + HOLD_FOR
     steps = tmp_path / f"row{index}.csv"

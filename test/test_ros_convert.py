@@ -73,13 +73,30 @@ def test_step_summary_round_trip_keeps_nan_and_every_bit():
 
 
 def test_params_file_for_a_namespace_matches_any_namespace_and_merges_overrides(tmp_path):
-    import yaml
     from tslip_vp.ros.launch import params_file_for
     p = params_file_for(DEFAULT, tmp_path, "/sim1", plant={"n_steps": 3, "transport.mode": "realtime"},
                         controller={"transport.wait_for": ["hip_torque:2"]})
-    doc = yaml.safe_load(p.read_text())
-    assert set(doc) == {"/**", "/**/plant", "/**/controller"}
-    plant = doc["/**/plant"]["ros__parameters"]
-    assert plant["n_steps"] == 3 and plant["transport"]["mode"] == "realtime"
-    assert plant["sim"]["control_rate"] == 1000.0
-    assert doc["/**/controller"]["ros__parameters"]["transport"]["wait_for"] == ["hip_torque:2"]
+    # what rcl gives the nodes in /sim1: the file's values, the overrides winning
+    plant = rcl_overrides(["--params-file", str(p), "-r", "__ns:=/sim1"], "plant")
+    assert plant["n_steps"] == 3 and plant["transport.mode"] == "realtime"
+    assert plant["sim.control_rate"] == 1000.0 and plant["model.k"] == 20000.0
+    ctrl = rcl_overrides(["--params-file", str(p), "-r", "__ns:=/sim1"], "controller")
+    assert ctrl["transport.wait_for"] == ["hip_torque:2"] and "n_steps" not in ctrl
+
+
+def rcl_overrides(ros_args, name):
+    """{parameter: value} rcl hands node `name` for these ROS arguments (own context)."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    ctx = Context()
+    rclpy.init(args=["x", "--ros-args"] + list(ros_args), context=ctx)
+    try:
+        node = Node(name, context=ctx)
+        out = {k: p.value for k, p in node._parameter_overrides.items()}
+        node.destroy_node()
+        return out
+    finally:
+        rclpy.shutdown(context=ctx)
+
+

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from tslip_vp.config import load_scenario
+from tslip_vp.config import load_scenario, section
 from tslip_vp.gait import tuner as T
 from tslip_vp.gait.cases import case_by_name, scenario_for, score, target_record
 from tslip_vp.gait.library import load_library
@@ -144,7 +144,7 @@ def test_start_point_takes_the_better_of_the_previous_case_and_a_linear_design(m
     case = case_by_name("dh_vp_b_5ms_20cm")
     t = CaseTuner(case, LIB, seed=5, log=lambda m: None)
     shipped = yaml.safe_load((T.CASES_DIR / f"{case.name}.yaml").read_text())
-    tuned = {n: v for n, v in shipped["controller"]["ros__parameters"].items() if n in t.names}
+    tuned = {n: v for n, v in section(shipped, "controller").items() if n in t.names}
     assert set(tuned) == set(t.names)
     design = T.linear_design(t)
     monkeypatch.setattr(T, "linear_design", lambda tuner: design)      # computed once
@@ -218,7 +218,7 @@ def test_tuner_chain_starts_each_case_from_its_predecessor(tmp_path, monkeypatch
     at all (which falls at once), so the first case's gains must win."""
     cases = [case_by_name("dh_vp_b_5ms_10cm"), case_by_name("dh_vp_b_5ms_20cm")]
     shipped = yaml.safe_load((T.CASES_DIR / f"{cases[0].name}.yaml").read_text())
-    tuned = shipped["controller"]["ros__parameters"]
+    tuned = section(shipped, "controller")
 
     def design(tuner, **kw):
         if tuner.case == cases[0]:

@@ -28,6 +28,7 @@ recording is not the whole run (the recorder died: RECORDING.md, "A recorder tha
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import signal
 import sys
@@ -35,41 +36,24 @@ import time
 from pathlib import Path
 from typing import List, Optional, Sequence
 
-DEFAULT_SCENARIO = Path(__file__).resolve().parent.parent / "config" / "default.yaml"
-
-
-def _default_scenario() -> Path:
-    if DEFAULT_SCENARIO.is_file():
-        return DEFAULT_SCENARIO
-    try:   # installed without the source tree: share/tslip_vp/config
-        from ament_index_python.packages import get_package_share_directory
-        return Path(get_package_share_directory("tslip_vp")) / "config" / "default.yaml"
-    except Exception:
-        return DEFAULT_SCENARIO
-
-
-# Hook for a recorder process: (argv, extra transport.wait_for entries of the plant).
-# The recorder node (tslip_vp/ros/recorder_node.py) is another helper's; bringup starts it
-# before the plant's tick 0 when --record is given and the module exists.
-# With a recorder, the plant and the controller wait for these subscriber counts before
-# tick 0 (the controller, this process and the recorder).
-# With --record the markers node runs too (it subscribes to state and touchdown, and
-# waits for the recorder before it draws), hence one more subscriber on those.
 # [s] how long the plant may take to see a dead controller leave the graph (its
 # participant lease, 2 s with ros/fastdds_profile.xml) before bringup stops it
 CONTROLLER_LOST_WAIT = 5.0
-RECORDER_PLANT_WAIT = ("clock:2", "state:3", "contact:2", "step_summary:2", "command_refusals:1")
-RECORDER_CONTROLLER_WAIT = ("hip_torque:2", "touchdown:3")
 
 
-def recorder_command(bag_path, namespace: str, scenario, run_id: int = 0) -> Optional[List[str]]:
-    import importlib.util
-    from .ros.launch import executable, ros_args
+def recorder_command(bag_path, namespace: str, scenario, run_id: int = 0,
+                     out_dir=None) -> Optional[List[str]]:
+    """The recorder's command line as bringup starts it (simulation_nodes' recorder; its
+    override file goes to out_dir, default the temp folder); None without the recorder.
+    run_id: its progress is for this run's plant (which trusts no other)."""
+    import tempfile
+    from .ros.launch import node_command, simulation_nodes
     if importlib.util.find_spec("tslip_vp.ros.recorder_node") is None:
         return None
-    # run_id: its progress is for this run's plant (which trusts no other)
-    return executable("recorder") + ros_args(namespace=namespace, params={
-        "output": str(bag_path), "config_file": str(scenario), "transport.run_id": run_id})
+    spec = next(s for s in simulation_nodes(scenario, namespace, record=bag_path,
+                                            run_id=run_id)
+                if s.name == "recorder")
+    return node_command(spec, out_dir or tempfile.gettempdir())
 
 
 def setup_environment(env: dict, domain_id: Optional[int] = None):
@@ -93,22 +77,31 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             timeout: Optional[float] = None, out=None, plant_params: Optional[dict] = None,
             quiet: bool = False, gif: bool = False) -> int:
     out = out or sys.stdout
-    scenario = Path(scenario) if scenario else _default_scenario()
-    from .config import ConfigError, load_scenario
-    try:
-        sc = load_scenario(scenario)
-    except ConfigError as e:
-        print(f"bringup: {e}", file=sys.stderr)
-        return 2
-    n_steps = steps or sc.n_steps
     if record:
-        # before any node starts: a target that cannot be a new bag is one line, status 2
+        # first (quick: before the scenario and numba load), before any node starts: a
+        # target that cannot be a new bag is one line, status 2
         from .bag import BagError, check_new_bag
         try:
             check_new_bag(record)
         except BagError as e:
             print(f"bringup: --record: {e}", file=sys.stderr)
             return 2
+
+    from .config import ConfigError, default_scenario_path, load_scenario
+    from .ros.launch import normalize_namespace
+    scenario = Path(scenario) if scenario else default_scenario_path()
+    try:
+        sc = load_scenario(scenario, normalize_namespace(namespace))
+        if sc.sim.mode != "sampled":
+            raise ConfigError(f"{str(scenario)!r}: parameter 'sim.mode' = {sc.sim.mode!r}: the "
+                              "plant node runs 'sampled' only (continuous: ./tslip-vp simulate)")
+    except ConfigError as e:
+        print(f"bringup: {e}", file=sys.stderr)
+        return 2
+    if steps is not None and steps < 1:
+        print(f"bringup: --steps {steps}: must be >= 1", file=sys.stderr)
+        return 2
+    n_steps = steps or sc.n_steps
 
     from .ros.launch import NoFreeDomain
     try:
@@ -124,8 +117,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     from .ros import topics as T
     from .ros.common import StopFlag, init_rclpy, shutdown_rclpy
     from .ros.convert import summary_to_result
-    from .ros.launch import (NodeProcess, OwnedTmpDir, executable, normalize_namespace,
-                             params_file_for, ros_args, stop_all)
+    from .ros.launch import NodeProcess, OwnedTmpDir, node_command, simulation_nodes, stop_all
     from .ros.monitor import EpisodeMonitor
     from .ros.realtime import realtime_text
     from rclpy.executors import SingleThreadedExecutor
@@ -170,39 +162,22 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     try:
         pp = dict(plant_params or {})
         pp["transport.run_id"] = run_id
-        wait_for = [T.STATE, T.CONTACT, T.STEP_SUMMARY]
         if steps:
             pp["n_steps"] = int(steps)
-        if transport_mode:
-            pp["transport.mode"] = transport_mode
         print(f"bringup: {scenario} ({n_steps} steps, {transport_mode or 'lockstep'}"
               f"{', namespace ' + ns if ns else ''}) on ROS_DOMAIN_ID={env['ROS_DOMAIN_ID']}, "
               f"run_id {run_id}", file=out, flush=True)
-        cp = {"transport.run_id": run_id}
-        if record:
-            cmd = recorder_command(record, ns, scenario, run_id)
-            if cmd is None:
-                print("bringup: --record: the recorder node is not available", file=sys.stderr)
-                return 2
-            recorder = NodeProcess("recorder", cmd, env=env, stdout=child_out, stderr=child_out,
-                                   pass_fds=keep)
-            procs.append(recorder)
-            wait_for = list(RECORDER_PLANT_WAIT)
-            pp["transport.expect_recorder"] = True     # its flow control (RECORDING.md)
-            cp["transport.wait_for"] = list(RECORDER_CONTROLLER_WAIT)
-        pp["transport.wait_for"] = wait_for
-        params_file = params_file_for(scenario, tmp.name, ns, plant=pp, controller=cp)
-        if record:
-            procs.append(NodeProcess("markers", executable("markers") + ros_args(
-                params_file, ns, params={"wait_for_subscribers": 1, "transport.run_id": run_id}),
-                env=env, stdout=child_out, stderr=child_out, pass_fds=keep))
-        plant = NodeProcess("plant", executable("plant") + ros_args(params_file, ns),
-                            env=env, stdout=child_out, stderr=child_out, pass_fds=keep)
-        procs.append(plant)
-        ctrl = NodeProcess("controller", executable("controller")
-                           + ros_args(params_file, ns, clock_remap=True),
-                           env=env, stdout=child_out, stderr=child_out, pass_fds=keep)
-        procs.append(ctrl)
+        if record and importlib.util.find_spec("tslip_vp.ros.recorder_node") is None:
+            print("bringup: --record: the recorder node is not available", file=sys.stderr)
+            return 2
+        specs = simulation_nodes(scenario, ns, transport=transport_mode, record=record,
+                                 plant=pp, run_id=run_id, monitor=True)
+        for spec in specs:
+            procs.append(NodeProcess(spec.name, node_command(spec, tmp.name), env=env,
+                                     stdout=child_out, stderr=child_out, pass_fds=keep))
+        plant = next(p for p in procs if p.name == "plant")
+        ctrl = next(p for p in procs if p.name == "controller")
+        recorder = next((p for p in procs if p.name == "recorder"), None)
         # the plant waits (transport.wait_for) for this process and the controller
         out.write(header() + "\n")
         out.flush()
@@ -380,15 +355,17 @@ def _finish_bag(record, lost: Optional[str], final, gif: bool, out) -> bool:
 
 
 def add_arguments(p: argparse.ArgumentParser):
+    from .rclyaml import positive_int
     p.add_argument("scenario", nargs="?", default=None,
-                   help="scenario parameter file (default: config/default.yaml)")
-    p.add_argument("--steps", type=int, help="override n_steps")
+                   help="scenario parameter file, an overlay on the default scenario "
+                   "(default: config/default.yaml)")
+    p.add_argument("--steps", type=positive_int, help="override n_steps")
     p.add_argument("--transport", choices=["lockstep", "realtime"],
                    help="transport.mode of the plant (default: lockstep)")
     p.add_argument("--namespace", default="", help="run the simulation under this namespace")
     p.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: $ROS_DOMAIN_ID, "
                    "else a free private one, locked for the run)")
-    p.add_argument("--every", type=int, default=1, help="print every n-th step")
+    p.add_argument("--every", type=positive_int, default=1, help="print every n-th step")
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
     p.add_argument("--record", metavar="BAG", help="also record the run (recorder and markers "
                    "nodes); the table and figures go next to the bag")

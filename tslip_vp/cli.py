@@ -5,16 +5,18 @@ import argparse
 import sys
 from pathlib import Path
 
-DEFAULT_SCENARIO = Path(__file__).resolve().parent.parent / "config" / "default.yaml"
 
 
-def _load(path):
-    from .config import ConfigError, load_scenario
+def _load(path, namespace: str = ""):
+    """A scenario file (an overlay on the default scenario); exit 2 with one line if unusable."""
+    from .config import ConfigError, default_scenario_path, load_scenario
     try:
-        return load_scenario(path)
+        return load_scenario(path or default_scenario_path(), namespace)
     except ConfigError as e:
         print(f"tslip-vp: {e}", file=sys.stderr)
         raise SystemExit(2)
+
+
 
 
 def _cmd_simulate(args) -> int:
@@ -234,13 +236,15 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tslip-vp",
                                      description="TSLIP + virtual point running biped simulation.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    from .rclyaml import positive_int
 
     p = sub.add_parser("simulate", help="run a scenario in-process and print the per-step table")
-    p.add_argument("scenario", nargs="?", default=str(DEFAULT_SCENARIO),
-                   help="scenario parameter file (default: config/default.yaml)")
-    p.add_argument("--steps", type=int, help="override n_steps")
+    p.add_argument("scenario", nargs="?", default=None,
+                   help="scenario parameter file, an overlay on the default scenario "
+                   "(default: config/default.yaml)")
+    p.add_argument("--steps", type=positive_int, help="override n_steps")
     p.add_argument("--mode", choices=["sampled", "continuous"], help="override the hip-law mode")
-    p.add_argument("--every", type=int, default=1, help="print every n-th step")
+    p.add_argument("--every", type=positive_int, default=1, help="print every n-th step")
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
     p.set_defaults(func=_cmd_simulate)
 

@@ -1,17 +1,7 @@
 # dh_vp_b_5ms_20cm: downhill of 20 cm at 5 m/s with VP_B; gains tuned by CMA-ES.
 # Rerun: ./tslip-vp simulate config/cases/dh_vp_b_5ms_20cm.yaml   (over DDS: ./tslip-vp run <this file>)
 # The 'tuning' section is provenance: no node reads it.
-/**:
-  ros__parameters:
-    model:
-      m: 80.0
-      J: 4.58
-      l0: 1.0
-      k: 20000.0
-      d_hip: 0.1
-      g: 9.81
-      c: 608.8975170504683
-plant:
+/**/plant:
   ros__parameters:
     n_steps: 553
     sim:
@@ -37,7 +27,7 @@ plant:
       x_dot: 5.0
       theta: 1.4298387322060915
       theta_dot: 0.4185252572343212
-controller:
+/**/controller:
   ros__parameters:
     vp_type: vp_b
     r_vp: -0.3
@@ -73,6 +63,16 @@ controller:
     - 0.0
     - 0.0
     slope_window: 5
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 608.8975170504683
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

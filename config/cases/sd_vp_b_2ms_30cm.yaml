@@ -1,17 +1,7 @@
 # sd_vp_b_2ms_30cm: step-down of 30 cm at 2 m/s with VP_B; gains tuned by CMA-ES.
 # Rerun: ./tslip-vp simulate config/cases/sd_vp_b_2ms_30cm.yaml   (over DDS: ./tslip-vp run <this file>)
 # The 'tuning' section is provenance: no node reads it.
-/**:
-  ros__parameters:
-    model:
-      m: 80.0
-      J: 4.58
-      l0: 1.0
-      k: 20000.0
-      d_hip: 0.1
-      g: 9.81
-      c: 1291.729054365656
-plant:
+/**/plant:
   ros__parameters:
     n_steps: 553
     sim:
@@ -37,7 +27,7 @@ plant:
       x_dot: 2.0
       theta: 1.3805320679772324
       theta_dot: 0.3607400885121817
-controller:
+/**/controller:
   ros__parameters:
     vp_type: vp_b
     r_vp: -0.3
@@ -68,6 +58,16 @@ controller:
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
+/**:
+  ros__parameters:
+    model:
+      m: 80.0
+      J: 4.58
+      l0: 1.0
+      k: 20000.0
+      d_hip: 0.1
+      g: 9.81
+      c: 1291.729054365656
 tuning:
   ros__parameters:
     tool: tslip_vp.gait.tuner (CMA-ES)

@@ -13,6 +13,7 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from ..bag import Bag, BagError, open_bag
+from ..config import section
 from ..core.metrics import FIELDS, StepResult
 
 STATE = "tslip_vp_msgs/msg/State"
@@ -125,7 +126,7 @@ class RunData:
 
     def model(self, key: str, default: float) -> float:
         try:
-            return float(self.config["/**"]["ros__parameters"]["model"][key])
+            return float(section(self.config, "/**")["model"][key])
         except (TypeError, KeyError, ValueError):
             return default
 
@@ -135,13 +136,13 @@ class RunData:
 
     def terrain(self) -> dict:
         try:
-            return dict(self.config["plant"]["ros__parameters"]["terrain"])
+            return dict(section(self.config, "plant")["terrain"])
         except (TypeError, KeyError):
             return {}
 
     def controller(self) -> dict:
         try:
-            return dict(self.config["controller"]["ros__parameters"])
+            return dict(section(self.config, "controller"))
         except (TypeError, KeyError):
             return {}
 
@@ -153,7 +154,7 @@ def _config(provenance: dict) -> Optional[dict]:
     for key in ("scenario", "document"):   # recorder: full scenario, else the file as parsed
         if isinstance(cfg.get(key), dict):
             return cfg[key]
-    return cfg if "/**" in cfg or "plant" in cfg else None
+    return cfg if section(cfg, "/**") or section(cfg, "plant") else None
 
 
 def load_run(bag, namespace: Optional[str] = None) -> RunData:

@@ -6,52 +6,89 @@ import re
 import signal
 import sys
 from pathlib import Path
-from typing import Any, Dict, Iterable, Optional
+from typing import Any, Dict, Iterable, List, Optional, Sequence
 
-from rcl_interfaces.msg import ParameterDescriptor
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 
-from ..config import flatten, scenario_to_doc
-from ..core.engine import Scenario
-from ..core.params import ModelParams, ParameterError, from_mapping
+from .. import config as C
+from ..core.params import ParameterError
 
-DYNAMIC = ParameterDescriptor(dynamic_typing=True)
 # parameters rclpy declares itself
-RCLPY_PARAMETERS = {"use_sim_time", "start_type_description_service"}
+RCLPY_PARAMETERS = C.RCLPY_PARAMETERS
+_ROS_TYPES = [(bool, ParameterType.PARAMETER_BOOL), (int, ParameterType.PARAMETER_INTEGER),
+              (float, ParameterType.PARAMETER_DOUBLE), (str, ParameterType.PARAMETER_STRING)]
+_ARRAY_TYPES = {ParameterType.PARAMETER_BOOL: ParameterType.PARAMETER_BOOL_ARRAY,
+                ParameterType.PARAMETER_INTEGER: ParameterType.PARAMETER_INTEGER_ARRAY,
+                ParameterType.PARAMETER_DOUBLE: ParameterType.PARAMETER_DOUBLE_ARRAY,
+                ParameterType.PARAMETER_STRING: ParameterType.PARAMETER_STRING_ARRAY}
 
 
 def shared_defaults() -> Dict[str, Any]:
-    """Dotted defaults of the `/**` section (the model)."""
-    return flatten(scenario_to_doc(Scenario())["/**"]["ros__parameters"])
+    """Dotted defaults of the `/**` section (the model), from the default scenario."""
+    return {k: v for k, v in C.node_defaults("plant").items() if k.startswith("model.")}
 
 
 def plant_defaults() -> Dict[str, Any]:
-    flat = flatten(scenario_to_doc(Scenario())["plant"]["ros__parameters"])
-    # empty tuples: no typed ROS default
-    flat.setdefault("terrain.heights", None)
-    return flat
+    """The plant's physics parameters (n_steps, sim.*, terrain.*, initial.*) with
+    the default scenario's values; a list without entries is None (declared unset)."""
+    return {k: v for k, v in C.node_defaults("plant").items()
+            if not k.startswith(("model.", "transport."))}
 
 
 def controller_defaults() -> Dict[str, Any]:
-    return flatten(scenario_to_doc(Scenario())["controller"]["ros__parameters"])
+    return {k: v for k, v in C.node_defaults("controller").items()
+            if not k.startswith(("model.", "transport."))}
 
 
-def declare(node, defaults: Dict[str, Any], descriptor: ParameterDescriptor = DYNAMIC):
-    """Declare dotted parameters (dynamic typing: the core validates the values)."""
+def ros_type(value) -> int:
+    """The ParameterType of a default (what `ros2 param describe` shows as its type)."""
+    if isinstance(value, (list, tuple)):
+        inner = {ros_type(v) for v in value}
+        return _ARRAY_TYPES.get(inner.pop(), ParameterType.PARAMETER_NOT_SET) \
+            if len(inner) == 1 else ParameterType.PARAMETER_DOUBLE_ARRAY
+    for t, rt in _ROS_TYPES:
+        if isinstance(value, t):
+            return rt
+    return ParameterType.PARAMETER_NOT_SET
+
+
+def descriptor(role: str, name: str, default) -> ParameterDescriptor:
+    """This parameter's own descriptor: description with units, type, a range only where
+    the core's valid set is a closed range, read_only only where a change could never take
+    effect. Typing stays dynamic (the core accepts 80 for 80.0): the core validates."""
+    d = ParameterDescriptor(description=C.describe(role, name), dynamic_typing=True,
+                            read_only=C.read_only(role, name), type=ros_type(default))
+    rng = C.closed_range(name)
+    if rng is not None:
+        d.floating_point_range = [FloatingPointRange(from_value=float(rng[0]),
+                                                     to_value=float(rng[1]), step=0.0)]
+    return d
+
+
+def declare(node, defaults: Dict[str, Any], role: str):
+    """Declare dotted parameters, each with its own descriptor. rclpy's own refusals (a
+    value outside a range) become a ParameterError naming the parameter."""
+    from rclpy.exceptions import ParameterException
     for name, value in defaults.items():
-        node.declare_parameter(name, value, descriptor)
+        try:
+            node.declare_parameter(name, value, descriptor(role, name, value))
+        except ParameterException as e:
+            given = node._parameter_overrides.get(name)
+            shown = f" = {given.value!r}" if given is not None else ""
+            raise ParameterError(f"parameter '{name}'{shown} is refused: "
+                                 f"{' '.join(str(e).split())}") from None
 
 
 def declare_all(node, role: str, groups, rclpy_names=()) -> None:
     """Declare every group of dotted defaults; refuse overrides that name none of them."""
     known = set(rclpy_names)
     for g in groups:
-        declare(node, g)
+        declare(node, g, role)
         known |= set(g)
     unknown = sorted(n for n in overridden_names(node)
-                     if n not in known and not n.startswith("qos_overrides."))
+                     if n not in known and not n.startswith(C.RCLPY_PREFIXES))
     if unknown:
-        raise ParameterError(f"unknown {role} parameter{'s' if len(unknown) > 1 else ''} "
-                             f"{', '.join(repr(u) for u in unknown)}")
+        raise ParameterError(C.unknown_message(role, unknown))
 
 
 def overridden_names(node) -> Iterable[str]:
@@ -73,37 +110,59 @@ def _is_array(v) -> bool:
     return type(v).__name__ == "array"
 
 
-def locate_parameter_error(shared: dict, section: dict, groups: Dict[str, type]) -> str:
-    """The group ('model', 'sim', 'terrain', 'initial') behind a ParameterError, or ''.
+def describe_error(e: Exception, group: str = "") -> str:
+    """'invalid parameter: parameter 'model.c' = -1.0 must be >= 0'."""
+    return f"invalid parameter: {e}"
 
-    The core's messages name the field ('c'); validating group by group tells
-    which group it belongs to, so the node can name the dotted parameter.
-    """
-    try:
-        from_mapping(ModelParams, dict(shared.get("model", {})), "model")
-    except (ParameterError, TypeError):
-        return "model"
-    for key, cls in groups.items():
-        data = dict(section.get(key, {}) or {})
-        for key_list in ("heights", "steps", "values"):
-            if data.get(key_list) is not None:
-                data[key_list] = tuple(data[key_list])
+
+# -- the command line of an executable (before rclpy: tslip_vp/ros/entry.py) ------------
+def check_sections_apply(node, role: str, argv: Sequence[str]) -> None:
+    """A parameter file with sections for this node's role of which none applies to this
+    node (e.g. `plant:` given to /sim1/plant) is an error, not a silent default run."""
+    from .entry import params_files, split_args
+    _, ros = split_args(argv)
+    ns = node.get_namespace()
+    for f in params_files(ros):
+        sections = C.parse_sections(C.read_yaml(f), f"parameter file {f!r}")
+        own = [k for k, _ in sections if C._section_node(k) == role]
+        if own and not any(C.section_matches(k, node.get_fully_qualified_name()) for k in own):
+            raise ParameterError(f"parameter file {f!r}: section {own[0]!r} does not apply to "
+                                 f"{node.get_fully_qualified_name()} (namespace {ns!r}): key it "
+                                 f"'/**/{role}' to apply in any namespace")
+
+
+def declare_table(node, table: Dict[str, tuple], defaults: Optional[Dict[str, Any]] = None):
+    """Declare a node's parameters from a {name: (default, description)} table
+    (tslip_vp/parameters.py), each with its own descriptor; returns {name: value}. A value of
+    another type than its default's is a ParameterError naming it (an integer for a double
+    is taken)."""
+    from rclpy.exceptions import ParameterException
+    out = {}
+    for name, (default, text) in table.items():
+        default = (defaults or {}).get(name, default)
+        d = ParameterDescriptor(description=text, dynamic_typing=True, type=ros_type(default))
         try:
-            from_mapping(cls, data, key)
-        except (ParameterError, TypeError):
-            return key
-    return ""
+            v = node.declare_parameter(name, default, d).value
+        except ParameterException as e:
+            raise ParameterError(f"parameter '{name}' is refused: {' '.join(str(e).split())}") \
+                from None
+        if isinstance(v, (tuple, list)) or _is_array(v):
+            v = list(v)
+        if isinstance(default, float) and isinstance(v, int) and not isinstance(v, bool):
+            v = float(v)
+        if default is not None and ros_type(v) != ros_type(default) \
+                and not (isinstance(default, list) and v == []):
+            raise ParameterError(f"parameter '{name}' = {v!r} must be of the type of its "
+                                 f"default {default!r}")
+        out[name] = v
+    return out
 
 
-def describe_error(e: Exception, group: str) -> str:
-    """'model.c: parameter 'c' = -1.0 must be >= 0' style message."""
-    msg = str(e)
-    if group:
-        m = re.search(r"parameter '([^']+)'", msg)
-        if m and "." not in m.group(1):
-            return f"invalid parameter '{group}.{m.group(1)}': {msg}"
-        return f"invalid parameter in '{group}': {msg}"
-    return f"invalid parameter: {msg}"
+def start_error(prog: str, e: Exception) -> int:
+    """rclpy.init's RCLError (a parameter file rcl cannot parse, a bad remap) in one line."""
+    msg = " ".join(str(e).split())
+    msg = re.sub(r", at /\S+:\d+", "", msg)
+    return fatal(f"{prog}: cannot start: {msg}")
 
 
 

@@ -58,25 +58,20 @@ from ..core import layout as L
 from ..core.apex import ApexInfo
 from ..core.engine import Controller
 from ..core.params import ParameterError
+from ..parameters import CONTROLLER_TRANSPORT
 from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
-                     controller_defaults, declare_all, describe_error, exit_now, init_rclpy,
-                     locate_parameter_error, overridden_names, param_values, shared_defaults,
-                     shutdown_rclpy)
+                     check_sections_apply, controller_defaults,
+                     declare_all, describe_error, exit_now, init_rclpy, overridden_names,
+                     param_values, shared_defaults, shutdown_rclpy, start_error)
 from .convert import contact_to_apex
 from .filters import RUN, U64_MAX, set_filter
 from .wire import HipWire, StateWire, TouchdownWire
 
-TRANSPORT_DEFAULTS = {
-                      # command topics that must have this many subscribers before the
-                      # first answer is sent ("name" or "name:count"; a recorder adds one)
-                      "transport.wait_for": [T.HIP_TORQUE, T.TOUCHDOWN],
-                      "transport.run_id": 0,
-                      "transport.discovery_timeout": 30.0,
-                      "transport.plant_timeout": 10.0,
-                      "transport.dds_filters": False}
+# transport.* defaults and every description: tslip_vp/parameters.py
+TRANSPORT_DEFAULTS = CONTROLLER_TRANSPORT
 PER_SUB = 64            # messages taken from one subscription before the next one's turn
 PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often whether it left
 
@@ -165,9 +160,8 @@ class ControllerNode(Node):
         ctrl = param_values(self, self._ctrl, changes)
         try:
             sc = scenario_from_sections(shared, {}, ctrl)
-        except (ParameterError, TypeError) as e:
-            group = locate_parameter_error(shared, {}, {})
-            raise ParameterError(describe_error(e, group)) from None
+        except ParameterError as e:
+            raise ParameterError(describe_error(e)) from None
         return sc.controller, sc.model.d_hip, sc.model.c
 
     def _on_set_parameters(self, params) -> SetParametersResult:
@@ -328,12 +322,17 @@ def main(args=None) -> int:
 
 def _main(args=None) -> int:
     import rclpy
+    argv = list(sys.argv if args is None else args)
     stop = StopFlag()
-    init_rclpy(args if args is not None else sys.argv)
     node = None
     try:
         try:
+            init_rclpy(argv)
+        except Exception as e:       # rcl could not parse a parameter file or an argument
+            return start_error("controller", e)
+        try:
             node = ControllerNode()
+            check_sections_apply(node, "controller", argv)
         except (ParameterError, cdr.CodecError) as e:
             rclpy.logging.get_logger("controller").fatal(str(e))
             return 2
@@ -362,4 +361,5 @@ def _main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .entry import run as _run
+    sys.exit(_run("controller"))

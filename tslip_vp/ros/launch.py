@@ -1,11 +1,14 @@
-"""Starting and stopping the node processes (bringup, tests, benchmark).
+"""Which nodes a simulation runs, and starting and stopping their processes.
 
-`launch`/`launch_ros` are not on PyPI, so this is the small part of them the
-product needs: find an executable the way `ros2 run` does, build its
-`--ros-args`, run it in its own process group, stop it by its own PID, make it
-die with its parent (common.die_with_parent), allocate a private ROS domain
-under an OS lock and keep temporary folders that a killed run leaves behind from
-piling up.
+`simulation_nodes()` is the one description of a run's node graph (plain data:
+executables, namespace, parameter files and overrides, remaps); the launch file
+(launch/tslip_vp.launch.py, launch_ros Node actions) and bringup (processes) both
+start what it returns. `launch`/`launch_ros` are not on PyPI, so bringup uses the
+small part of them the product needs: find an executable the way `ros2 run` does,
+build its `--ros-args`, run it in its own process group, stop it by its own PID, make
+it die with its parent (common.die_with_parent), allocate a private ROS domain under an
+OS lock and keep temporary folders that a killed run leaves behind from piling up.
+Importing this module needs no ROS package.
 """
 from __future__ import annotations
 
@@ -17,8 +20,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterable, List, Optional, Sequence
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import yaml
 
@@ -26,6 +30,104 @@ PACKAGE = "tslip_vp"
 MODULES = {"plant": "tslip_vp.ros.plant_node", "controller": "tslip_vp.ros.controller_node",
            "recorder": "tslip_vp.ros.recorder_node", "markers": "tslip_vp.ros.markers_node",
            "player": "tslip_vp.ros.player_node", "bringup": "tslip_vp.bringup"}
+
+
+# Who subscribes what, of the topics a node waits for subscribers on before it starts
+# (the plant's transport.wait_for, the controller's transport.wait_for, the markers node's
+# wait_for_subscribers): every data subscriber of the graph is matched before tick 0, so
+# nothing of the episode is missed.
+SUBSCRIBES = {
+    "controller": ("clock", "state", "contact"),
+    "recorder": ("clock", "state", "contact", "step_summary", "command_refusals",
+                 "hip_torque", "touchdown", "markers"),
+    "markers": ("state", "touchdown"),
+    "plant": ("hip_torque", "touchdown"),
+    "monitor": ("step_summary",),          # bringup's own table of the steps
+}
+PUBLISHES = {"plant": ("clock", "state", "contact", "step_summary", "command_refusals"),
+             "controller": ("hip_torque", "touchdown"), "markers": ("markers",)}
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One node of a simulation, as launch_ros's Node action takes it."""
+    executable: str                        # also the node's name
+    namespace: str                         # '' (root) or '/ns'
+    parameters: Tuple[Union[str, dict], ...] = ()   # parameter files and {name: value}, in order
+    remappings: Tuple[Tuple[str, str], ...] = ()
+
+    @property
+    def name(self) -> str:
+        return self.executable
+
+    @property
+    def fqn(self) -> str:
+        return f"{self.namespace}/{self.executable}"
+
+
+def simulation_nodes(scenario, namespace: str = "", transport: Optional[str] = None,
+                     record: Optional[str] = None, markers: bool = False,
+                     plant: Optional[dict] = None, controller: Optional[dict] = None,
+                     monitor: bool = False, run_id: int = 0) -> List[NodeSpec]:
+    """The nodes of one simulation: [recorder] [markers] plant controller.
+
+    scenario: the parameter file every node but the recorder reads (the recorder stores it);
+    record: a bag path (recorder and markers run); markers: run the markers node anyway;
+    plant / controller: parameter overrides (dotted names), applied after the file;
+    run_id: the run's transport.run_id for every node (0: the plant draws one, the others
+    follow the first State they see);
+    monitor: the starting process subscribes step_summary itself (bringup).
+    Each node's wait counts follow from who else is in the list (SUBSCRIBES)."""
+    ns = normalize_namespace(namespace)
+    scenario = str(scenario)
+    names = (["recorder"] if record else []) + (["markers"] if record or markers else []) \
+        + ["plant", "controller"] + (["monitor"] if monitor else [])
+
+    def wait_for(node: str) -> List[str]:
+        counts = {t: sum(t in SUBSCRIBES.get(n, ()) for n in names if n != node)
+                  for t in PUBLISHES[node]}
+        return [t if n == 1 else f"{t}:{n}" for t, n in counts.items() if n > 0]
+
+    ids = {"transport.run_id": int(run_id)} if run_id else {}
+    nodes = []
+    if record:
+        rp = {"output": str(record), "config_file": scenario}
+        rp.update(ids)
+        nodes.append(NodeSpec("recorder", ns, (rp,)))
+    if "markers" in names:
+        wait = sum("markers" in SUBSCRIBES.get(n, ()) for n in names)
+        nodes.append(NodeSpec("markers", ns, (scenario, {"wait_for_subscribers": wait, **ids})))
+    pp = {"transport.wait_for": wait_for("plant"), **ids}
+    if record:
+        pp["transport.expect_recorder"] = True     # its flow control (RECORDING.md)
+    if transport:
+        pp["transport.mode"] = transport
+    pp.update(plant or {})
+    nodes.append(NodeSpec("plant", ns, (scenario, pp)))
+    cp = {"transport.wait_for": wait_for("controller"), **ids}
+    cp.update(controller or {})
+    # use_sim_time follows /clock: in a namespace, this simulation's own clock
+    nodes.append(NodeSpec("controller", ns, (scenario, cp),
+                          (("/clock", f"{ns}/clock"),) if ns else ()))
+    return nodes
+
+
+def node_command(spec: NodeSpec, out_dir) -> List[str]:
+    """The command line that starts `spec` as launch_ros would: parameter dicts become a
+    file keyed by the node's full name (applied after the files before it)."""
+    files = []
+    for j, p in enumerate(spec.parameters):
+        if isinstance(p, dict):
+            path = Path(out_dir) / (f"{spec.fqn.strip('/').replace('/', '_')}.{j}."
+                                    f"{os.getpid()}.yaml")
+            path.write_text(yaml.safe_dump({spec.fqn: {"ros__parameters": dict(p)}},
+                                           sort_keys=False))
+            files.append(path)
+        else:
+            files.append(p)
+    return executable(spec.executable) + ros_args(
+        namespace=spec.namespace, remaps=[f"{a}:={b}" for a, b in spec.remappings],
+        params_files=files)
 
 
 def executable(name: str) -> List[str]:
@@ -54,43 +156,22 @@ def normalize_namespace(ns: Optional[str]) -> str:
 
 def params_file_for(scenario, out_dir, namespace: str = "", plant: Optional[dict] = None,
                     controller: Optional[dict] = None) -> Path:
-    """The scenario file rewritten as the parameter file the nodes are started with.
-
-    Sections keyed `plant:` / `controller:` only match the nodes /plant and
-    /controller; keyed `/**/plant:` they match in any namespace. Overrides
-    (dotted names, e.g. n_steps, transport.mode) go into the section itself: a
-    `-p name:=value` on the command line applies to every node (`/**`), and rclpy
-    lets a node's own section win over `/**`, so it would not override the file.
-    """
-    from ..config import unflatten
+    """One parameter file: the scenario file's sections as rcl reads them, then the
+    overrides (dotted names, e.g. n_steps, transport.mode) in sections keyed by the
+    nodes' full names, last, so they win over every section of the file."""
+    from ..config import read_yaml
     scenario = Path(scenario)
-    doc = yaml.safe_load(scenario.read_text()) or {}
-    out = {}
-    for key, sec in doc.items():
-        out[f"/**/{key}" if key in ("plant", "controller") else key] = sec
+    out = dict(read_yaml(scenario) or {})
+    from ..config import unflatten
+    ns = normalize_namespace(namespace)
     for key, extra in (("plant", plant), ("controller", controller)):
-        if not extra:
-            continue
-        sec = out.setdefault(f"/**/{key}", {}).setdefault("ros__parameters", {})
-        _merge(sec, unflatten(dict(extra)))
-    out = _prune(out)
-    tag = normalize_namespace(namespace).strip("/").replace("/", "_") or "root"
+        if extra:   # a new last section; into the node's own section if the file has one
+            sec = out.setdefault(f"{ns}/{key}", {}).setdefault("ros__parameters", {})
+            _merge(sec, unflatten(dict(extra)))
+    tag = ns.strip("/").replace("/", "_") or "root"
     path = Path(out_dir) / f"{scenario.stem}.{tag}.{os.getpid()}.yaml"
     path.write_text(yaml.safe_dump(out, sort_keys=False))
     return path
-
-
-def _prune(d):
-    """Drop empty maps: rcl's parameter-file parser refuses `key: {}`."""
-    if not isinstance(d, dict):
-        return d
-    out = {}
-    for k, v in d.items():
-        v = _prune(v)
-        if isinstance(v, dict) and not v:
-            continue
-        out[k] = v
-    return out
 
 
 def _merge(into: dict, extra: dict):
@@ -102,7 +183,8 @@ def _merge(into: dict, extra: dict):
 
 
 def ros_args(params_file=None, namespace: str = "", params: Optional[Dict[str, object]] = None,
-             remaps: Sequence[str] = (), clock_remap: bool = False) -> List[str]:
+             remaps: Sequence[str] = (), clock_remap: bool = False,
+             params_files: Sequence = ()) -> List[str]:
     """--ros-args for a node. clock_remap: /clock -> <namespace>/clock (a controller with
     use_sim_time in a namespace follows its own simulation's clock)."""
     ns = normalize_namespace(namespace)
@@ -113,8 +195,8 @@ def ros_args(params_file=None, namespace: str = "", params: Optional[Dict[str, o
             args += ["-r", f"/clock:={ns}/clock"]
     for r in remaps:
         args += ["-r", r]
-    if params_file is not None:
-        args += ["--params-file", str(params_file)]
+    for f in ([params_file] if params_file is not None else []) + list(params_files):
+        args += ["--params-file", str(f)]
     for k, v in (params or {}).items():
         args += ["-p", f"{k}:={_yaml_value(v)}"]
     return args

@@ -268,17 +268,18 @@ class MarkersNode:
 def main(args=None) -> int:
     import rclpy
 
-    from .common import StopFlag, init_rclpy, shutdown_rclpy
+    from ..core.params import ParameterError
+    from ..parameters import MARKERS
+    from .common import StopFlag, declare_table, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("markers")
     try:
-        for name, value in (("rate", 30.0), ("grf_scale", 0.25), ("head", 0.4),
-                            ("model.m", 80.0), ("model.g", 9.81),
-                            ("stop_when_publishers_gone", True), ("wait_for_subscribers", 0),
-                            ("wait_timeout", 30.0), ("transport.run_id", 0)):
-            node.declare_parameter(name, value)
-        p = lambda n: node.get_parameter(n).value  # noqa: E731
+        try:
+            p = declare_table(node, MARKERS).__getitem__
+        except ParameterError as e:
+            print(f"markers: {e}", file=sys.stderr)
+            return 2
         if not p("rate") > 0 or not p("model.m") > 0 or not p("model.g") > 0:
             print("markers: rate, model.m and model.g must be positive", file=sys.stderr)
             return 2
@@ -303,4 +304,5 @@ def main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .entry import run as _run
+    sys.exit(_run("markers"))

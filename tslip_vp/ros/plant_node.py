@@ -69,37 +69,26 @@ from rosgraph_msgs.msg import Clock
 from tslip_vp_msgs.msg import (CommandRefusal, ContactEvent, EpisodeStatus, HipTorqueCommand, State,
                                StepSummary, TouchdownCommand)
 
-from ..config import PLANT_GROUPS, scenario_from_sections, unflatten
+from ..config import scenario_from_sections, unflatten
 from ..core import layout as L
 from ..core.apex import Command
 from ..core.engine import CommandRefused, Event, Plant, Scenario
 from ..core.params import ParameterError
+from ..parameters import PLANT_TRANSPORT
 from . import topics as T
 from . import cdr
 from .realtime import Pacer, RealtimeRules, realtime_text
 from .takeloop import RecorderGate, TakeLoop, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
-                     declare_all, describe_error, exit_now, init_rclpy, locate_parameter_error,
-                     param_values, plant_defaults, shared_defaults, shutdown_rclpy)
+                     check_sections_apply, declare_all,
+                     describe_error, exit_now, init_rclpy, param_values, plant_defaults,
+                     shared_defaults, shutdown_rclpy, start_error)
 from .convert import event_to_contact, result_to_summary, tick_stamp, touchdown_to_command
 from .wire import ClockWire, HipWire, StateWire, TouchdownWire
 from .filters import IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter
 
-TRANSPORT_DEFAULTS = {
-    "transport.mode": "lockstep",
-    "transport.command_timeout": 5.0,
-    "transport.wait_log": 1.0,
-    "transport.hold_timeout": 0.005,
-    "transport.discovery_timeout": 30.0,
-    "transport.wait_for": [T.STATE, T.CONTACT],
-    "transport.run_id": 0,
-    "transport.max_ahead": 100,
-    "transport.history_depth": T.HISTORY_DEPTH,
-    "transport.expect_recorder": False,
-    "transport.recorder_window": 1000,
-    "transport.recorder_timeout": 2.0,
-    "transport.dds_filters": False,
-}
+# transport.* defaults and every description: tslip_vp/parameters.py
+TRANSPORT_DEFAULTS = PLANT_TRANSPORT
 FINAL_CAUSES = {"completed": EpisodeStatus.CAUSE_COMPLETED, "fall": EpisodeStatus.CAUSE_FALL,
                 "damping_limit": EpisodeStatus.CAUSE_DAMPING_LIMIT}
 SIGNAL_CAUSES = {"SIGINT": EpisodeStatus.CAUSE_SIGINT, "SIGTERM": EpisodeStatus.CAUSE_SIGTERM}
@@ -275,9 +264,8 @@ class PlantNode(Node):
         shared, plant = self._sections(changes)
         try:
             return scenario_from_sections(shared, plant, {})
-        except (ParameterError, TypeError) as e:
-            group = locate_parameter_error(shared, plant, PLANT_GROUPS)
-            raise ParameterError(describe_error(e, group)) from None
+        except ParameterError as e:
+            raise ParameterError(describe_error(e)) from None
 
     def _transport(self, changes=None) -> Dict[str, object]:
         return param_values(self, TRANSPORT_DEFAULTS, changes)
@@ -986,12 +974,17 @@ def main(args=None) -> int:
 
 
 def _main(args=None) -> int:
+    argv = list(sys.argv if args is None else args)
     stop = StopFlag()
-    init_rclpy(args if args is not None else sys.argv)
     node = None
     try:
         try:
+            init_rclpy(argv)
+        except Exception as e:       # rcl could not parse a parameter file or an argument
+            return start_error("plant", e)
+        try:
             node = PlantNode()
+            check_sections_apply(node, "plant", argv)
         except (ParameterError, cdr.CodecError) as e:
             rclpy.logging.get_logger("plant").fatal(str(e))
             return 2
@@ -1007,4 +1000,5 @@ def _main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .entry import run as _run
+    sys.exit(_run("plant"))

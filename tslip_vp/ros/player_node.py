@@ -144,27 +144,17 @@ class Player:
 
 def main(args=None) -> int:
     import rclpy
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.parameter import Parameter
     from ..bag import BagError, open_bag
+    from ..core.params import ParameterError
+    from ..parameters import PLAYER
 
-    from .common import StopFlag, init_rclpy, shutdown_rclpy
+    from .common import StopFlag, declare_table, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("player")
     stopped = lambda: bool(stop) or not rclpy.ok()  # noqa: E731
     try:
-        arrays = ParameterDescriptor(type=Parameter.Type.STRING_ARRAY.value)
-        node.declare_parameter("bag", "")
-        node.declare_parameter("rate", 1.0)
-        node.declare_parameter("fast", False)
-        node.declare_parameter("publish_clock", False)
-        node.declare_parameter("clock_topic", "/clock")
-        node.declare_parameter("topics", [""], arrays)
-        node.declare_parameter("remap", [""], arrays)
-        node.declare_parameter("wait_for_subscribers", 0)
-        node.declare_parameter("wait_timeout", 30.0)
-        p = lambda n: node.get_parameter(n).value  # noqa: E731
+        p = declare_table(node, PLAYER).__getitem__
         if not p("bag"):
             raise PlayerError("no bag given (-p bag:=PATH)")
         bag = open_bag(p("bag"))
@@ -180,7 +170,7 @@ def main(args=None) -> int:
               + ("" if acked else " (not every subscriber acknowledged them all)")
               + (" (interrupted)" if stop else ""), flush=True)
         return 0
-    except (BagError, PlayerError) as e:
+    except (BagError, PlayerError, ParameterError) as e:
         print(f"player: {e}", file=sys.stderr, flush=True)
         return 2
     finally:
@@ -189,4 +179,5 @@ def main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .entry import run as _run
+    sys.exit(_run("player"))

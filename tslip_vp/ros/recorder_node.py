@@ -582,40 +582,20 @@ class Recorder:
         return line
 
 
-def _declare(node):
-    from rcl_interfaces.msg import ParameterDescriptor
-    from rclpy.parameter import Parameter
-    strings = Parameter.Type.STRING_ARRAY
-    node.declare_parameter("bag", "")
-    node.declare_parameter("output", "")    # rosbag2's name for it (ros2 bag record -o)
-    node.declare_parameter("topics", list(KNOWN_TYPES), ParameterDescriptor(type=strings.value))
-    node.declare_parameter("discover", True)
-    node.declare_parameter("namespace", "")
-    node.declare_parameter("flush_interval", 0.5)
-    node.declare_parameter("wall_flush_interval", 1.0)
-    node.declare_parameter("compression", "zstd")
-    node.declare_parameter("config", "")
-    node.declare_parameter("config_file", "")
-    node.declare_parameter("stop_at_episode_end", True)
-    node.declare_parameter("stop_when_publishers_gone", True)
-    node.declare_parameter("end_grace", 5.0)
-    node.declare_parameter("fsync", False)
-    node.declare_parameter("transport.run_id", 0)
-
-
 def main(args=None) -> int:
     import rclpy
     from .. import provenance as prov
     from ..bag import BagError
 
-    from .common import StopFlag, init_rclpy, shutdown_rclpy
+    from ..core.params import ParameterError
+    from ..parameters import RECORDER
+    from .common import StopFlag, declare_table, init_rclpy, shutdown_rclpy
     init_rclpy(args)
     stop = StopFlag()          # SIGINT/SIGTERM: finish cleanly (close the bag, ack)
     node = rclpy.create_node("recorder")
     rec = None
     try:
-        _declare(node)
-        p = lambda n: node.get_parameter(n).value  # noqa: E731
+        p = declare_table(node, RECORDER, {"topics": list(KNOWN_TYPES)}).__getitem__
         bag = p("bag") or p("output") or time.strftime("tslip_vp_%Y%m%d_%H%M%S")
         namespace = p("namespace") or node.get_namespace()
         config, note = load_config(p("config"), p("config_file"))
@@ -638,7 +618,7 @@ def main(args=None) -> int:
         rec.run(lambda: bool(stop) or not rclpy.ok())
         print(f"recorder: {rec.close()}", flush=True)
         return 0
-    except (BagError, RecorderError) as e:
+    except (BagError, RecorderError, ParameterError) as e:
         print(f"recorder: {e}", file=sys.stderr, flush=True)
         if rec is not None:
             try:
@@ -652,4 +632,5 @@ def main(args=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from .entry import run as _run
+    sys.exit(_run("recorder"))
