@@ -40,8 +40,8 @@ def judged_by_simulate(tmp_path, out, index):
     assert len(rows) == n_steps
     v, th = ctrl["xdot_des"], ctrl["theta_des"]
     late = rows[last + RECOVER_WITHIN:]
-    return all(abs(float(r["apex_x_dot"]) - v) <= 0.01 * v
-               and abs(float(r["mean_theta_step"]) - th) <= math.radians(1.0) for r in late)
+    return all(abs(float(r["apex_x_dot [m/s]"]) - v) <= 0.01 * v
+               and abs(float(r["mean_theta_step [rad]"]) - th) <= math.radians(1.0) for r in late)
 
 
 def test_robustness_writes_table_and_figures_and_agrees_with_simulate(tmp_path):

@@ -44,20 +44,25 @@ def test_node_list_waits_for_every_subscriber_it_starts(tmp_path):
     assert plant.parameters == ("s.yaml", {"transport.wait_for": ["clock", "state", "contact"]})
     assert ctrl.parameters == ("s.yaml", {"transport.wait_for": ["hip_torque", "touchdown"]})
     rec = simulation_nodes("s.yaml", "sim2/", transport="realtime", record="runs/b",
-                           plant={"n_steps": 9}, monitor=True)
+                           plant={"n_steps": 9}, monitor=True, run_id=7)
     names = [n.name for n in rec]
     assert names == ["recorder", "markers", "plant", "controller"]
     by = {n.name: n for n in rec}
     assert all(n.namespace == "/sim2" for n in rec)
-    assert by["recorder"].parameters == ({"output": "runs/b", "config_file": "s.yaml"},)
-    assert by["markers"].parameters == ("s.yaml", {"wait_for_subscribers": 1})
+    assert by["recorder"].parameters == ({"output": "runs/b", "config_file": "s.yaml",
+                                          "transport.run_id": 7},)
+    assert by["markers"].parameters == ("s.yaml", {"wait_for_subscribers": 1,
+                                                   "transport.run_id": 7})
     # the plant's topics: controller + recorder + markers + bringup's table, as counted
     assert by["plant"].parameters[1] == {
         "transport.wait_for": ["clock:2", "state:3", "contact:2", "step_summary:2",
                                "command_refusals"],
+        "transport.run_id": 7,
+        "transport.expect_recorder": True,     # the recorder's flow control (RECORDING.md)
         "transport.mode": "realtime", "n_steps": 9}
     assert by["controller"].parameters[1] == {"transport.wait_for": ["hip_torque:2",
-                                                                     "touchdown:3"]}
+                                                                     "touchdown:3"],
+                                              "transport.run_id": 7}
     assert by["controller"].remappings == (("/clock", "/sim2/clock"),)
     assert [n.name for n in simulation_nodes("s.yaml", markers=True)] == \
         ["markers", "plant", "controller"]
@@ -227,16 +232,21 @@ class WaitingPair:
     """A plant and a controller of one namespace that wait (discovery never completes: the
     plant waits for a subscriber nobody has) so their parameters can be read."""
 
-    def __init__(self, tmp_path, name):
+    def __init__(self, tmp_path, name, params_file: bool = True):
+        """params_file False: no parameter file, the two waiting settings as -p (the nodes'
+        own defaults, as `ros2 run tslip_vp plant` declares them)."""
         from ros_harness import scenario
         from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args
         from tslip_vp.ros.monitor import BackgroundSpin
         self.ns = unique_ns(name)
-        self.scenario = scenario(tmp_path, name, n_steps=6)
-        pf = params_file_for(self.scenario, tmp_path, self.ns, plant={
-            "transport.wait_for": ["state:9"], "transport.discovery_timeout": 300.0})
-        self.procs = [NodeProcess(n, executable(n) + ros_args(pf, self.ns,
-                                                              clock_remap=n == "controller"),
+        wait = {"transport.wait_for": ["state:9"], "transport.discovery_timeout": 300.0}
+        self.scenario = scenario(tmp_path, name, n_steps=6) if params_file else None
+        pf = params_file_for(self.scenario, tmp_path, self.ns, plant=wait) if params_file \
+            else None
+        args = {n: ros_args(pf, self.ns, clock_remap=n == "controller",
+                            params=None if params_file or n != "plant" else wait)
+                for n in ("plant", "controller")}
+        self.procs = [NodeProcess(n, executable(n) + args[n],
                                   env=env(), stdout=open(tmp_path / f"{n}.waiting.out", "w"),
                                   stderr=subprocess.STDOUT) for n in ("plant", "controller")]
         self.spin = BackgroundSpin(DOMAIN_ID).start()
@@ -256,7 +266,9 @@ class WaitingPair:
 
 
 def test_each_parameter_has_its_own_descriptor(tmp_path):
-    with WaitingPair(tmp_path, "describe") as pair:
+    """Through the parameter services of a pair started with no parameter file (what
+    `ros2 run tslip_vp plant` then `ros2 param describe` shows)."""
+    with WaitingPair(tmp_path, "describe", params_file=False) as pair:
         _check_descriptors(pair.clients)
 
 
@@ -290,6 +302,7 @@ def _check_descriptors(clients):
             if isinstance(v, (int, float)) and not isinstance(v, bool):
                 assert re.search(r"\[[^\]]+\]", d.description), f"{name}: no unit in " \
                                                                  f"{d.description!r}"
+            assert d.type != 5, f"{role} {name}: declared a byte array (an empty list)"
             if v is not None:
                 assert d.type == _type_of(v), (name, d.type, v)
             else:
@@ -300,7 +313,10 @@ def _check_descriptors(clients):
             else:
                 assert not d.floating_point_range and not d.integer_range, name
             # a change of these could never take effect: each is read once, at start
-            assert d.read_only == ((role, name) == ("plant", "transport.discovery_timeout")
+            fixed = {"transport.discovery_timeout", "transport.history_depth",
+                     "transport.expect_recorder", "transport.recorder_window",
+                     "transport.recorder_timeout", "transport.dds_filters"}
+            assert d.read_only == ((role == "plant" and name in fixed)
                                    or (role == "controller" and name.startswith("transport."))), \
                 (role, name)
         assert len(texts) == len(names)       # not one descriptor for every name
@@ -404,6 +420,10 @@ def test_namespaced_start_with_the_installed_parameter_file(tmp_path):
     final = _finish(tmp_path, spin, mon, procs)
     assert (final.status, final.steps) == ("completed", 12)
     _summaries_equal_reference(mon, ref)
+    # the latched episode_status stays current mid-run: republished at every apex (KEEP_LAST
+    # 1: a reader may miss some of the 11, not all of them over a run of seconds)
+    running = [m.steps for m in mon.statuses if m.status == "running" and not m.final]
+    assert any(0 < n < 12 for n in running) and running == sorted(running), running
 
 
 # -- package metadata ---------------------------------------------------------------------------

@@ -22,6 +22,23 @@ def _cli(*args, timeout=120):
                           capture_output=True, text=True, timeout=timeout)
 
 
+def _cli_here(*args):
+    """`tslip-vp ARGS` in this process (a malformed input is refused before any node or
+    numba loads): (exit code, stdout, stderr); an exception escaping the CLI fails the
+    test as the traceback it would print."""
+    import contextlib
+    import io
+    import types
+    from tslip_vp.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = main(list(args))
+        except SystemExit as e:              # argparse
+            code = e.code
+    return types.SimpleNamespace(returncode=code, stdout=out.getvalue(), stderr=err.getvalue())
+
+
 def _write(tmp_path, name, text) -> Path:
     p = tmp_path / name
     if isinstance(text, bytes):
@@ -107,6 +124,8 @@ def test_every_parameter_is_described_with_units_and_no_description_is_stale():
     known = C.known_names("plant") | C.known_names("controller") | {"use_sim_time"}
     assert set(P.DESCRIPTIONS) <= known, set(P.DESCRIPTIONS) - known
     assert set(P.RANGES) <= known and {n for _, n in P.READ_ONLY} <= known
+    from tslip_vp.ros import topics as T
+    assert P.PLANT_TRANSPORT["transport.history_depth"] == T.HISTORY_DEPTH
 
 
 # -- malformed input: one line naming file / section / parameter, exit 2 ------------------
@@ -152,17 +171,21 @@ def test_malformed_scenario_files_are_exit_2_in_simulate_and_run(tmp_path, name,
                                                                   words):
     p = _write(tmp_path, name, content)
     for cmd in ("simulate", "run"):
-        _one_line_no_traceback(_cli(cmd, str(p)), words, f"{cmd} {name}")
+        _one_line_no_traceback(_cli_here(cmd, str(p)), words, f"{cmd} {name}")
 
 
 def test_missing_file_and_bad_steps_are_exit_2(tmp_path):
     for cmd in ("simulate", "run"):
-        _one_line_no_traceback(_cli(cmd, str(tmp_path / "nope.yaml")), ["nope.yaml", "exist"],
-                               cmd)
+        _one_line_no_traceback(_cli_here(cmd, str(tmp_path / "nope.yaml")),
+                               ["nope.yaml", "exist"], cmd)
         for steps in ("-5", "0", "1.5"):
-            p = _cli(cmd, "--steps", steps)
-            assert p.returncode == 2 and "Traceback" not in p.stderr, p.stderr
+            p = _cli_here(cmd, "--steps", steps)
+            assert p.returncode == 2, p.stderr
             assert f"--steps: '{steps}' is not an integer >= 1" in p.stderr
+    # one real process: what a shell sees (exit code, one line, no traceback) for a binary file
+    bad = _write(tmp_path, "binary.yaml", bytes(range(256)) * 4)
+    _one_line_no_traceback(_cli("simulate", str(bad)), ["binary.yaml", "not a text file"],
+                           "simulate binary.yaml (a process)")
     p = _cli("simulate", "--steps", "3", "--every", "1")
     assert p.returncode == 0 and "completed after 3 steps" in p.stdout, p.stdout + p.stderr
 

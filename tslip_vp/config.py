@@ -206,7 +206,8 @@ def _is_rclpy(name: str) -> bool:
 
 
 def scenario_parameters(sc: Scenario) -> Dict[str, Dict[str, Any]]:
-    """{role: {dotted name: value}} of a Scenario (physics only; an empty list is None)."""
+    """{role: {dotted name: value}} of a Scenario (physics only). A list without entries is
+    None: a node declares it unset (rclpy would type an empty list a byte array)."""
     doc = scenario_to_doc(sc)
     model = flatten(doc["/**"]["ros__parameters"])
     out = {}
@@ -214,11 +215,12 @@ def scenario_parameters(sc: Scenario) -> Dict[str, Dict[str, Any]]:
         flat = dict(model)
         flat.update(flatten(doc[f"/**/{role}"]["ros__parameters"]))
         out[role] = flat
-    for group, cls in PLANT_GROUPS.items():
-        for name in _list_fields(cls):
-            out["plant"].setdefault(f"{group}.{name}", None)
-    for name in _list_fields(ControllerParams):
-        out["controller"].setdefault(name, None)
+    lists = {"plant": [f"{g}.{n}" for g, cls in PLANT_GROUPS.items() for n in _list_fields(cls)],
+             "controller": sorted(_list_fields(ControllerParams))}
+    for role, names in lists.items():
+        for name in names:
+            if not out[role].get(name):
+                out[role][name] = None
     return out
 
 

@@ -115,7 +115,7 @@ class RunData:
     states: Dict[str, np.ndarray]          # t, tick, step, phase and STATE_FIELDS, per message
     events: List[Event]
     steps: List[StepResult]
-    commands: Dict[int, dict]              # step -> theta_td, r_vp, theta_vp, vp_frame
+    commands: Dict[int, dict]              # step -> theta_td, r_vp, theta_vp, vp_frame, tick
     status: Optional[dict]                 # the last EpisodeStatus (status, reason, final, ...)
     config: Optional[dict]                 # the scenario document from the provenance
     notes: List[str] = field(default_factory=list)
@@ -198,7 +198,7 @@ def load_run(bag, namespace: Optional[str] = None) -> RunData:
     commands = {}
     for _, m in decoded(bag, topic_of(bag, TOUCHDOWN, namespace)):
         commands[int(m.step)] = {"theta_td": m.theta_td, "r_vp": m.r_vp, "theta_vp": m.theta_vp,
-                                 "vp_frame": int(m.vp_frame)}
+                                 "vp_frame": int(m.vp_frame), "tick": int(getattr(m, "tick", 0))}
     status = None
     for _, m in decoded(bag, topic_of(bag, STATUS, namespace)):
         status = {"status": m.status, "reason": m.reason, "final": bool(m.final),

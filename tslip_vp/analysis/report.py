@@ -20,11 +20,15 @@ def default_report_dir(bag: Bag) -> Path:
 
 
 def make_report(bag_path, out_dir=None, gif: bool = False, namespace: Optional[str] = None,
-                every: int = 1, out=None) -> dict:
-    """Table, figures (and GIF) of the run in a bag. Returns {'csv', 'figures', 'gif', 'dir'}."""
+                every: int = 1, out=None, gif_whole: bool = False,
+                gif_speed: Optional[float] = None) -> dict:
+    """Table, figures (and GIF) of the run in a bag. Returns {'csv', 'figures', 'gif', 'dir'}.
+
+    The GIF covers the ground change ± a few steps (gif_whole: the whole run) at gif_speed
+    seconds of simulation per second (default figures.GIF_SPEED, slow motion)."""
     out = sys.stdout if out is None else out
     from .bagtable import load_run
-    from .figures import write_figures, write_gif
+    from .figures import GIF_SPEED, write_figures, write_gif
     from .table import print_table, write_csv
 
     bag = open_bag(bag_path)
@@ -50,7 +54,11 @@ def make_report(bag_path, out_dir=None, gif: bool = False, namespace: Optional[s
                   f"{st['steps']} steps, {st['sim_time']:.3f} s simulated\n")
     result["figures"] = write_figures(run, out_dir)
     if gif:
-        result["gif"] = write_gif(run, out_dir / "run.gif")
+        try:
+            result["gif"] = write_gif(run, out_dir / "run.gif", whole=gif_whole,
+                                      speed=GIF_SPEED if gif_speed is None else gif_speed)
+        except ValueError as e:
+            raise BagError(f"no run.gif of {bag.directory or bag.path}: {e}.") from None
     out.write(f"\nreport of {bag.directory or bag.path} ({run.namespace or '/'}) in {out_dir}:\n")
     for p in ([result["csv"]] if result["csv"] else []) + result["figures"] + (
             [result["gif"]] if result["gif"] else []):
@@ -111,6 +119,18 @@ def bag_info(path) -> str:
 
 
 # -- the CLI's handlers (tslip_vp/cli.py registers them) --------------------------------------
+def _positive_float(text: str) -> float:
+    import argparse
+    import math
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number > 0")
+    return v
+
+
 def _fail(e: Exception) -> int:
     print(f"tslip-vp: {e}", file=sys.stderr)
     return 2
@@ -118,7 +138,8 @@ def _fail(e: Exception) -> int:
 
 def cmd_report(args) -> int:
     try:
-        make_report(args.bag, args.out, gif=args.gif, namespace=args.namespace, every=args.every)
+        make_report(args.bag, args.out, gif=args.gif or args.gif_all, namespace=args.namespace,
+                    every=args.every, gif_whole=args.gif_all, gif_speed=args.gif_speed)
         return 0
     except BagError as e:
         return _fail(e)
@@ -146,7 +167,12 @@ def add_commands(sub) -> None:
                        "[, GIF animation]")
     p.add_argument("bag", help="bag folder (or .mcap file)")
     p.add_argument("--out", help="output folder (default: <bag>_report next to the bag)")
-    p.add_argument("--gif", action="store_true", help="also write run.gif (an animation)")
+    p.add_argument("--gif", action="store_true", help="also write run.gif: the ground change "
+                   "from 2 steps before to 4 after it, in slow motion (0.25 s of simulation "
+                   "per second)")
+    p.add_argument("--gif-all", action="store_true", help="run.gif of the whole run")
+    p.add_argument("--gif-speed", type=_positive_float, metavar="S", help="seconds of "
+                   "simulation per second of GIF (default 0.25: 4x slow motion; 1: real time)")
     p.add_argument("--namespace", help="the simulation to report, if the bag holds several")
     p.add_argument("--every", type=int, default=1, help="print every n-th step")
     p.set_defaults(func=cmd_report)

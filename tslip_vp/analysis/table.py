@@ -59,6 +59,29 @@ def print_table(results: Iterable[StepResult], out: TextIO, every: int = 1) -> L
     return kept
 
 
+# the CSV's column units ("[1]": a ratio or a count; step, valid, takeoff_reason carry none)
+UNITS = {"t_apex": "s", "step_time": "s", "step_length": "m", "stance_time": "s",
+         "stance_start_pct": "%", "stance_end_pct": "%", "duty_factor": "1",
+         "apex_x": "m", "apex_y": "m", "apex_height": "m", "apex_x_dot": "m/s",
+         "apex_theta": "rad", "apex_theta_dot": "rad/s", "theta_td": "rad", "r_vp": "m",
+         "theta_vp": "rad", "mean_theta_step": "rad", "mean_theta_stance": "rad",
+         "peak_grf_y_bw": "BW", "peak_grf_x_bw": "BW", "min_grf_x_bw": "BW",
+         "mean_grf_y_bw": "BW", "impulse_y": "N s", "impulse_braking": "N s",
+         "impulse_propulsive": "N s", "work_spring_pos": "J", "work_spring_neg": "J",
+         "work_damper": "J", "work_hip_pos": "J", "work_hip_neg": "J", "energy": "J",
+         "ground_height": "m", "leg_damping": "N s/m^2"}
+
+
+def csv_column(field: str) -> str:
+    """The CSV header of a StepResult field: 'apex_x_dot [m/s]'."""
+    return f"{field} [{UNITS[field]}]" if field in UNITS else field
+
+
+def csv_field(column: str) -> str:
+    """The StepResult field of a CSV header (inverse of csv_column)."""
+    return column.split(" [", 1)[0]
+
+
 def write_csv(results: Iterable[StepResult], path) -> None:
     with CsvRows(path) as rows:
         for r in results:
@@ -70,11 +93,12 @@ class CsvRows:
 
     def __init__(self, path):
         self._f = open(path, "w", newline="")
-        self._w = csv.DictWriter(self._f, fieldnames=FIELDS)
-        self._w.writeheader()
+        self._w = csv.writer(self._f)
+        self._w.writerow([csv_column(f) for f in FIELDS])
 
     def write(self, r: StepResult):
-        self._w.writerow(r.as_dict())
+        d = r.as_dict()
+        self._w.writerow([d[f] for f in FIELDS])
         self._f.flush()
 
     def close(self):

@@ -209,6 +209,8 @@ def _yaml_value(v) -> str:
         return "true" if v else "false"
     if isinstance(v, float):
         return repr(v)
+    if isinstance(v, str):             # quoted: rcl reads 'state:2' or '1e3' as a string
+        return "'" + v.replace("'", "''") + "'"
     return str(v)
 
 

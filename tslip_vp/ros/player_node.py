@@ -103,8 +103,11 @@ class Player:
             if stop():
                 raise PlayerError("interrupted while waiting for subscribers")
             if time.monotonic() > deadline:
-                raise PlayerError(f"no {n} matched subscriber(s) after {timeout:g} s on "
-                                  f"{', '.join(missing)}")
+                want = "no matched subscriber" if n == 1 else f"fewer than {n} matched subscribers"
+                topics = missing[0] if len(missing) == 1 else \
+                    ", ".join(missing[:-1]) + " and " + missing[-1]
+                raise PlayerError(f"after {timeout:g} s, {topics} "
+                                  f"{'has' if len(missing) == 1 else 'have'} {want}")
             time.sleep(0.01)
 
     def play(self, rate: float = 1.0, fast: bool = False, stop=lambda: False) -> int:
