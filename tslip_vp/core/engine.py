@@ -3,14 +3,15 @@
 `Plant` and `Controller` are what the ROS nodes wrap: the plant integrates one
 control tick at a time (`tick`), the controller answers each tick with a hip
 torque (`hip_torque`) and each apex with a touch-down command (`on_apex`).
-`Engine` runs both in-process: in sampled mode through the compiled loop
-`kernel.run_sampled`, which performs exactly the calls a lockstep DDS run
-performs, so the two give the same floats.
+`Engine` runs both in-process, one scenario, streaming its steps; `batch.simulate`
+runs many. Both go through `kernel.run_batch` (the engine is a batch of one): in
+sampled mode it performs, tick by tick, exactly the calls a lockstep DDS run
+performs, so all of them give the same floats.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable, Iterator, List, Optional
 
 import numpy as np
@@ -18,7 +19,7 @@ import numpy as np
 from . import kernel as K
 from . import layout as L
 from .apex import ApexInfo, ApexLaws, Command
-from .metrics import StepResult, step_means, step_result
+from .metrics import N_R, StepResult, R_MEAN_THETA_STANCE, R_MEAN_THETA_STEP
 from .params import (ApexState, ControllerParams, ModelParams, ParameterError, SimParams,
                      pack_params)
 from .terrain import Terrain
@@ -57,26 +58,50 @@ class Event:
 
 
 def apex_info_from_obs(obs, mean_step, mean_stance, thd_to) -> ApexInfo:
-    return ApexInfo(step=int(obs[L.O_STEP]), y=float(obs[L.O_Y]), x_dot=float(obs[L.O_XD]),
-                    theta=float(obs[L.O_TH]), theta_dot=float(obs[L.O_THD]),
-                    ground=float(obs[L.O_GROUND]), mean_theta_step=mean_step,
+    o = obs.tolist()
+    return ApexInfo(step=int(o[L.O_STEP]), y=o[L.O_Y], x_dot=o[L.O_XD], theta=o[L.O_TH],
+                    theta_dot=o[L.O_THD], ground=o[L.O_GROUND], mean_theta_step=mean_step,
                     mean_theta_stance=mean_stance, theta_dot_takeoff=thd_to)
+
+
+class Block:
+    """The kernel arrays of a batch of plants, one row (or row block) per member."""
+
+    def __init__(self, n: int):
+        self.S = np.zeros((n, L.N_S))
+        self.P = np.zeros((n, L.N_P))
+        self.Q = np.zeros((n, L.N_S))
+        self.E = np.zeros((n, L.MAX_EVENTS, L.N_E))
+        self.A = np.zeros((n, L.N_O))              # observation at the apex that began the step
+        self.R = np.zeros((n, 2, N_R))             # result rows of this call (apex, terminal)
+        self.I = np.zeros((n, L.N_I), dtype=np.int64)
+        self.W = K.work_arrays()                   # scratch, shared: members run one by one
+
+    def run(self, rec: np.ndarray):
+        K.run_batch(self.S, self.P, self.Q, self.E, self.W, self.A, self.I, self.R, rec)
+
+
+_NO_REC = np.zeros((0, L.N_O))
 
 
 class Plant:
     """The TSLIP plant, one control tick at a time (or one step in continuous mode)."""
 
     def __init__(self, model: ModelParams, sim: SimParams, terrain: Terrain, initial: ApexState,
-                 command: Optional[Command] = None):
+                 command: Optional[Command] = None, block: Optional[Block] = None,
+                 row: int = 0):
         """Without a command the plant starts awaiting the touch-down command for step 0
         (what the plant node does: the controller sends it in answer to tick 0). The leg
-        damping of a step is its command's (the model's c where a command leaves it None)."""
+        damping of a step is its command's (the model's c where a command leaves it None).
+        block, row: keep the kernel arrays in that row of a Block (batch.simulate)."""
         self.model, self.sim, self.terrain = model, sim, terrain
-        self.P = pack_params(model, sim)
-        self.S = np.zeros(L.N_S)
-        self.Q = np.zeros(L.N_S)
-        self.E = np.zeros((L.MAX_EVENTS, L.N_E))
-        self.W = K.work_arrays()
+        self.block = block if block is not None else Block(1)
+        self.row = row
+        b = self.block
+        self.S, self.P, self.Q, self.E = b.S[row], b.P[row], b.Q[row], b.E[row]
+        self.A, self.R, self._I = b.A[row], b.R[row], b.I[row]
+        self.W = b.W
+        self.P[:] = pack_params(model, sim)
         self._obs = np.zeros(L.N_O)
         S = self.S
         S[L.X], S[L.Y], S[L.TH] = initial.x, initial.y, initial.theta
@@ -89,15 +114,27 @@ class Plant:
             self._set_command(command)
         else:
             S[L.AWAIT] = 1.0
-        self.k = 0               # tick index: S[T] == k * period in sampled mode
+        self._I[L.I_TICKS] = 0   # tick index k: S[T] == k * period in sampled mode
+        # a step needs at most t_step_max / period ticks
+        self._I[L.I_MAXTICKS] = int(sim.t_step_max * sim.control_rate) + 2
         self.status = "running"  # 'running' | 'fall' | 'damping_limit' | 'error'
         self.reason = ""
-        self._apex_obs = self.observation()
+        K.observe(S, self.P, self.A)     # apex 0 begins step 0
 
     @classmethod
-    def from_scenario(cls, sc: "Scenario", command: Optional[Command] = None) -> "Plant":
+    def from_scenario(cls, sc: "Scenario", command: Optional[Command] = None,
+                      block: Optional[Block] = None, row: int = 0) -> "Plant":
         """The plant a scenario describes (model, sim, terrain, initial apex)."""
-        return cls(sc.model, sc.sim, sc.terrain, sc.initial, command)
+        return cls(sc.model, sc.sim, sc.terrain, sc.initial, command, block=block, row=row)
+
+    @property
+    def k(self) -> int:
+        """Tick index: S[T] == k * period in sampled mode."""
+        return int(self._I[L.I_TICKS])
+
+    @k.setter
+    def k(self, value: int):
+        self._I[L.I_TICKS] = value
 
     # -- commands ---------------------------------------------------------
     def _set_command(self, c: Command):
@@ -155,9 +192,9 @@ class Plant:
             raise CommandTooLate(f"touch-down command for step {c.step} arrived after the "
                                  f"touch-down (tick {self.k})")
         probe = S.copy()
-        probe[L.THTD] = c.theta_td
+        K.set_command(probe, c.theta_td, c.r_vp, c.theta_vp, c.vp_frame)
         # the kernel's own touch-down event function (foot height above the ground)
-        clearance = K._flight_g(0, probe, self.P, 0.0)
+        clearance = K.touchdown_clearance(probe, self.P)
         if not clearance > 0.0:
             raise CommandTooLate(f"touch-down command theta_td = {c.theta_td!r} would put the "
                                  f"foot {-clearance:.4f} m below the ground (tick {self.k})")
@@ -183,56 +220,75 @@ class Plant:
         self.validate_torque(tau)
         n = K.tick(self.S, self.P, self.Q, self.E, self.W, (self.k + 1) * self.sim.period, tau)
         self.k += 1
-        return self._events(n)
+        self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = self.k
+        return self._closed(n)
 
     def run_sampled(self, max_ticks: int, rec: Optional[np.ndarray] = None):
         """Compiled plant + sampled VP law until the next event; returns (events, n_rec)."""
         if rec is None:
             rec = _NO_REC
-        self.k, n, n_rec = K.run_sampled(self.S, self.P, self.Q, self.E, self.W, self.sim.period,
-                                         self.k, max_ticks, self._obs, rec)
+        k, n, n_rec = K.run_sampled(self.S, self.P, self.Q, self.E, self.W, self.sim.period,
+                                    self.k, max_ticks, self._obs, rec)
+        self.k = k
         if n < 0:
-            tau = sampled_hip_torque(self._obs, self.S[L.RVP], self.S[L.THVP],
-                                     self.S[L.VPFRAME], self.P[L.P_DH])
-            try:
-                self.validate_torque(float(tau))
-            except CommandRefused as e:
-                self.status, self.reason = "error", str(e)
+            self._torque_refused()
             return [], n_rec
-        return self._events(n), n_rec
+        self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = k
+        return self._closed(n), n_rec
 
     def advance_continuous(self) -> List[Event]:
         """Continuous mode: integrate to the next apex (or the end of the episode)."""
         t_end = self.S[L.T] + self.sim.t_step_max + 1.0
         n = K.advance(self.S, self.P, self.Q, self.E, self.W, t_end, True)
-        return self._events(n)
+        self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = self.k
+        return self._closed(n)
 
-    def _events(self, n: int) -> List[Event]:
+    def _closed(self, n: int) -> List[Event]:
+        """Result rows, plant bookkeeping and the Event objects of n new events."""
+        apex, terminal = K.close_steps(self.S, self.P, self.Q, self.E, self.A, self.R, n)
+        self._account(n, apex, terminal)
+        return self.events(n, apex)
+
+    def _account(self, n: int, apex: int, terminal: int):
+        """What the plant does after the kernel closed a step at an apex or ended the run."""
+        if apex >= 0:
+            step = int(self.S[L.STEP])
+            # the ground that becomes current at the apex after this one
+            self.S[L.GROUND_NEXT] = self.terrain.ground(step + 1)
+        if terminal:
+            row = self.E[min(n, L.MAX_EVENTS) - 1]      # close_steps: the last event
+            self.status = "fall" if row[L.E_TYPE] == L.EV_FALL else "damping_limit"
+            self.reason = L.REASON_NAMES[int(row[L.E_REASON])]
+
+    def _torque_refused(self):
+        tau = float(K.sampled_tau(self.S, self.P, self.W))
+        try:
+            self.validate_torque(tau)
+        except CommandRefused as e:
+            self.status, self.reason = "error", str(e)
+
+    def apex_info(self) -> ApexInfo:
+        """What the apex laws get at the apex that began the current step."""
+        r = self.R[0]
+        return apex_info_from_obs(self.A, r[R_MEAN_THETA_STEP].item(), r[R_MEAN_THETA_STANCE].item(),
+                                  self.Q[L.THD_TO].item())
+
+    def events(self, n: int, apex: int) -> List[Event]:
+        """The Event objects of the last call's n events (apex: index of its apex or -1)."""
         out = []
-        for j in range(min(n, L.MAX_EVENTS)):
+        m = min(n, L.MAX_EVENTS)
+        for j in range(m):
             row = self.E[j]
             etype, reason = int(row[L.E_TYPE]), int(row[L.E_REASON])
             obs = row[L.E_OBS:].copy()
-            apex = res = None
-            if etype == L.EV_APEX:
-                mean_step, mean_stance = step_means(self.Q, obs[L.O_T])
-                apex = apex_info_from_obs(obs, mean_step, mean_stance, float(self.Q[L.THD_TO]))
-                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=True,
-                                  c=float(self.P[L.P_C]))
-                self._apex_obs = obs
-                # the ground that becomes current at the apex after this one
-                self.S[L.GROUND_NEXT] = self.terrain.ground(int(obs[L.O_STEP]) + 1)
-            elif etype in (L.EV_FALL, L.EV_DAMPING):
-                self.Q[:] = self.S
-                res = step_result(self.Q, obs, self._apex_obs, self.model, valid=False,
-                                  c=float(self.P[L.P_C]))
-                self.status = "fall" if etype == L.EV_FALL else "damping_limit"
-                self.reason = L.REASON_NAMES[reason]
-            out.append(Event(etype, reason, self.k, obs, apex, res))
+            info = res = None
+            if j == apex:
+                info = self.apex_info()
+                res = StepResult.from_row(self.R[0])
+            elif etype in (L.EV_FALL, L.EV_DAMPING) and j == m - 1 and self.S[L.DONE] > 0.5:
+                res = StepResult.from_row(self.R[1])
+            out.append(Event(etype, reason, int(row[L.E_TICK]), obs, info, res))
         return out
-
-
-_NO_REC = np.zeros((0, L.N_O))
 
 
 class Controller:
@@ -275,11 +331,53 @@ class Scenario:
 
 @dataclass
 class RunSummary:
-    status: str                  # 'completed' | 'fall' | 'damping_limit' | 'error'
+    status: str                  # 'completed' | 'fall' | 'damping_limit' | 'error' | 'stopped'
     reason: str
     steps: int                   # completed steps
     sim_time: float
     ticks: int
+
+
+class Member:
+    """A plant and its controller in a Block row: the per-apex Python part of a run."""
+
+    def __init__(self, sc: Scenario, block: Block, row: int, each_event: bool = False,
+                 controller: Optional[Controller] = None):
+        """controller: instead of Controller(sc.controller, ...) (e.g. one that perceives
+        the ground wrongly); it gets tick 0's observation as its initial apex."""
+        self.plant = p = Plant.from_scenario(sc, block=block, row=row)
+        self.obs0 = p.observation()          # tick 0, before any command
+        self.controller = controller or Controller(sc.controller, sc.model.d_hip, self.obs0,
+                                                   sc.model.c)
+        p.apply_command(self.controller.command)
+        p._I[L.I_ACTIVE] = 1
+        p._I[L.I_EACH] = 1 if each_event else 0
+
+    def after_call(self):
+        """Plant bookkeeping after a kernel call; returns (apex index, terminal, code)."""
+        p = self.plant
+        I = p._I
+        apex, terminal, code = int(I[L.I_APEX]), int(I[L.I_TERMINAL]), int(I[L.I_CODE])
+        p._account(int(I[L.I_NEV]), apex, terminal)
+        if code == L.RUN_TORQUE:
+            p._torque_refused()
+        return apex, terminal, code
+
+    def command_next(self):
+        """Answer the apex that just began the current step (the controller's apex laws)."""
+        p = self.plant
+        try:
+            p.apply_command(self.controller.on_apex(p.apex_info()))
+        except CommandRefused as e:
+            p.status, p.reason = "error", str(e)
+
+    def summary(self, steps: int, status: Optional[str] = None) -> RunSummary:
+        p = self.plant
+        if p.done:
+            status, reason = p.status, p.reason
+        else:
+            status, reason = status or "completed", ""
+        return RunSummary(status, reason, steps, float(p.S[L.T]), p.k)
 
 
 class Engine:
@@ -291,56 +389,54 @@ class Engine:
         (sampled mode, blocks of at most record_ticks rows): the state of every tick as the
         plant node publishes it, i.e. before the touch-down command answering it."""
         self.scenario = sc = scenario
-        self.plant = Plant.from_scenario(sc)
-        self._obs0 = self.plant.observation()        # tick 0, before any command
-        self.controller = Controller(sc.controller, sc.model.d_hip, self._obs0, sc.model.c)
-        self.plant.apply_command(self.controller.command)
+        self._m = Member(sc, Block(1), 0, each_event=on_event is not None or on_ticks is not None)
+        self.plant = self._m.plant
+        self._obs0 = self._m.obs0
         self.summary: Optional[RunSummary] = None
         self.on_event, self.on_ticks = on_event, on_ticks
-        self._rec = np.zeros((record_ticks, L.N_O)) if on_ticks is not None else None
-        self._pending: Optional[ApexInfo] = None     # the apex that ended the last steps()
+        self._rec = np.zeros((record_ticks, L.N_O)) if on_ticks is not None else _NO_REC
+        self._pending = False        # the last steps() ended at an apex not answered yet
 
-    def _apply(self, apex: ApexInfo):
-        try:
-            self.plant.apply_command(self.controller.on_apex(apex))
-        except CommandRefused as e:
-            self.plant.status, self.plant.reason = "error", str(e)
+    @property
+    def controller(self) -> Controller:
+        return self._m.controller
+
+    @controller.setter
+    def controller(self, c: Controller):
+        """Another controller for the steps to come (its command for step 0 must be the
+        scenario's: that one is in force already)."""
+        self._m.controller = c
 
     def steps(self, n_steps: Optional[int] = None) -> Iterator[StepResult]:
         n_steps = self.scenario.n_steps if n_steps is None else n_steps
-        plant = self.plant
+        m, plant = self._m, self.plant
         sampled = self.scenario.sim.mode == "sampled"
         done_steps = 0
-        status, reason = "completed", ""
         if self.on_ticks is not None and plant.k == 0 and sampled:
             self.on_ticks(self._obs0[None, :].copy())
-        if self._pending is not None:                # continue a run that stopped at an apex
-            self._apply(self._pending)
-            self._pending = None
-        # a step needs at most t_step_max / period ticks; bound each call by that
-        max_ticks = int(self.scenario.sim.t_step_max * self.scenario.sim.control_rate) + 2
+        if self._pending:                            # continue a run that stopped at an apex
+            m.command_next()
+            self._pending = False
+        block = plant.block
         while done_steps < n_steps and not plant.done:
-            if sampled:
-                events, n_rec = plant.run_sampled(max_ticks, self._rec)
-                if n_rec and self.on_ticks is not None:
-                    self.on_ticks(self._rec[:n_rec].copy())
-            else:
-                events = plant.advance_continuous()
-            for ev in events:
-                if self.on_event is not None:
+            block.run(self._rec)
+            apex, terminal, code = m.after_call()
+            n_rec = int(plant._I[L.I_NREC])
+            if n_rec and self.on_ticks is not None:
+                self.on_ticks(self._rec[:n_rec].copy())
+            if self.on_event is not None:
+                for ev in plant.events(int(plant._I[L.I_NEV]), apex):
                     self.on_event(ev)
-                if ev.type == L.EV_APEX:
-                    done_steps += 1
-                    yield ev.step_result
-                    if done_steps < n_steps:
-                        self._apply(ev.apex)
-                    else:                            # as the plant node: no command after the last step
-                        self._pending = ev.apex
-                elif ev.terminal:
-                    yield ev.step_result
-        if plant.done:
-            status, reason = plant.status, plant.reason
-        self.summary = RunSummary(status, reason, done_steps, float(plant.S[L.T]), plant.k)
+            if apex >= 0:
+                done_steps += 1
+                yield StepResult.from_row(plant.R[0])
+                if done_steps < n_steps:
+                    m.command_next()
+                else:                                # as the plant node: no command after the last step
+                    self._pending = True
+            if terminal:
+                yield StepResult.from_row(plant.R[1])
+        self.summary = m.summary(done_steps)
 
     def run(self, n_steps: Optional[int] = None) -> List[StepResult]:
         return list(self.steps(n_steps))

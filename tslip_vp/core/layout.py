@@ -45,7 +45,8 @@ PEAK_FX = 38
 MIN_FX = 39
 VP_C = 40            # cos(theta_vp), sin(theta_vp): set with the command
 VP_S = 41
-N_S = 42
+TD_S = 42            # sin(theta_td): set with the command
+N_S = 43
 
 # --- model/simulation parameters P -----------------------------------------
 P_M, P_J, P_L0, P_K, P_C, P_DH, P_G = 0, 1, 2, 3, 4, 5, 6
@@ -56,7 +57,8 @@ P_TSTEPMAX = 12      # longest allowed step [s]
 P_CONT = 13          # 1: hip law evaluated inside the integrator (continuous mode)
 P_TAUMAX = 14        # hip torque limit [N m]: a larger command is refused, never integrated
 P_HCONT = 15         # continuous mode: extrapolation (Gragg-Bulirsch-Stoer) step [s]
-N_P = 16
+P_PERIOD = 16        # control period 1 / control_rate [s] (sampled mode)
+N_P = 17
 
 # --- observation (what State.msg carries) ----------------------------------
 O_T, O_PHASE, O_STEP = 0, 1, 2
@@ -66,8 +68,8 @@ O_FX, O_FY, O_L, O_LD, O_LA, O_FAX, O_GX, O_GY, O_TAU, O_GROUND = (
 N_O = 19
 
 # --- event rows E[j] = [type, reason, observation...] ----------------------
-E_TYPE, E_REASON, E_OBS = 0, 1, 2
-N_E = 2 + N_O
+E_TYPE, E_REASON, E_TICK, E_OBS = 0, 1, 2, 3    # E_TICK: the tick whose interval holds it
+N_E = 3 + N_O
 MAX_EVENTS = 8
 
 # event types and reasons (mirrors ContactEvent.msg)
@@ -82,3 +84,14 @@ REASON_NAMES = {R_NONE: "", R_LEG_LENGTH: "leg_length", R_GRF_ZERO: "grf_zero",
                 R_PITCH: "pitch", R_TRIP: "trip", R_TIME: "step_time"}
 
 FRAME_BODY, FRAME_WORLD = 0, 1
+
+# why kernel.run_batch stopped a member (its code in the batch's int table)
+RUN_APEX = 0         # at the end of the tick that holds its next apex: a command is due
+RUN_END = 1          # a terminal event (fall, damping limit), now or before
+RUN_FLUSH = 2        # the event or tick-record buffer is full, or the tick budget spent: call again
+RUN_TORQUE = 3       # the sampled hip law asked for a torque beyond tau_max (not integrated)
+RUN_AWAIT = 4        # a touch-down command is due and was not applied
+RUN_IDLE = 5         # not active in this call
+# columns of a batch's int table I[b] (kernel.run_batch)
+I_ACTIVE, I_CODE, I_TICKS, I_NEV, I_NREC, I_MAXTICKS, I_APEX, I_TERMINAL, I_EACH = range(9)
+N_I = 9

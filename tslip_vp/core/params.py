@@ -205,6 +205,7 @@ def pack_params(model: ModelParams, sim: SimParams) -> np.ndarray:
     P[L.P_CONT] = 1.0 if sim.mode == "continuous" else 0.0
     P[L.P_TAUMAX] = sim.tau_max
     P[L.P_HCONT] = sim.h_cont
+    P[L.P_PERIOD] = sim.period
     return P
 
 

@@ -13,7 +13,7 @@ from numba import njit
 from .layout import FRAME_BODY, O_PHASE, O_X, O_Y, O_TH, O_FX, O_FY, O_FAX
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def vp_direction(c_th, s_th, c_vp, s_vp, frame):
     """Unit vector CoM -> VP for r_vp > 0, from cos/sin of the pitch and of theta_vp."""
     if frame == FRAME_BODY:          # VP_A: the trunk axis rotated by theta_vp
@@ -28,7 +28,19 @@ def vp_position(x, y, th, r_vp, theta_vp, frame):
     return x + r_vp * ex, y + r_vp * ey
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
+def leg_vector(x, y, th, foot_x, foot_y, d_hip):
+    """cos and sin of the pitch, the hip, the leg length and unit vector foot -> hip."""
+    c_th, s_th = cos(th), sin(th)
+    hx = x - d_hip * c_th
+    hy = y - d_hip * s_th
+    dx = hx - foot_x
+    dy = hy - foot_y
+    l = sqrt(dx * dx + dy * dy)
+    return c_th, s_th, hx, hy, l, dx / l, dy / l
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey):
     """tau = l F_a b / a for the leg (unit u foot->hip, length l) and VP direction e."""
     wx = x + r_vp * ex - foot_x      # r_FV
@@ -41,12 +53,9 @@ def vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey):
 @njit(cache=True, error_model="numpy")
 def vp_hip_torque(x, y, th, foot_x, foot_y, f_axial, r_vp, theta_vp, frame, d_hip):
     """Hip torque [N m] (trunk on leg, CCW positive) that aims the GRF at the VP."""
-    c_th, s_th = cos(th), sin(th)
-    dx = x - d_hip * c_th - foot_x
-    dy = y - d_hip * s_th - foot_y
-    l = sqrt(dx * dx + dy * dy)
+    c_th, s_th, hx, hy, l, ux, uy = leg_vector(x, y, th, foot_x, foot_y, d_hip)
     ex, ey = vp_direction(c_th, s_th, cos(theta_vp), sin(theta_vp), frame)
-    return vp_torque_on_leg(x, y, foot_x, foot_y, dx / l, dy / l, l, f_axial, r_vp, ex, ey)
+    return vp_torque_on_leg(x, y, foot_x, foot_y, ux, uy, l, f_axial, r_vp, ex, ey)
 
 
 @njit(cache=True, error_model="numpy")

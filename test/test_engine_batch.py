@@ -1,0 +1,178 @@
+"""A batch of runs (core.batch.simulate) equals the same runs one by one, bit for bit.
+
+The batch kernel runs its members one after the other on the code the plant node
+uses; these tests would catch anything that makes a member's floats depend on the
+batch: shared scratch state, vectorised arithmetic (a vectorised sin/cos can
+differ from the scalar one in the last bit), a different operation order, rows
+mixed up between members.
+"""
+import dataclasses
+import math
+import pickle
+
+import numpy as np
+import pytest
+
+from tslip_vp.config import load_scenario
+from tslip_vp.core import layout as L
+from tslip_vp.core.batch import BatchResult, simulate
+from tslip_vp.core.engine import Controller, Engine, Plant, Scenario
+from tslip_vp.core.metrics import FIELDS
+from tslip_vp.core.params import ApexState, ControllerParams, ModelParams, SimParams
+from tslip_vp.core.terrain import Terrain
+
+CASES = "config/cases"
+
+
+def case(name, n):
+    return dataclasses.replace(load_scenario(f"{CASES}/{name}.yaml"), n_steps=n)
+
+
+def mixed():
+    """Both VP types, several speeds, step-downs and downhill (damping ramp), falls, the
+    damping limit, a refused torque, continuous mode, and two runs that differ only in
+    the leg damping (same flight, same first touch-down)."""
+    sd = case("sd_vp_b_3ms_30cm", 30)
+    no_gains = dataclasses.replace(sd.controller, k_y=0.0, k_xdot0=0.0, k_xdot=0.0, k_theta=0.0,
+                                   k_theta_bar=0.0, k_r=0.0, k_theta_vp=0.0,
+                                   r_vp_offset=(0.0, 0.0, 0.0), theta_vp_offset=(0.0, 0.0, 0.0))
+    default = load_scenario("config/default.yaml")
+    out = {
+        "sd_vp_a_2ms_10cm": case("sd_vp_a_2ms_10cm", 25),
+        "sd_vp_a_4ms_40cm": case("sd_vp_a_4ms_40cm", 25),
+        "sd_vp_b_5ms_20cm": case("sd_vp_b_5ms_20cm", 25),
+        "sd_vp_b_3ms_30cm": sd,
+        "dh_vp_b_2ms_30cm": case("dh_vp_b_2ms_30cm", 25),
+        "dh_vp_b_5ms_40cm": case("dh_vp_b_5ms_40cm", 25),
+        "fall_60cm_no_gains": dataclasses.replace(
+            sd, controller=no_gains, terrain=Terrain(kind="step_down", step_height=-0.6, i_sd=2)),
+        "fall_pitch_step0": dataclasses.replace(
+            default, initial=dataclasses.replace(default.initial, theta_dot=6.0), n_steps=5),
+        "damping_limit": Scenario(model=ModelParams(c=16000.0, d_hip=0.0),
+                                  initial=ApexState(y=1.05, x_dot=2.0),
+                                  controller=ControllerParams(theta_td=1.3, r_vp=-0.3), n_steps=3),
+        "torque_refused": dataclasses.replace(default, sim=dataclasses.replace(default.sim,
+                                                                               tau_max=20.0)),
+        "continuous": dataclasses.replace(default, n_steps=8,
+                                          sim=dataclasses.replace(default.sim, mode="continuous")),
+        "rate_700_substeps": dataclasses.replace(default, n_steps=8, sim=dataclasses.replace(
+            default.sim, control_rate=700.0, h_max=4e-4)),
+        "c_low": dataclasses.replace(default, n_steps=6,
+                                     model=dataclasses.replace(default.model, c=400.0)),
+        "c_high": dataclasses.replace(default, n_steps=6,
+                                      model=dataclasses.replace(default.model, c=900.0)),
+    }
+    return out
+
+
+SCENARIOS = mixed()
+NAMES = list(SCENARIOS)
+
+
+def rows_of(results):
+    return np.array([[float(getattr(r, f)) for f in FIELDS] for r in results]).reshape(-1, len(FIELDS))
+
+
+def bits(a) -> bytes:
+    return np.ascontiguousarray(a, dtype=np.float64).tobytes()
+
+
+@pytest.fixture(scope="module")
+def singles():
+    out = {}
+    for name, sc in SCENARIOS.items():
+        eng = Engine(sc)
+        out[name] = (rows_of(eng.run()), eng.summary, eng.plant.S.copy())
+    return out
+
+
+@pytest.fixture(scope="module")
+def batch():
+    return simulate(list(SCENARIOS.values()))
+
+
+def test_the_mix_covers_what_it_claims(singles):
+    status = {n: s.status for n, (_, s, _) in singles.items()}
+    assert status["fall_60cm_no_gains"] == "fall" and status["fall_pitch_step0"] == "fall"
+    assert status["damping_limit"] == "damping_limit"
+    assert status["torque_refused"] == "error"
+    assert sum(s == "completed" for s in status.values()) >= 9
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_batched_run_equals_the_single_run_bit_for_bit(name, singles, batch):
+    b = NAMES.index(name)
+    rows, summary, S = singles[name]
+    assert batch.n_rows[b] == len(rows)
+    assert bits(batch.rows[b, :batch.n_rows[b]]) == bits(rows)
+    assert np.isnan(batch.rows[b, batch.n_rows[b]:]).all()
+    assert dataclasses.asdict(batch.summaries[b]) == dataclasses.asdict(summary)
+
+
+def test_a_batch_in_another_order_and_chunked_gives_the_same_runs(batch):
+    order = [5, 11, 0, 13, 2, 9, 12, 1, 6, 10, 3, 8, 7, 4]
+    assert sorted(order) == list(range(len(NAMES)))
+    shuffled = simulate([SCENARIOS[NAMES[i]] for i in order])
+    for j, i in enumerate(order):
+        assert bits(shuffled.rows[j, :shuffled.n_rows[j]]) == bits(batch.rows[i, :batch.n_rows[i]])
+    parts = [simulate(list(SCENARIOS.values())[a:b]) for a, b in ((0, 5), (5, 6), (6, 14))]
+    joined = BatchResult.concatenate(parts)
+    assert bits(joined.rows) == bits(batch.rows) and list(joined.n_rows) == list(batch.n_rows)
+    again = pickle.loads(pickle.dumps(batch))          # what a process pool or Dask returns
+    assert bits(again.rows) == bits(batch.rows) and again.summaries == batch.summaries
+
+
+@pytest.mark.parametrize("name", ["sd_vp_a_4ms_40cm", "dh_vp_b_2ms_30cm", "fall_pitch_step0",
+                                  "rate_700_substeps"])
+def test_batched_run_equals_the_plant_node_path_tick_by_tick(name, batch):
+    """What the nodes do over DDS, in one process: Plant.tick per tick, the controller's
+    hip law on each published state, its apex laws on each apex event."""
+    sc = SCENARIOS[name]
+    n = min(sc.n_steps, 8)
+    plant = Plant.from_scenario(sc)
+    ctrl = Controller(sc.controller, sc.model.d_hip, plant.observation(), sc.model.c)
+    plant.apply_command(ctrl.command)
+    results = []
+    while len(results) < n and not plant.done:
+        obs = plant.observation()
+        tau = ctrl.hip_torque(obs)
+        for ev in plant.tick(tau):
+            if ev.step_result is not None:
+                results.append(ev.step_result)
+            if ev.type == L.EV_APEX and len(results) < n:
+                plant.apply_command(ctrl.on_apex(ev.apex))
+    b = NAMES.index(name)
+    assert len(results) == min(n, batch.n_rows[b])
+    assert bits(rows_of(results)) == bits(batch.rows[b, :len(results)])
+
+
+def test_stop_rule_ends_a_run_where_it_says_and_changes_nothing_before(batch):
+    def stop(b, rows):       # the tuner's kind of rule: give up once a run looks hopeless
+        return rows.shape[0] >= 4 + b % 3
+    names = ["sd_vp_b_5ms_20cm", "dh_vp_b_5ms_40cm", "continuous"]
+    out = simulate([SCENARIOS[n] for n in names], stop=stop)
+    for j, name in enumerate(names):
+        b = NAMES.index(name)
+        assert out.summaries[j].status == "stopped" and out.n_rows[j] == 4 + j % 3
+        assert out.summaries[j].steps == 4 + j % 3
+        assert bits(out.rows[j, :out.n_rows[j]]) == bits(batch.rows[b, :out.n_rows[j]])
+
+
+def test_kept_fields_are_the_columns_of_the_full_rows(batch):
+    fields = ["apex_x_dot", "valid", "mean_theta_step", "step"]
+    out = simulate(list(SCENARIOS.values()), fields=fields)
+    assert list(out.n_rows) == list(batch.n_rows)
+    for f in fields:
+        assert bits(out.column(f)) == bits(batch.column(f))
+    with pytest.raises(ValueError, match="unknown result field"):
+        simulate([SCENARIOS["c_low"]], fields=["apex_speed"])
+    with pytest.raises(ValueError, match="every field"):
+        out.results(0)
+
+
+def test_results_objects_are_the_engines():
+    sc = SCENARIOS["fall_60cm_no_gains"]
+    out = simulate([sc])
+    assert [r.as_dict() for r in out.results(0)] == [r.as_dict() for r in Engine(sc).run()]
+    assert out.results(0)[-1].valid is False and math.isfinite(out.results(0)[-1].energy)
+    assert len(simulate([])) == 0

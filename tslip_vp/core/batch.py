@@ -1,0 +1,139 @@
+"""Many scenarios at once: every run to completion, results as compact arrays.
+
+    from tslip_vp.core.batch import simulate
+    out = simulate(scenarios)                 # a list of engine.Scenario
+    out.summaries[b]                          # RunSummary of run b (status, steps, ...)
+    out.column("apex_x_dot")                  # [n_runs, max_rows] float array, NaN-padded
+    out.results(b)                            # run b as a list of StepResult
+
+Each run is exactly what `Engine(scenario).run()` (and the DDS node pair) gives,
+bit for bit: the members of a batch go one after the other through the same
+compiled code (`kernel.run_batch`, no vectorisation across runs), the apex laws
+run in Python through each run's own `Controller`. Batching saves the Python
+work around the kernel: one kernel call per round of apexes for all runs.
+
+`simulate` is a plain function of picklable arguments returning a picklable
+result, so a process pool or a Dask cluster can run chunks of a large set
+(gait.parallel.Workers does that); `stop`, if given, must be picklable too
+(a module-level function, or a functools.partial of one).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, List, Optional, Sequence
+
+import numpy as np
+
+from . import layout as L
+from .engine import Block, Controller, Member, Plant, RunSummary, Scenario, _NO_REC
+from .metrics import COL, FIELDS, N_R, StepResult
+
+# stop(b, rows) -> True ends run b after its latest step (status 'stopped'); rows are
+# the run's result rows so far ([n_rows, len(fields)], columns as `fields`)
+StopRule = Callable[[int, np.ndarray], bool]
+
+
+@dataclass
+class BatchResult:
+    """Per-step results of many runs. rows[b, i] is step i of run b (columns `fields`);
+    run b has n_rows[b] rows: its completed steps, plus the step a fall or the
+    damping limit ended (valid = 0). Rows past n_rows[b] are NaN."""
+    fields: List[str]
+    rows: np.ndarray             # [n_runs, max_rows, len(fields)] float64
+    n_rows: np.ndarray           # [n_runs] int
+    summaries: List[RunSummary]
+
+    def __len__(self) -> int:
+        return len(self.summaries)
+
+    def column(self, name: str) -> np.ndarray:
+        """One field for every run and step: [n_runs, max_rows], NaN-padded."""
+        return self.rows[:, :, self.fields.index(name)]
+
+    def results(self, b: int) -> List[StepResult]:
+        """Run b as StepResult objects (needs every field)."""
+        if self.fields != FIELDS:
+            raise ValueError("results() needs a batch simulated with every field")
+        return [StepResult.from_row(r) for r in self.rows[b, :self.n_rows[b]]]
+
+    @staticmethod
+    def concatenate(parts: Sequence["BatchResult"]) -> "BatchResult":
+        """Chunks of one set of runs, in order, as one result."""
+        if not parts:
+            raise ValueError("no batch results to concatenate")
+        fields = parts[0].fields
+        width = max(p.rows.shape[1] for p in parts)
+        rows = np.full((sum(len(p) for p in parts), width, len(fields)), np.nan)
+        i = 0
+        for p in parts:
+            if p.fields != fields:
+                raise ValueError("batch results with different fields")
+            rows[i:i + len(p), :p.rows.shape[1]] = p.rows
+            i += len(p)
+        return BatchResult(fields, rows, np.concatenate([p.n_rows for p in parts]),
+                           [s for p in parts for s in p.summaries])
+
+
+def simulate(scenarios: Sequence[Scenario], fields: Optional[Sequence[str]] = None,
+             stop: Optional[StopRule] = None,
+             controller: Optional[Callable[[int, Scenario, np.ndarray], Controller]] = None
+             ) -> BatchResult:
+    """Run every scenario to its n_steps (or its fall, damping limit or error).
+
+    fields: the StepResult fields to keep (default all; fewer save memory).
+    stop: called after every step of every run with (run index, its rows so far);
+    True ends that run there (status 'stopped').
+    controller: controller(b, scenario, tick-0 observation) -> the Controller of run b
+    (default: the scenario's VP controller), e.g. one that misperceives the ground.
+    """
+    scenarios = list(scenarios)
+    fields = list(FIELDS if fields is None else fields)
+    for f in fields:
+        if f not in COL:
+            raise ValueError(f"unknown result field {f!r}; fields: {', '.join(FIELDS)}")
+    cols = np.array([COL[f] for f in fields])
+    n = len(scenarios)
+    if n == 0:
+        return BatchResult(fields, np.zeros((0, 0, len(fields))), np.zeros(0, dtype=int), [])
+    block = Block(n)
+    members = []
+    for b, sc in enumerate(scenarios):
+        ctrl = None
+        if controller is not None:
+            ctrl = controller(b, sc, Plant.from_scenario(sc).observation())
+        members.append(Member(sc, block, b, controller=ctrl))
+    n_steps = np.array([sc.n_steps for sc in scenarios])
+    rows = np.full((n, int(n_steps.max()) + 1, len(fields)), np.nan)
+    done = np.zeros(n, dtype=int)         # completed steps
+    n_rows = np.zeros(n, dtype=int)
+    status: List[Optional[str]] = [None] * n
+    I = block.I
+    active = I[:, L.I_ACTIVE]
+    while active.any():
+        block.run(_NO_REC)
+        for b in np.flatnonzero(active):
+            m = members[b]
+            apex, terminal, code = m.after_call()
+            if apex >= 0:
+                rows[b, n_rows[b]] = block.R[b, 0, cols]
+                n_rows[b] += 1
+                done[b] += 1
+                if done[b] >= n_steps[b]:
+                    status[b] = "completed"
+                elif stop is not None and stop(b, rows[b, :n_rows[b]]):
+                    status[b] = "stopped"
+                else:
+                    m.command_next()
+            if terminal:
+                rows[b, n_rows[b]] = block.R[b, 1, cols]
+                n_rows[b] += 1
+            if m.plant.done or status[b] is not None:
+                active[b] = 0
+    summaries = [m.summary(int(done[b]), status[b]) for b, m in enumerate(members)]
+    return BatchResult(fields, rows, n_rows, summaries)
+
+
+def warm_up():
+    """Load the compiled kernel now (a one-step run), not in the first real run."""
+    simulate([Scenario(n_steps=1)])
