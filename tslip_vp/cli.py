@@ -110,18 +110,25 @@ def _cmd_reproduce(args) -> int:
     except KeyError as e:
         print(f"tslip-vp reproduce: {e.args[0]}", file=sys.stderr)
         return 2
-    rows, runs = reproduce(Path(args.out), names, workers=args.workers, scheduler=args.scheduler,
-                           progress=lambda m: print(m, flush=True))
-    if not args.no_figures:
-        from .analysis.paper_figures import all_figures
-        from .gait.sweep import PAPER
-        all_figures(rows, runs, Path(args.out), PAPER)
-    if sorted(names) == sorted(c.name for c in _select_cases(["all"])):
-        from .gait.comparison import compare, run_details, write_comparison
-        details = run_details(names, workers=args.workers, scheduler=args.scheduler,
-                              progress=lambda m: print(m, flush=True))
-        for p in write_comparison(compare(details), Path(args.out)):
-            print(f"written {p}")
+    from .gait.parallel import Workers, progress_lines
+    from .gait.sweep import PAPER
+    say = lambda m: print(m, flush=True)
+    figures = () if args.no_figures else ("tslip_vp.analysis.paper_figures",)
+    # one pool for the runs, the figures and the comparison, forked with the kernel (and
+    # matplotlib) loaded
+    with Workers(args.workers, args.scheduler, preload=figures) as pool:
+        rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool)
+        if figures:
+            from .analysis.paper_figures import draw, figure_jobs
+            jobs = figure_jobs(rows, runs, Path(args.out), PAPER)
+            # a cluster's workers need not have matplotlib: draw them here then
+            (pool if pool.local else Workers(1)).map(draw, jobs,
+                                                     progress_lines(say, len(jobs), "figure"))
+        if sorted(names) == sorted(c.name for c in _select_cases(["all"])):
+            from .gait.comparison import compare, run_details, write_comparison
+            details = run_details(names, progress=say, pool=pool)
+            for p in write_comparison(compare(details), Path(args.out)):
+                print(f"written {p}")
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
     print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "

@@ -59,10 +59,10 @@ def duty_and_damping(rows: List[dict], out: Path, paper) -> List[Path]:
     return [_save(fig, out / "duty_factor_damping.png")]
 
 
-def recovery(runs: Dict[str, dict], out: Path) -> List[Path]:
+def recovery(runs: Dict[str, dict], out: Path, vps=("vp_a", "vp_b")) -> List[Path]:
     """Apex speed and mean trunk pitch over the steps after each step-down."""
     paths = []
-    for vp in ("vp_a", "vp_b"):
+    for vp in vps:
         fig, ax = plt.subplots(2, 4, figsize=(15, 6), sharex=True)
         for j, v in enumerate((2.0, 3.0, 4.0, 5.0)):
             for h in (10, 20, 30, 40):
@@ -142,7 +142,22 @@ def downhill(rows: List[dict], out: Path, paper) -> List[Path]:
     return [_save(fig, out / "downhill.png")]
 
 
-def all_figures(rows: List[dict], runs: Dict[str, dict], out: Path, paper) -> List[Path]:
+def figure_jobs(rows: List[dict], runs: Dict[str, dict], out: Path, paper) -> List[tuple]:
+    """The figures as independent jobs (for `draw`, e.g. on a process pool), each with
+    only the runs it plots; the largest first."""
     out.mkdir(parents=True, exist_ok=True)
-    return (duty_and_damping(rows, out, paper) + recovery(runs, out) + step_down_work(runs, out)
-            + downhill(rows, out, paper))
+    sd = lambda vp=None, speed=None: {k: r for k, r in runs.items()
+                                      if k.startswith("sd_") and (vp is None or k.startswith(f"sd_{vp}_"))
+                                      and (speed is None or f"_{speed:.0f}ms_" in k)}
+    return [(recovery, sd("vp_a"), out, ("vp_a",)), (recovery, sd("vp_b"), out, ("vp_b",)),
+            (duty_and_damping, rows, out, paper), (step_down_work, sd(speed=5.0), out),
+            (downhill, rows, out, paper)]
+
+
+def draw(job: tuple) -> List[Path]:
+    fn, *args = job
+    return fn(*args)
+
+
+def all_figures(rows: List[dict], runs: Dict[str, dict], out: Path, paper) -> List[Path]:
+    return [p for job in figure_jobs(rows, runs, out, paper) for p in draw(job)]

@@ -199,6 +199,13 @@ def score(case: Case, sc: Scenario, target: dict, rho: float = 0.0, full: bool =
             e = errors(res[I_SD + RECOVER_WITHIN:], target, case.speed)
             if e.max() > 1.0:
                 break
+    return outcome(case, res, fell, eng.plant.status, target, rho)
+
+
+def outcome(case: Case, res: List[StepResult], fell: bool, fall_status: str, target: dict,
+            rho: float = 0.0) -> Outcome:
+    """Score a run from its valid steps `res`; fell: a fall or the damping limit ended it
+    (with status fall_status)."""
     n_after = case.n_steps - I_SD
     post = res[I_SD:]
     e = errors(post, target, case.speed)
@@ -219,5 +226,5 @@ def score(case: Case, sc: Scenario, target: dict, rho: float = 0.0, full: bool =
         if recovered:
             cost += steps_to / RECOVER_WITHIN
     cost += 1e3 * max(0.0, rho - 0.99)
-    status = eng.plant.status if fell else ("completed" if complete else "stopped")
+    status = fall_status if fell else ("completed" if complete else "stopped")
     return Outcome(cost, recovered, steps_to, len(res), status, worst_late)

@@ -108,14 +108,15 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
             "c_final": results[-1].leg_damping if results else sc.model.c}
 
 
-def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print) -> Dict[str, dict]:
+def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print,
+                pool=None) -> Dict[str, dict]:
     done = []
 
     def report(d):
         done.append(d["case"])
         progress(f"[{len(done)}/{len(names)}] {d['case']} (per-tick details)")
     out = run_tasks(case_details, [(n,) for n in names], workers=workers, scheduler=scheduler,
-                    on_done=report)
+                    on_done=report, pool=pool)
     return {d["case"]: d for d in out}
 
 

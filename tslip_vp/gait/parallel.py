@@ -1,31 +1,103 @@
-"""One way to spread independent runs: a local process pool or a Dask cluster.
+"""One way to spread independent work: local processes or a Dask cluster.
 
 The same function runs either way (Dask workers need only `pip install .`), so the
-results are the same; `on_done` sees each result as it completes (progress), and the
-results come back in the order of the tasks.
+results are the same. `Workers` is a pool for several maps (local workers are forked
+once, after the compiled kernel is loaded, so none of them loads it again); `run_tasks`
+is one map of fn(*task), with `on_done` seeing each result as it completes (progress).
+Results always come back in the order of the tasks.
 """
 from __future__ import annotations
 
+import multiprocessing as mp
 import os
+import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from functools import partial
 from typing import Callable, List, Optional, Sequence
 
 
-def run_tasks(fn: Callable, tasks: Sequence[tuple], workers: Optional[int] = None,
-              scheduler: Optional[str] = None, on_done: Callable = lambda result: None) -> List:
-    """fn(*task) for every task, in parallel; results in task order."""
-    out = [None] * len(tasks)
-    if scheduler:
-        from distributed import Client, as_completed as dask_completed
-        with Client(scheduler) as client:
-            futs = {client.submit(fn, *t, pure=False): j for j, t in enumerate(tasks)}
-            for f in dask_completed(list(futs)):
-                out[futs[f]] = f.result()
-                on_done(out[futs[f]])
-        return out
-    with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-        futs = {pool.submit(fn, *t): j for j, t in enumerate(tasks)}
+class Workers:
+    """Where work runs: local processes (one per core unless `workers`; one worker runs
+    in this process) or, given a scheduler address, a Dask cluster.
+
+    Local workers are forked once, after the compiled kernel (and whatever modules
+    `preload` names) is loaded here, so none of them loads it again; one pool serves
+    every `map` of the `with` block."""
+
+    def __init__(self, workers: Optional[int] = None, scheduler: Optional[str] = None,
+                 preload: Sequence[str] = ()):
+        self.scheduler = scheduler
+        self.workers = workers or os.cpu_count() or 1
+        self.preload = tuple(preload)
+        self._pool = self._client = None
+
+    @property
+    def local(self) -> bool:
+        return not self.scheduler
+
+    def __enter__(self) -> "Workers":
+        if self.scheduler:
+            from distributed import Client
+            self._client = Client(self.scheduler)
+        elif self.workers > 1:
+            import importlib
+            from ..core.batch import warm_up
+            warm_up()
+            for name in self.preload:
+                importlib.import_module(name)
+            ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else None
+            self._pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self
+
+    def __exit__(self, *exc):
+        if self._pool is not None:
+            self._pool.shutdown()
+        if self._client is not None:
+            self._client.close()
+
+    def map(self, fn: Callable, items: Sequence, on_done: Optional[Callable] = None, **kw) -> list:
+        """[fn(item, **kw) for item in items], in parallel; on_done(result) as each one
+        finishes; results in the order of items."""
+        items = list(items)
+        done = on_done or (lambda result: None)
+        if self._client is not None:
+            from distributed import as_completed as finished
+            futs = self._client.map(fn, items, pure=False, **kw)
+            for f in finished(futs):
+                done(f.result())
+            return self._client.gather(futs)
+        if self._pool is None:
+            out = []
+            for item in items:
+                out.append(fn(item, **kw))
+                done(out[-1])
+            return out
+        futs = [self._pool.submit(fn, item, **kw) for item in items]
         for f in as_completed(futs):
-            out[futs[f]] = f.result()
-            on_done(out[futs[f]])
-    return out
+            done(f.result())
+        return [f.result() for f in futs]
+
+
+def progress_lines(progress: Optional[Callable[[str], None]], n: int, what: str) -> Callable:
+    """An on_done that gives progress a line per finished item: '[k/n] what done (t s)'."""
+    t0, k = time.time(), [0]
+
+    def on_done(_result):
+        k[0] += 1
+        if progress is not None:
+            progress(f"[{k[0]}/{n}] {what} done ({time.time() - t0:.1f} s)")
+    return on_done
+
+
+def _star(fn, task):
+    return fn(*task)
+
+
+def run_tasks(fn: Callable, tasks: Sequence[tuple], workers: Optional[int] = None,
+              scheduler: Optional[str] = None, on_done: Callable = lambda result: None,
+              pool: Optional[Workers] = None) -> List:
+    """fn(*task) for every task, in parallel (on `pool`, if given); results in task order."""
+    if pool is None:
+        with Workers(workers, scheduler) as w:
+            return run_tasks(fn, tasks, on_done=on_done, pool=w)
+    return pool.map(partial(_star, fn), [tuple(t) for t in tasks], on_done)

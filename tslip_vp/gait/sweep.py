@@ -1,10 +1,11 @@
 """Reproduction sweeps: every shipped case run in-process, tabulated, compared with the paper.
 
 Each case's parameter file (config/cases/<case>.yaml, what the nodes load) is
-simulated with the sampled hip law; runs go to a local process pool or, given a
-scheduler address, to a Dask cluster: the same function either way, so the
-table is the same. The table (Markdown + CSV) goes to `out`; the figures are drawn
-from the returned rows by analysis/paper_figures.py (gait/ never imports analysis/).
+simulated with the sampled hip law, in batches (core.batch); chunks of cases go
+to local processes or, given a scheduler address, to a Dask cluster (`Workers`):
+the same function either way, so the table is the same. The table (Markdown +
+CSV) goes to `out`; the figures are drawn from the returned rows by
+analysis/paper_figures.py (gait/ never imports analysis/).
 """
 from __future__ import annotations
 
@@ -13,7 +14,6 @@ import dataclasses
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence
 
@@ -23,6 +23,7 @@ from ..config import load_scenario
 from ..core.metrics import StepResult
 from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
 from .library import GAITS_FILE, load_library
+from .parallel import Workers, progress_lines
 from .tuner import CASES_DIR
 
 # the paper's stated ranges (section IV-C, V)
@@ -42,50 +43,94 @@ COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_re
            "net_leg_work_J", "net_hip_work_J", "delta_E_P_J", "flags"]
 
 
+def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
+              gaits_file: str = str(GAITS_FILE)) -> List[dict]:
+    """Simulate shipped case files (what the nodes load) as one batch; per case its
+    outcome and per-step results (`rows`, columns metrics.FIELDS; `with_steps` makes
+    the dicts)."""
+    import yaml
+    from ..core.batch import simulate
+    from .cases import case_by_name, outcome
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    lib = load_library(gaits_file)
+    out, todo = [], []
+    for name in case_names:
+        case = case_by_name(name)
+        path = Path(cases_dir) / f"{case.name}.yaml"
+        if not path.exists():
+            try:
+                target_record(case, lib)
+                why = f"{path.name} does not exist (not tuned)"
+            except KeyError as e:
+                why = f"no case file: {e.args[0]}"
+            out.append({"case": case.name, "missing": why})
+            continue
+        sc = load_scenario(path)
+        target = target_record(case, lib)
+        tuning = (yaml.load(path.read_text(), Loader=loader).get("tuning") or {}).get(
+            "ros__parameters", {})
+        run = {"case": case.name,
+               "rho_open": max(target.get("open_loop_eigenvalues", [float("nan")])),
+               "rho_closed": tuning.get("rho_linear", float("nan")), "c_level": sc.model.c,
+               "m": sc.model.m, "g": sc.model.g}
+        out.append(run)
+        todo.append((run, case, sc, target))
+    batch = simulate([t[2] for t in todo])
+    for j, (run, case, sc, target) in enumerate(todo):
+        rows = batch.rows[j, :batch.n_rows[j]]
+        results = [StepResult.from_row(r) for r in rows]
+        fell = bool(results) and not results[-1].valid
+        run["outcome"] = dataclasses.asdict(outcome(case, results[:-1] if fell else results, fell,
+                                                    batch.summaries[j].status, target))
+        # the damping the controller commanded for the last step (downhill: the gait's)
+        run["c_final"] = results[-1].leg_damping if results else sc.model.c
+        run["rows"] = rows
+    return out
+
+
+def with_steps(run: dict) -> dict:
+    """A run of run_cases with its result rows as `steps`: StepResult.as_dict() dicts."""
+    if "rows" in run:
+        run["steps"] = [StepResult.from_row(r).as_dict() for r in run.pop("rows")]
+    return run
+
+
 def run_case(case_name: str, cases_dir: str = str(CASES_DIR),
              gaits_file: str = str(GAITS_FILE)) -> dict:
-    """Simulate one shipped case file; returns its row and its per-step results."""
-    from .cases import case_by_name
-    case = case_by_name(case_name)
-    path = Path(cases_dir) / f"{case.name}.yaml"
-    lib = load_library(gaits_file)
-    if not path.exists():
-        try:
-            target_record(case, lib)
-            why = f"{path.name} does not exist (not tuned)"
-        except KeyError as e:
-            why = f"no case file: {e.args[0]}"
-        return {"case": case.name, "missing": why}
-    sc = load_scenario(path)
-    steps: List[StepResult] = []
-    out = score(case, sc, target_record(case, lib), full=True, keep=steps.append)
-    import yaml
-    tuning = (yaml.safe_load(path.read_text()).get("tuning") or {}).get("ros__parameters", {})
-    return {"case": case.name, "outcome": dataclasses.asdict(out),
-            "rho_open": max(target_record(case, lib).get("open_loop_eigenvalues", [float("nan")])),
-            "rho_closed": tuning.get("rho_linear", float("nan")),
-            "steps": [s.as_dict() for s in steps], "c_level": sc.model.c,
-            # the damping the controller commanded for the last step (downhill: the gait's)
-            "c_final": steps[-1].leg_damping if steps else sc.model.c,
-            "m": sc.model.m, "g": sc.model.g}
+    """One shipped case file simulated: its run, with `steps`."""
+    return with_steps(run_cases([case_name], cases_dir, gaits_file)[0])
+
+
+def chunks_of(items: Sequence, n: int) -> List[list]:
+    """items in n contiguous chunks of (nearly) equal size, none empty."""
+    items = list(items)
+    n = max(1, min(n, len(items)))
+    k, r = divmod(len(items), n)
+    out, i = [], 0
+    for j in range(n):
+        m = k + (1 if j < r else 0)
+        out.append(items[i:i + m])
+        i += m
+    return out
 
 
 def run_all(case_names: Sequence[str], workers: Optional[int] = None,
-            scheduler: Optional[str] = None, progress=print, **kw) -> List[dict]:
-    t0 = time.time()
-    if scheduler:
-        from distributed import Client
-        with Client(scheduler) as client:
-            futs = client.map(run_case, list(case_names), **kw, pure=False)
-            out = client.gather(futs)
-    else:
-        with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-            futs = [pool.submit(run_case, n, **kw) for n in case_names]
-            out = []
-            for i, f in enumerate(futs):
-                out.append(f.result())
-                progress(f"[{i + 1}/{len(futs)}] {out[-1]['case']} ({time.time() - t0:.0f} s)")
-    return out
+            scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None,
+            **kw) -> List[dict]:
+    """run_cases over every case, in chunks on local processes or a Dask cluster (or on
+    `pool`); the runs carry their per-step results as `steps` dicts, in the order of
+    case_names."""
+    if pool is None:
+        with Workers(workers, scheduler) as w:
+            return run_all(case_names, progress=progress, pool=w, **kw)
+    names = list(case_names)
+    # a few chunks per worker (a worker slowed by a busy machine holds up less); on a
+    # cluster of unknown size, chunks of about 4 cases
+    n = 2 * pool.workers if pool.local else math.ceil(len(names) / 4)
+    chunks = chunks_of(names, n)
+    parts = pool.map(run_cases, chunks, progress_lines(progress, len(chunks), "chunk of cases"),
+                     **kw)
+    return [with_steps(r) for part in parts for r in part]
 
 
 def _interp(pair, speed):
@@ -160,12 +205,12 @@ def write_table(rows: List[dict], out: Path) -> None:
 
 
 def reproduce(out: Path, case_names: Optional[Sequence[str]] = None, workers: Optional[int] = None,
-              scheduler: Optional[str] = None, progress=print):
+              scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None):
     """Run both sweeps and write the table (Markdown, CSV); return (rows, runs by case).
-    The figures are analysis/paper_figures.py's, drawn from these."""
+    The figures are analysis/paper_figures.py's, drawn from these (on `pool` too, if given)."""
     from .cases import case_by_name
     names = list(case_names or [c.name for c in all_cases()])
-    runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress)
+    runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress, pool=pool)
     rows = [row_of(case_by_name(r["case"]), r) for r in runs]
     write_table(rows, Path(out))
     return rows, {r["case"]: r for r in runs}
