@@ -176,3 +176,26 @@ def test_results_objects_are_the_engines():
     assert [r.as_dict() for r in out.results(0)] == [r.as_dict() for r in Engine(sc).run()]
     assert out.results(0)[-1].valid is False and math.isfinite(out.results(0)[-1].energy)
     assert len(simulate([])) == 0
+
+
+def test_recording_switched_off_and_on_changes_nothing_and_records_what_it_says():
+    """Engine.record: ticks only for some steps (the comparison's way), the run unchanged."""
+    sc = SCENARIOS["sd_vp_a_4ms_40cm"]
+    full, part = [], []
+    eng = Engine(sc, on_ticks=full.append)
+    whole = rows_of(eng.run(9))
+    eng = Engine(sc, on_ticks=part.append)
+    got = eng.run(3)
+    eng.record(None)
+    got += eng.run(4)
+    eng.record(part.append)
+    got += eng.run(2)
+    assert bits(rows_of(got)) == bits(whole) and eng.summary.steps == 9
+    full, part = np.concatenate(full), np.concatenate(part)
+    step = full[:, L.O_STEP]
+    # ticks of the calls for steps 0-2 (up to the tick holding apex 3, whose state is
+    # step 3's) and for steps 7-8 (from the tick after the one holding apex 7)
+    k3 = int(np.argmax(step == 3))
+    k7 = int(np.argmax(step == 7))
+    want = np.concatenate([full[:k3 + 1], full[k7 + 1:]])
+    assert bits(part) == bits(want)

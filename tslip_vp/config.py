@@ -53,6 +53,10 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import yaml
 
+# libyaml's parser when PyYAML has it: the same documents, ~7x faster (sweeps load files by
+# the hundred)
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 from .core.engine import Scenario
 from .core.params import (ApexState, ControllerParams, ModelParams, ParameterError,
                           SimParams)

@@ -393,9 +393,22 @@ class Engine:
         self.plant = self._m.plant
         self._obs0 = self._m.obs0
         self.summary: Optional[RunSummary] = None
-        self.on_event, self.on_ticks = on_event, on_ticks
-        self._rec = np.zeros((record_ticks, L.N_O)) if on_ticks is not None else _NO_REC
+        self.on_event = on_event
+        self._rec_rows = record_ticks
+        self._rec = _NO_REC
+        self.record(on_ticks)
         self._pending = False        # the last steps() ended at an apex not answered yet
+        self._steps_done = 0         # over every steps() call so far
+
+    def record(self, on_ticks: Optional[Callable[[np.ndarray], None]]):
+        """Give the ticks of the steps to come to on_ticks (None: to nobody), e.g. only
+        around a perturbation. The run is the same, bit for bit, recorded or not."""
+        self.on_ticks = on_ticks
+        if on_ticks is None:
+            self._rec = _NO_REC
+        elif not len(self._rec):
+            self._rec = np.zeros((self._rec_rows, L.N_O))
+        self.plant._I[L.I_EACH] = 1 if self.on_event is not None or on_ticks is not None else 0
 
     @property
     def controller(self) -> Controller:
@@ -429,6 +442,7 @@ class Engine:
                     self.on_event(ev)
             if apex >= 0:
                 done_steps += 1
+                self._steps_done += 1
                 yield StepResult.from_row(plant.R[0])
                 if done_steps < n_steps:
                     m.command_next()
@@ -436,7 +450,7 @@ class Engine:
                     self._pending = True
             if terminal:
                 yield StepResult.from_row(plant.R[1])
-        self.summary = m.summary(done_steps)
+        self.summary = m.summary(self._steps_done)
 
     def run(self, n_steps: Optional[int] = None) -> List[StepResult]:
         return list(self.steps(n_steps))

@@ -72,15 +72,22 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
     from ..config import load_scenario
     case = case_by_name(name)
     sc = load_scenario(Path(cases_dir) / f"{case.name}.yaml")
-    keep = set(range(0, I_SD + DETAIL_AFTER + 1)) | set(range(sc.n_steps - 3, sc.n_steps))
+    first = min(I_SD + DETAIL_AFTER + 1, sc.n_steps)
+    last = min(3, sc.n_steps - first)
+    keep = set(range(0, first)) | set(range(sc.n_steps - last, sc.n_steps))
     blocks = []
 
     def on_ticks(rows):
         sel = np.isin(rows[:, L.O_STEP], list(keep))
         if sel.any():
             blocks.append(rows[sel])
+    # ticks recorded only for the kept steps (recording changes nothing in the run)
     eng = Engine(sc, on_ticks=on_ticks)
-    results = eng.run()
+    results = eng.run(first)
+    eng.record(None)
+    results += eng.run(sc.n_steps - first - last)
+    eng.record(on_ticks)
+    results += eng.run(last)
     ticks = np.concatenate(blocks) if blocks else np.zeros((0, L.N_O))
     detail = {}
     for r in results:

@@ -19,6 +19,7 @@ from typing import Dict, Tuple
 import numpy as np
 import yaml
 
+from ..config import SAFE_LOADER
 from ..core.apex import Command
 from ..core.params import ApexState, ModelParams, SimParams
 from .fixed_point import (LEVEL_DAMPING_FRACTION, Gait, NoGait, downhill_duty_factor, find_gait,
@@ -170,4 +171,4 @@ def _plain(d):
 
 
 def load_library(path=GAITS_FILE) -> Dict[str, dict]:
-    return yaml.safe_load(Path(path).read_text())
+    return yaml.load(Path(path).read_text(), Loader=SAFE_LOADER)

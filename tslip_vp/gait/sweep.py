@@ -19,7 +19,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
-from ..config import load_scenario
+from ..config import SAFE_LOADER, load_scenario
 from ..core.metrics import StepResult
 from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
 from .library import GAITS_FILE, load_library
@@ -51,7 +51,6 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
     import yaml
     from ..core.batch import simulate
     from .cases import case_by_name, outcome
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     lib = load_library(gaits_file)
     out, todo = [], []
     for name in case_names:
@@ -67,7 +66,7 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
             continue
         sc = load_scenario(path)
         target = target_record(case, lib)
-        tuning = (yaml.load(path.read_text(), Loader=loader).get("tuning") or {}).get(
+        tuning = (yaml.load(path.read_text(), Loader=SAFE_LOADER).get("tuning") or {}).get(
             "ros__parameters", {})
         run = {"case": case.name,
                "rho_open": max(target.get("open_loop_eigenvalues", [float("nan")])),
