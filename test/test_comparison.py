@@ -1,8 +1,17 @@
 """The paper comparison: its verdicts say what they compare, and the quantities it derives
 from ticks agree with the kernel's exact integrals."""
+import pickle
+
 import pytest
 
-from tslip_vp.gait.comparison import case_details, ends_verdict, range_verdict
+from tslip_vp.gait.cases import I_SD
+from tslip_vp.gait.comparison import DETAIL_AFTER, case_details, ends_verdict, range_verdict
+from tslip_vp.gait.sweep import run_cases, with_steps
+
+
+@pytest.fixture(scope="module")
+def sd_details():
+    return case_details("sd_vp_b_5ms_20cm")
 
 
 @pytest.mark.parametrize("ours, paper, word", [
@@ -36,8 +45,8 @@ def test_end_verdicts_compare_both_speeds(o2, o5, paper, word):
     assert ends_verdict(o2, o5, paper)[1].startswith(word)
 
 
-def test_tick_quantities_agree_with_the_kernels_integrals():
-    d = case_details("sd_vp_b_5ms_20cm")
+def test_tick_quantities_agree_with_the_kernels_integrals(sd_details):
+    d = sd_details
     assert d["status"] == "completed"
     for step, m in d["detail"].items():
         r = d["steps"][step]
@@ -50,3 +59,22 @@ def test_tick_quantities_agree_with_the_kernels_integrals():
         assert m["hip_cum_min"] <= min(0.0, m["hip_cum_end"]) and m["hip_cum_max"] >= max(0.0, m["hip_cum_end"])
         assert 0 < m["brake_pct"] + m["prop_pct"] <= 100 * r["stance_time"] / r["step_time"] + 0.2
         assert 0 < m["compression"] < 0.5
+
+
+@pytest.mark.parametrize("name", ["sd_vp_b_5ms_20cm", "dh_vp_b_3ms_20cm"])
+def test_details_from_the_sweeps_run_are_the_details_of_a_run_of_their_own(name, sd_details):
+    """reproduce hands the sweep's (batched) runs to the comparison, which then runs only
+    the steps it measures: the same details, and a sweep's run that differs is refused."""
+    own = sd_details if name == "sd_vp_b_5ms_20cm" else case_details(name)
+    run = with_steps(run_cases([name])[0])
+    known = {"steps": run["steps"], "status": run["status"]}
+    got = case_details(name, known=known)
+    if name.startswith("sd_"):          # the last steps' ticks are measured for downhill only
+        assert sorted(got["detail"]) == list(range(I_SD + DETAIL_AFTER + 1))
+        own = dict(own, detail={k: own["detail"][k] for k in got["detail"]})
+    assert pickle.dumps(got) == pickle.dumps(own)
+    steps = [dict(s) for s in run["steps"]]
+    steps[4]["apex_x_dot"] = steps[4]["apex_x_dot"] * (1 + 2.2e-16)     # one bit
+    assert steps[4]["apex_x_dot"] != run["steps"][4]["apex_x_dot"]
+    with pytest.raises(RuntimeError, match="differ"):
+        case_details(name, known={"steps": steps, "status": run["status"]})

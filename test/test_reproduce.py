@@ -44,8 +44,8 @@ def reproduced(tmp_path_factory):
     save = paper_figures._save
     rows, by_case = sweep.reproduce(out, CASES, workers=2, progress=lambda m: None)
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(paper_figures, "_save", lambda fig, path: figs.setdefault(path.name, fig)
-                   and save(fig, path))
+        mp.setattr(paper_figures, "_save", lambda fig, path, margins: figs.setdefault(
+            path.name, fig) and save(fig, path, margins))
         paper_figures.all_figures(rows, by_case, out, sweep.PAPER)     # as the CLI draws them
     runs = {}
     for name in CASES:

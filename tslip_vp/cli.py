@@ -118,17 +118,21 @@ def _cmd_reproduce(args) -> int:
     # matplotlib) loaded
     with Workers(args.workers, args.scheduler, preload=figures) as pool:
         rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool)
+        drawn = []
         if figures:
             from .analysis.paper_figures import draw, figure_jobs
             jobs = figure_jobs(rows, runs, Path(args.out), PAPER)
-            # a cluster's workers need not have matplotlib: draw them here then
-            (pool if pool.local else Workers(1)).map(draw, jobs,
-                                                     progress_lines(say, len(jobs), "figure"))
+            # on local workers beside the comparison's runs; a cluster's workers need not
+            # have matplotlib: drawn here then
+            drawn = [(pool if pool.local else Workers(1)).submit(draw, job) for job in jobs]
         if sorted(names) == sorted(c.name for c in _select_cases(["all"])):
             from .gait.comparison import compare, run_details, write_comparison
-            details = run_details(names, progress=say, pool=pool)
+            details = run_details(names, progress=say, pool=pool, runs=runs)
             for p in write_comparison(compare(details), Path(args.out)):
                 print(f"written {p}")
+        figure_done = progress_lines(say, len(drawn), "figure")
+        for f in drawn:
+            figure_done(f.result())
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
     print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "

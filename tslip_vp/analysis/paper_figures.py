@@ -18,8 +18,19 @@ HEIGHT_COLORS = {10: "#fdcc8a", 20: "#fc8d59", 30: "#e34a33", 40: "#b30000"}
 VP_COLORS = {"vp_a": "#2166ac", "vp_b": "#b2182b"}
 
 
-def _save(fig, path: Path):
-    fig.tight_layout()
+# subplot margins per figure: what tight_layout gives for them, a little wider (tight_layout
+# measured every tick label again and took half of the drawing time)
+_MARGINS = {
+    "recovery": dict(left=0.05, right=0.985, bottom=0.095, top=0.885, wspace=0.2, hspace=0.12),
+    "step_down_work": dict(left=0.075, right=0.985, bottom=0.095, top=0.88, wspace=0.21,
+                           hspace=0.11),
+    "row": dict(left=0.055, right=0.99, bottom=0.15, top=0.9, wspace=0.27),
+    "row_titled": dict(left=0.055, right=0.99, bottom=0.15, top=0.815, wspace=0.27),
+}
+
+
+def _save(fig, path: Path, margins: str):
+    fig.subplots_adjust(**_MARGINS[margins])
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -56,7 +67,7 @@ def duty_and_damping(rows: List[dict], out: Path, paper) -> List[Path]:
     ax[1].legend(fontsize=8)
     ax[2].set(xlabel="speed [m/s]", ylabel="c [N s/m$^2$]", title="leg damping (VP_B)")
     ax[2].legend(fontsize=8)
-    return [_save(fig, out / "duty_factor_damping.png")]
+    return [_save(fig, out / "duty_factor_damping.png", "row")]
 
 
 def recovery(runs: Dict[str, dict], out: Path, vps=("vp_a", "vp_b")) -> List[Path]:
@@ -86,7 +97,7 @@ def recovery(runs: Dict[str, dict], out: Path, vps=("vp_a", "vp_b")) -> List[Pat
         ax[0, 0].legend(fontsize=8)
         fig.suptitle(f"Recovery after a single step-down ({vp.upper()}); green: 1 % band, "
                      f"dotted: the 50-step mark")
-        paths.append(_save(fig, out / f"recovery_{vp}.png"))
+        paths.append(_save(fig, out / f"recovery_{vp}.png", "recovery"))
     return paths
 
 
@@ -112,7 +123,7 @@ def step_down_work(runs: Dict[str, dict], out: Path, speed: float = 5.0) -> List
         a.set_xlabel("step (0 = the step-down)")
     ax[0, 0].legend(fontsize=8)
     fig.suptitle(f"Work per step around the step-down at {speed:.0f} m/s")
-    return [_save(fig, out / "step_down_work_5ms.png")]
+    return [_save(fig, out / "step_down_work_5ms.png", "step_down_work")]
 
 
 def downhill(rows: List[dict], out: Path, paper) -> List[Path]:
@@ -139,7 +150,7 @@ def downhill(rows: List[dict], out: Path, paper) -> List[Path]:
     ax[0].legend(fontsize=8)
     ax[2].legend(fontsize=8)
     fig.suptitle("Downhill running with VP_B, at the periodic gait reached")
-    return [_save(fig, out / "downhill.png")]
+    return [_save(fig, out / "downhill.png", "row_titled")]
 
 
 def figure_jobs(rows: List[dict], runs: Dict[str, dict], out: Path, paper) -> List[tuple]:

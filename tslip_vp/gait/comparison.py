@@ -17,7 +17,9 @@ ranges at the paper's printed precision (half a unit of its last digit).
 from __future__ import annotations
 
 import csv
+import functools
 import math
+import pickle
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -66,14 +68,20 @@ def _tick_metrics(o: np.ndarray, r: StepResult, l0: float) -> dict:
     }
 
 
-def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
+def case_details(name: str, cases_dir: str = str(CASES_DIR), known: Optional[dict] = None) -> dict:
     """Run a shipped case; its per-step results and, for the steps around the perturbation
-    (and the last ones), the tick metrics."""
+    (and the last ones), the tick metrics.
+
+    known: the case's run from the sweep (its `steps` dicts and `status`): a step-down
+    then runs only the steps it measures ticks of and takes the rest from there (the same
+    runs, bit for bit: checked on the steps run here)."""
     from ..config import load_scenario
     case = case_by_name(name)
     sc = load_scenario(Path(cases_dir) / f"{case.name}.yaml")
     first = min(I_SD + DETAIL_AFTER + 1, sc.n_steps)
     last = min(3, sc.n_steps - first)
+    if known is not None and case.kind == "step_down":
+        last = 0                 # the step-down comparison measures no ticks of its last steps
     keep = set(range(0, first)) | set(range(sc.n_steps - last, sc.n_steps))
     blocks = []
 
@@ -84,10 +92,20 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
     # ticks recorded only for the kept steps (recording changes nothing in the run)
     eng = Engine(sc, on_ticks=on_ticks)
     results = eng.run(first)
-    eng.record(None)
-    results += eng.run(sc.n_steps - first - last)
-    eng.record(on_ticks)
-    results += eng.run(last)
+    status = eng.summary.status
+    if known is not None and case.kind == "step_down":
+        steps = [r.as_dict() for r in results]
+        _same_run(case, steps, known["steps"][:len(steps)])
+        steps, status = known["steps"], known["status"]
+        results = [StepResult(**d) for d in steps]
+    else:
+        eng.record(None)
+        results += eng.run(sc.n_steps - first - last)
+        eng.record(on_ticks)
+        results += eng.run(last)
+        steps, status = [r.as_dict() for r in results], eng.summary.status
+        if known is not None:
+            _same_run(case, steps, known["steps"])
     ticks = np.concatenate(blocks) if blocks else np.zeros((0, L.N_O))
     detail = {}
     for r in results:
@@ -97,7 +115,6 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
     if case.kind == "step_down":
         import dataclasses
         from .cases import score, target_record
-        from .library import load_library
         zero = (0.0, 0.0, 0.0)
         # the drop step once more with the laws' own command there: offsets and k_y off
         cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero,
@@ -107,23 +124,40 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR)) -> dict:
         # the whole case without the step offsets (paper III-C: why they are there)
         cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero)
         no_offsets = score(case, dataclasses.replace(sc, controller=cp),
-                           target_record(case, load_library()), full=True).recovered
-    return {"case": case.name, "status": eng.summary.status, "steps": [r.as_dict() for r in results],
+                           target_record(case, _library())).recovered
+    return {"case": case.name, "status": status, "steps": steps,
             "detail": detail, "plain_drop_step": plain, "recovered_without_offsets": no_offsets, "m": sc.model.m, "g": sc.model.g, "l0": sc.model.l0,
             # the level damping, and the one the controller commanded for the last step
             "c_level": sc.model.c,
             "c_final": results[-1].leg_damping if results else sc.model.c}
 
 
+def _same_run(case: Case, ours: List[dict], sweeps: List[dict]):
+    """The sweep's steps (another process, a batch) are this run's, to the last bit."""
+    if pickle.dumps(ours) != pickle.dumps(sweeps):      # floats pickle as their 8 bytes
+        raise RuntimeError(f"{case.name}: the sweep's run and this one differ")
+
+
+@functools.lru_cache(maxsize=1)
+def _library() -> dict:
+    """The gait library, read once per process (read only here)."""
+    from .library import load_library
+    return load_library()
+
+
 def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print,
-                pool=None) -> Dict[str, dict]:
+                pool=None, runs: Optional[Dict[str, dict]] = None) -> Dict[str, dict]:
+    """case_details of every case; runs: the sweep's runs by case (sweep.reproduce), so a
+    step-down is not run in full a second time."""
     done = []
 
     def report(d):
         done.append(d["case"])
         progress(f"[{len(done)}/{len(names)}] {d['case']} (per-tick details)")
-    out = run_tasks(case_details, [(n,) for n in names], workers=workers, scheduler=scheduler,
-                    on_done=report, pool=pool)
+    known = lambda n: None if runs is None or "steps" not in runs.get(n, {}) else {
+        "steps": runs[n]["steps"], "status": runs[n]["status"]}
+    out = run_tasks(case_details, [(n, str(CASES_DIR), known(n)) for n in names], workers=workers,
+                    scheduler=scheduler, on_done=report, pool=pool)
     return {d["case"]: d for d in out}
 
 

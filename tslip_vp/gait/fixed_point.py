@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from typing import Optional, Sequence
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from ..core import layout as L
 from ..core.apex import Command
@@ -136,6 +135,7 @@ def find_gait(model: ModelParams, sim: SimParams, speed: float, vp_type: str, r_
             r.append(res.mean_theta_step - theta_mean)
         return np.array(r)
 
+    from scipy.optimize import least_squares     # here: a sweep needs no scipy
     sol = least_squares(resid, z0 / scale, xtol=1e-15, ftol=1e-15, gtol=1e-15, diff_step=1e-8,
                         max_nfev=400)
     m, apex, cmd = unpack(sol.x)

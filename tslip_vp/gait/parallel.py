@@ -55,6 +55,15 @@ class Workers:
         if self._client is not None:
             self._client.close()
 
+    def submit(self, fn: Callable, *args):
+        """fn(*args) started now (in this process: run now); .result() waits for it. Work
+        submitted before a `map` runs beside it, with no core idle between the two."""
+        if self._client is not None:
+            return self._client.submit(fn, *args, pure=False)
+        if self._pool is not None:
+            return self._pool.submit(fn, *args)
+        return _Done(fn(*args))
+
     def map(self, fn: Callable, items: Sequence, on_done: Optional[Callable] = None, **kw) -> list:
         """[fn(item, **kw) for item in items], in parallel; on_done(result) as each one
         finishes; results in the order of items."""
@@ -76,6 +85,14 @@ class Workers:
         for f in as_completed(futs):
             done(f.result())
         return [f.result() for f in futs]
+
+
+class _Done:
+    def __init__(self, value):
+        self._value = value
+
+    def result(self):
+        return self._value
 
 
 def progress_lines(progress: Optional[Callable[[str], None]], n: int, what: str) -> Callable:

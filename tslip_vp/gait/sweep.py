@@ -79,8 +79,9 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
         rows = batch.rows[j, :batch.n_rows[j]]
         results = [StepResult.from_row(r) for r in rows]
         fell = bool(results) and not results[-1].valid
+        run["status"] = batch.summaries[j].status
         run["outcome"] = dataclasses.asdict(outcome(case, results[:-1] if fell else results, fell,
-                                                    batch.summaries[j].status, target))
+                                                    run["status"], target))
         # the damping the controller commanded for the last step (downhill: the gait's)
         run["c_final"] = results[-1].leg_damping if results else sc.model.c
         run["rows"] = rows
