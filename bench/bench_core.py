@@ -60,9 +60,10 @@ def _busy_jiffies():
 
 
 def _cpu():
-    """CPU seconds of this process and its finished children."""
+    """CPU seconds of this process (ns resolution: os.times() counts 10 ms ticks) and of its
+    finished children."""
     t = os.times()
-    return t.user + t.system + t.children_user + t.children_system
+    return time.process_time() + t.children_user + t.children_system
 
 
 class Measured:

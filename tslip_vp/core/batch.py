@@ -105,18 +105,23 @@ def simulate(scenarios: Sequence[Scenario], fields: Optional[Sequence[str]] = No
         members.append(Member(sc, block, b, controller=ctrl))
     n_steps = np.array([sc.n_steps for sc in scenarios])
     rows = np.full((n, int(n_steps.max()) + 1, len(fields)), np.nan)
-    done = np.zeros(n, dtype=int)         # completed steps
-    n_rows = np.zeros(n, dtype=int)
+    done = [0] * n                        # completed steps
+    n_rows = [0] * n
+    n_steps = n_steps.tolist()
     status: List[Optional[str]] = [None] * n
+    every = cols.tolist() == list(range(N_R))
+    R = block.R                           # the result rows of the last call, the kept columns
     I = block.I
     active = I[:, L.I_ACTIVE]
     while active.any():
         block.run(_NO_REC)
-        for b in np.flatnonzero(active):
+        if not every:
+            R = block.R[:, :, cols]
+        for b in np.flatnonzero(active).tolist():
             m = members[b]
             apex, terminal, code = m.after_call()
             if apex >= 0:
-                rows[b, n_rows[b]] = block.R[b, 0, cols]
+                rows[b, n_rows[b]] = R[b, 0]
                 n_rows[b] += 1
                 done[b] += 1
                 if done[b] >= n_steps[b]:
@@ -126,12 +131,12 @@ def simulate(scenarios: Sequence[Scenario], fields: Optional[Sequence[str]] = No
                 else:
                     m.command_next()
             if terminal:
-                rows[b, n_rows[b]] = block.R[b, 1, cols]
+                rows[b, n_rows[b]] = R[b, 1]
                 n_rows[b] += 1
             if m.plant.done or status[b] is not None:
                 active[b] = 0
-    summaries = [m.summary(int(done[b]), status[b]) for b, m in enumerate(members)]
-    return BatchResult(fields, rows, n_rows, summaries)
+    summaries = [m.summary(done[b], status[b]) for b, m in enumerate(members)]
+    return BatchResult(fields, rows, np.array(n_rows, dtype=int), summaries)
 
 
 def warm_up():

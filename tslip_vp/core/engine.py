@@ -59,9 +59,8 @@ class Event:
 
 def apex_info_from_obs(obs, mean_step, mean_stance, thd_to) -> ApexInfo:
     o = obs.tolist()
-    return ApexInfo(step=int(o[L.O_STEP]), y=o[L.O_Y], x_dot=o[L.O_XD], theta=o[L.O_TH],
-                    theta_dot=o[L.O_THD], ground=o[L.O_GROUND], mean_theta_step=mean_step,
-                    mean_theta_stance=mean_stance, theta_dot_takeoff=thd_to)
+    return ApexInfo(int(o[L.O_STEP]), o[L.O_Y], o[L.O_XD], o[L.O_TH], o[L.O_THD], o[L.O_GROUND],
+                    mean_step, mean_stance, thd_to)
 
 
 class Block:
@@ -269,9 +268,9 @@ class Plant:
 
     def apex_info(self) -> ApexInfo:
         """What the apex laws get at the apex that began the current step."""
-        r = self.R[0]
-        return apex_info_from_obs(self.A, r[R_MEAN_THETA_STEP].item(), r[R_MEAN_THETA_STANCE].item(),
-                                  self.Q[L.THD_TO].item())
+        R = self.R
+        return apex_info_from_obs(self.A, float(R[0, R_MEAN_THETA_STEP]),
+                                  float(R[0, R_MEAN_THETA_STANCE]), float(self.Q[L.THD_TO]))
 
     def events(self, n: int, apex: int) -> List[Event]:
         """The Event objects of the last call's n events (apex: index of its apex or -1)."""
@@ -356,9 +355,9 @@ class Member:
     def after_call(self):
         """Plant bookkeeping after a kernel call; returns (apex index, terminal, code)."""
         p = self.plant
-        I = p._I
-        apex, terminal, code = int(I[L.I_APEX]), int(I[L.I_TERMINAL]), int(I[L.I_CODE])
-        p._account(int(I[L.I_NEV]), apex, terminal)
+        I = p._I.tolist()
+        apex, terminal, code = I[L.I_APEX], I[L.I_TERMINAL], I[L.I_CODE]
+        p._account(I[L.I_NEV], apex, terminal)
         if code == L.RUN_TORQUE:
             p._torque_refused()
         return apex, terminal, code
