@@ -8,6 +8,7 @@ rows; `StepResult.from_row` makes the object when one is wanted.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -66,8 +67,34 @@ class StepResult:
     @classmethod
     def from_row(cls, row) -> "StepResult":
         """The result a `step_row` row holds."""
-        v = row.tolist()
-        return cls(int(v[0]), bool(v[1]), int(v[2]), *v[3:])
+        return cls(*_typed(row.tolist()))
+
+    @staticmethod
+    def dict_from_row(row) -> dict:
+        """from_row(row).as_dict(), without the object."""
+        return dict(zip(FIELDS, _typed(row.tolist())))
+
+
+def _typed(v: list) -> list:
+    """A result row's values with step, valid and takeoff_reason as their types."""
+    v[0], v[1], v[2] = int(v[0]), bool(v[1]), int(v[2])
+    return v
+
+
+class StepResults(Sequence):
+    """StepResult.as_dict() dicts (what sweeps pass between processes) read as StepResult
+    objects, each made when it is read: a reader of a few steps of a long run makes a few."""
+
+    def __init__(self, dicts: Sequence[dict]):
+        self._dicts = dicts
+
+    def __len__(self) -> int:
+        return len(self._dicts)
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            return [StepResult(**d) for d in self._dicts[i]]
+        return StepResult(**self._dicts[i])
 
 
 FIELDS = [f.name for f in fields(StepResult)]

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..core import layout as L
 from ..core.engine import Engine
-from ..core.metrics import StepResult
+from ..core.metrics import StepResult, StepResults
 from .cases import DOWNHILL_SLOPE_WINDOW, I_SD, Case, all_cases, case_by_name
 from .parallel import run_tasks
 from .tuner import CASES_DIR
@@ -241,7 +241,7 @@ class _Case:
 
     def __init__(self, d: dict):
         self.d, self.case = d, case_by_name(d["case"])
-        self.steps = [StepResult(**s) for s in d["steps"]]
+        self.steps = StepResults(d["steps"])
         self.detail = {int(k): v for k, v in d["detail"].items()}
         self.bw = d["m"] * d["g"]
         self.imp = d["m"] * math.sqrt(d["g"] * d["l0"])      # impulse unit m sqrt(g l0)

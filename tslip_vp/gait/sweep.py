@@ -20,7 +20,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from ..config import SAFE_LOADER, load_scenario
-from ..core.metrics import StepResult
+from ..core.metrics import StepResult, StepResults
 from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
 from .library import GAITS_FILE, load_library
 from .parallel import Workers, progress_lines
@@ -91,7 +91,7 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
 def with_steps(run: dict) -> dict:
     """A run of run_cases with its result rows as `steps`: StepResult.as_dict() dicts."""
     if "rows" in run:
-        run["steps"] = [StepResult.from_row(r).as_dict() for r in run.pop("rows")]
+        run["steps"] = [StepResult.dict_from_row(r) for r in run.pop("rows")]
     return run
 
 
@@ -142,7 +142,7 @@ def row_of(case: Case, run: dict) -> dict:
     if "missing" in run:
         return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
                 "height_cm": case.height * 100, "recovered": False, "flags": run["missing"]}
-    steps = [StepResult(**s) for s in run["steps"]]
+    steps = StepResults(run["steps"])
     o = run["outcome"]
     flags = []
     m, g = run["m"], run["g"]
