@@ -116,7 +116,12 @@ def _cmd_reproduce(args) -> int:
     figures = () if args.no_figures else ("tslip_vp.analysis.paper_figures",)
     # one pool for the runs, the figures and the comparison, forked with the kernel (and
     # matplotlib) loaded
+    compare_all = sorted(names) == sorted(c.name for c in _select_cases(["all"]))
     with Workers(args.workers, args.scheduler, preload=figures) as pool:
+        started = {}
+        if compare_all:           # the comparison's runs that need no sweep run: beside it
+            from .gait.comparison import start_details
+            started = start_details(names, pool)
         rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool)
         drawn = []
         if figures:
@@ -125,9 +130,9 @@ def _cmd_reproduce(args) -> int:
             # on local workers beside the comparison's runs; a cluster's workers need not
             # have matplotlib: drawn here then
             drawn = [(pool if pool.local else Workers(1)).submit(draw, job) for job in jobs]
-        if sorted(names) == sorted(c.name for c in _select_cases(["all"])):
+        if compare_all:
             from .gait.comparison import compare, run_details, write_comparison
-            details = run_details(names, progress=say, pool=pool, runs=runs)
+            details = run_details(names, progress=say, pool=pool, runs=runs, started=started)
             for p in write_comparison(compare(details), Path(args.out)):
                 print(f"written {p}")
         figure_done = progress_lines(say, len(drawn), "figure")

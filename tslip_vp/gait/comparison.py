@@ -145,10 +145,19 @@ def _library() -> dict:
     return load_library()
 
 
+def start_details(names: Sequence[str], pool) -> Dict[str, object]:
+    """case_details of the cases that take nothing from the sweep (downhill: measured at its
+    last steps, so run in full), started on pool now: they run beside the sweep's runs
+    (run_details(..., started=) collects them)."""
+    return {n: pool.submit(case_details, n) for n in names if case_by_name(n).kind == "downhill"}
+
+
 def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print,
-                pool=None, runs: Optional[Dict[str, dict]] = None) -> Dict[str, dict]:
+                pool=None, runs: Optional[Dict[str, dict]] = None,
+                started: Optional[Dict[str, object]] = None) -> Dict[str, dict]:
     """case_details of every case; runs: the sweep's runs by case (sweep.reproduce), so a
-    step-down is not run in full a second time."""
+    step-down is not run in full a second time; started: start_details' runs."""
+    started = started or {}
     done = []
 
     def report(d):
@@ -156,9 +165,16 @@ def run_details(names: Sequence[str], workers=None, scheduler=None, progress=pri
         progress(f"[{len(done)}/{len(names)}] {d['case']} (per-tick details)")
     known = lambda n: None if runs is None or "steps" not in runs.get(n, {}) else {
         "steps": runs[n]["steps"], "status": runs[n]["status"]}
-    out = run_tasks(case_details, [(n, str(CASES_DIR), known(n)) for n in names], workers=workers,
+    todo = [n for n in names if n not in started]
+    out = run_tasks(case_details, [(n, str(CASES_DIR), known(n)) for n in todo], workers=workers,
                     scheduler=scheduler, on_done=report, pool=pool)
-    return {d["case"]: d for d in out}
+    by_case = {d["case"]: d for d in out}
+    for n, f in started.items():
+        by_case[n] = d = f.result()
+        if known(n) is not None:
+            _same_run(case_by_name(n), d["steps"], known(n)["steps"])
+        report(d)
+    return {n: by_case[n] for n in names}
 
 
 # -- verdicts -----------------------------------------------------------------------------------
