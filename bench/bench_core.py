@@ -151,7 +151,7 @@ def kernel_apexes(sc, n):
 
 def reproduce_wall(repeats):
     """Wall time of `./tslip-vp reproduce` (all cores, figures), as a user runs it."""
-    walls, others = [], []
+    walls, others, cpus = [], [], []
     with tempfile.TemporaryDirectory() as out:
         cmd = [sys.executable, "-m", "tslip_vp.cli", "reproduce", "--out", out]
         subprocess.run(cmd, check=True, capture_output=True)       # warm the file cache
@@ -161,7 +161,9 @@ def reproduce_wall(repeats):
             assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
             walls.append(m.wall)
             others.append(m.others)
-    return statistics.median(walls), min(walls), max(walls), statistics.median(others)
+            cpus.append(m.cpu)          # the command and its worker processes
+    return (statistics.median(walls), min(walls), max(walls), statistics.median(others),
+            statistics.median(cpus))
 
 
 def main():
@@ -240,10 +242,10 @@ def main():
     print(f"sampled wall per step at {n // 4} / {n} steps: {per[0] * 1e6:.1f} / {per[1] * 1e6:.1f} us "
           f"(ratio {per[1] / per[0]:.2f}, 1.00 = linear)")
     if not args.no_reproduce:
-        med, lo, hi, others = reproduce_wall(max(1, min(reps, 3)))
+        med, lo, hi, others, cpu = reproduce_wall(max(1, min(reps, 3)))
         print(f"./tslip-vp reproduce (48 cases, table and figures, {os.cpu_count()} cores): "
               f"{med:.1f} s ({lo:.1f}-{hi:.1f}), {others:.2f} cores busy with other processes "
-              f"meanwhile   (target <= 5 s)")
+              f"meanwhile   (target <= 5 s); CPU {cpu:.1f} s in all (its processes)")
 
 
 if __name__ == "__main__":
