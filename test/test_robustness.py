@@ -129,3 +129,16 @@ def test_the_command_line_is_light_and_refuses_unknown_kinds():
     assert p.returncode == 0 and p.stdout.strip() == "[]", p.stdout + p.stderr
     p = cli("robustness", "--kinds", "single", "stairs", "--out", "/nonexistent/x")
     assert p.returncode == 2 and "stairs" in p.stderr and "step_up" in p.stderr, p.stderr
+
+
+def test_dask_gives_the_process_pool_table():
+    distributed = pytest.importorskip("distributed")
+    from tslip_vp.gait.library import load_library
+    grid = R.Grid(vps=("vp_b",), speeds=(5.0,), drops=(0.1, 0.25), steps=(2,), kinds=("single",))
+    files, gaits = R.load_gain_files(), R.gaits_for(grid.vps, grid.speeds, load_library())
+    pool = R.run_grid(grid.specs(), files, gaits, workers=2, progress=lambda m: None)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        on_dask = R.run_grid(grid.specs(), files, gaits, scheduler=cluster.scheduler_address,
+                             progress=lambda m: None)
+    assert on_dask == pool and len(pool) == 2

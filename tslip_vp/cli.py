@@ -191,18 +191,17 @@ def _cmd_robustness(args) -> int:
                   "the file", file=sys.stderr)
         print(f"written {path}: ./tslip-vp simulate {path}")
         return 0
-    bad = sorted(set(args.kinds or ()) - set(R.KINDS))
-    if bad:
-        print(f"tslip-vp robustness: --kinds {' '.join(bad)}: not one of {' '.join(R.KINDS)}",
-              file=sys.stderr)
-        return 2
     grid = R.QUICK if args.quick else R.Grid()
     cm = lambda v: None if v is None else tuple(round(x / 100.0, 6) for x in v)
     over = {"vps": args.vp and tuple(args.vp), "speeds": args.speeds, "drops": cm(args.drops),
             "steps": args.steps, "double_steps": args.double_steps, "gaps": args.gaps,
             "step_ups": cm(args.step_ups), "errors": cm(args.errors), "aux_steps": args.aux_steps,
             "seeds": args.seeds, "kinds": args.kinds and tuple(args.kinds)}
-    grid = dataclasses.replace(grid, **{k: v for k, v in over.items() if v is not None})
+    try:
+        grid = dataclasses.replace(grid, **{k: v for k, v in over.items() if v is not None})
+    except ValueError as e:
+        print(f"tslip-vp robustness: {e}", file=sys.stderr)
+        return 2
     try:
         rows, meta = R.benchmark(out, grid, gains=args.gains or R.CASES_DIR, workers=args.workers,
                                  scheduler=args.scheduler, progress=lambda m: print(m, flush=True))

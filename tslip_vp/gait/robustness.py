@@ -29,7 +29,7 @@ import dataclasses
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
@@ -71,6 +71,20 @@ class Grid:
     aux_steps: Tuple[int, ...] = (1, 15, 30)              # step_up and misperceived
     seeds: int = 100                                      # random sequences per VP and speed
     kinds: Tuple[str, ...] = KINDS
+
+    def __post_init__(self):
+        def bad(what, why):
+            raise ValueError(f"robustness grid: {what} {why}")
+        for name in ("steps", "double_steps", "aux_steps", "gaps"):
+            if any(int(v) != v or v < 1 for v in getattr(self, name)):
+                bad(name, f"{getattr(self, name)} must be whole numbers >= 1 (apex 0 is the start)")
+        for name in ("drops", "step_ups", "error_drops"):
+            if any(not 0 < v < 1 for v in getattr(self, name)):
+                bad(name, f"{getattr(self, name)} must be heights between 0 and 100 cm")
+        if any(v <= 0 for v in self.speeds) or self.seeds < 0:
+            bad("speeds/seeds", "must be positive")
+        if set(self.kinds) - set(KINDS):
+            bad("kinds", f"{sorted(set(self.kinds) - set(KINDS))} are not in {list(KINDS)}")
 
     def specs(self) -> List["Spec"]:
         out = []
@@ -215,15 +229,15 @@ def foot_clearance(gait: dict, model: ModelParams = ModelParams()) -> float:
 
 # -- one run -------------------------------------------------------------------------------
 class MisperceivingController(Controller):
-    """A controller whose APEX events carry the ground + `error` from apex `step` on."""
+    """A controller whose APEX events carry the ground shifted by `shift` from apex `step` on."""
 
-    def __init__(self, cp, d_hip, obs0, c, step: int, error: float):
+    def __init__(self, cp, d_hip, obs0, c, step: int, shift: float):
         super().__init__(cp, d_hip, obs0, c)
-        self._step, self._error = step, error
+        self._step, self._shift = step, shift
 
     def on_apex(self, apex):
         if apex.step >= self._step:
-            apex = dataclasses.replace(apex, ground=apex.ground + self._error)
+            apex = dataclasses.replace(apex, ground=apex.ground + self._shift)
         return super().on_apex(apex)
 
 
@@ -315,20 +329,18 @@ def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, 
     nearest file; a gain schedule may interpolate and return a GainFile of its own)."""
     work = chunks(specs, files, gaits, select=select)
     t0 = time.time()
-    done, rows = 0, {}
+    done, shown, rows = 0, 0.0, {}
     total = len(specs)
 
-    last = [0.0]
-
     def report(part):
-        nonlocal done
+        nonlocal done, shown
         done += len(part)
         for r in part:
             rows[_key(r)] = r
         el = time.time() - t0
-        if done < total and el - last[0] < 10.0:
+        if done < total and el - shown < 10.0:       # a line every 10 s, and the last
             return
-        last[0] = el
+        shown = el
         ok = sum(r["recovered"] for r in rows.values())
         progress(f"[{done}/{total}] runs, {ok} recovered ({100 * ok / done:.0f} %), "
                  f"{el:.0f} s" + (f", about {el / done * (total - done):.0f} s left"
