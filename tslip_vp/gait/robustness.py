@@ -401,6 +401,15 @@ def largest_recoverable(rows: Sequence[dict], vp: str, speed: float, kind: str =
     return best
 
 
+def _percents(rows, vp, speed, values, key) -> List[str]:
+    """Recovered % of the rows of (vp, speed) at each value of key(row); '-' if none."""
+    cells = []
+    for x in values:
+        sel = [r for r in rows if r["vp"] == vp and r["speed"] == speed and key(r) == x]
+        cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
+    return cells
+
+
 def summary_markdown(rows: Sequence[dict], meta: dict) -> str:
     """The summary a reader starts from: fractions per VP type and kind, per speed, the
     largest recoverable drop, step-ups, misperception, random terrain."""
@@ -431,10 +440,7 @@ def summary_markdown(rows: Sequence[dict], meta: dict) -> str:
                   "|---|---|" + "---|" * (len(drops) + 1)]
         for vp in vps:
             for v in speeds:
-                cells = []
-                for d in drops:
-                    sel = [r for r in sub if r["vp"] == vp and r["speed"] == v and r["drop"] == d]
-                    cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
+                cells = _percents(sub, vp, v, drops, lambda r: r["drop"])
                 big = largest_recoverable(rows, vp, v, kind)
                 lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells)
                              + f" | {100 * big:.0f} cm |")
@@ -448,10 +454,7 @@ def summary_markdown(rows: Sequence[dict], meta: dict) -> str:
                   "|---|---|" + "---|" * (len(hs) + 1)]
         for vp in vps:
             for v in speeds:
-                cells = []
-                for h in hs:
-                    sel = [r for r in up if r["vp"] == vp and r["speed"] == v and -r["drop"] == h]
-                    cells.append(f"{100 * np.mean([r['recovered'] for r in sel]):.0f}" if sel else "-")
+                cells = _percents(up, vp, v, hs, lambda r: -r["drop"])
                 c = clear.get(gait_key(vp, v))
                 lines.append(f"| {vp.upper()} | {v:g} | " + " | ".join(cells)
                              + (f" | {c:.1f} cm |" if c is not None else " | - |"))
