@@ -206,6 +206,16 @@ def load_run(bag, namespace: Optional[str] = None) -> RunData:
     steps = step_results(bag, namespace) if summary_topic else []
     if not steps:
         notes.append("the bag has no StepSummary messages: no per-step table")
+    g = states["ground_height"]
+    if len(g) and np.isnan(g).all() and steps:
+        # a plant without ground sensing publishes no ground: draw the one its step table has
+        known = np.array([r.step for r in steps])
+        heights = np.array([r.ground_height for r in steps])
+        # a state of a step past the table (the last apex) keeps the last step's ground
+        j = np.clip(np.searchsorted(known, states["step"], side="right") - 1, 0, len(known) - 1)
+        states["ground_height"] = heights[j]
+        notes.append("the plant published no ground height (sim.ground_sensing false): the "
+                     "ground drawn is the one of its StepSummary messages")
     return RunData(bag, namespace, states, events, steps, commands, status,
                    _config(bag.provenance), notes)
 

@@ -6,6 +6,7 @@ engine both use this class. Readings of the paper: CONVENTIONS.md.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import deque
 from dataclasses import dataclass
@@ -62,6 +63,12 @@ class ApexLaws:
         self._prev = apex0
         self._ground_before_prev = apex0.ground
         self._theta_dot0 = apex0.theta_dot
+
+    def reference_ground(self, ground: float):
+        """The ground of step 0, for a controller that learns it only at the first
+        touch-down (ground_input 'touchdown'): the reference of the first perceived change."""
+        self._prev = dataclasses.replace(self._prev, ground=ground)
+        self._ground_before_prev = ground
 
     @property
     def slope(self) -> float:

@@ -10,9 +10,10 @@ performs, so all of them give the same floats.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Callable, Iterator, List, Optional
+from typing import Callable, Dict, Iterator, List, Optional
 
 import numpy as np
 
@@ -208,7 +209,7 @@ class Plant:
     # -- integration ------------------------------------------------------
     def observation(self) -> np.ndarray:
         K.observe(self.S, self.P, self._obs)
-        return self._obs.copy()
+        return self.blind(self._obs.copy())
 
     def tick(self, tau: float) -> List[Event]:
         """Integrate tick k -> k+1 with the hip torque held at tau (sampled mode)."""
@@ -267,10 +268,14 @@ class Plant:
             self.status, self.reason = "error", str(e)
 
     def apex_info(self) -> ApexInfo:
-        """What the apex laws get at the apex that began the current step."""
+        """What the apex laws get at the apex that began the current step (as the plant
+        reports it: without ground sensing, no ground)."""
         R = self.R
-        return apex_info_from_obs(self.A, float(R[0, R_MEAN_THETA_STEP]),
+        info = apex_info_from_obs(self.A, float(R[0, R_MEAN_THETA_STEP]),
                                   float(R[0, R_MEAN_THETA_STANCE]), float(self.Q[L.THD_TO]))
+        if not self.sim.ground_sensing:
+            info = dataclasses.replace(info, ground=math.nan)
+        return info
 
     def events(self, n: int, apex: int) -> List[Event]:
         """The Event objects of the last call's n events (apex: index of its apex or -1)."""
@@ -286,8 +291,21 @@ class Plant:
                 res = StepResult.from_row(self.R[0])
             elif etype in (L.EV_FALL, L.EV_DAMPING) and j == m - 1 and self.S[L.DONE] > 0.5:
                 res = StepResult.from_row(self.R[1])
-            out.append(Event(etype, reason, int(row[L.E_TICK]), obs, info, res))
+            out.append(Event(etype, reason, int(row[L.E_TICK]), self.blind(obs), info, res))
         return out
+
+    def touchdowns(self, n: int) -> List[np.ndarray]:
+        """The states (as reported) at the touch-downs among the last call's n events."""
+        E = self.E
+        return [self.blind(E[j, L.E_OBS:].copy()) for j in range(min(n, L.MAX_EVENTS))
+                if E[j, L.E_TYPE] == L.EV_TOUCHDOWN]
+
+    def blind(self, obs: np.ndarray) -> np.ndarray:
+        """An observation as a plant without ground sensing reports it (ground NaN)."""
+        if not self.sim.ground_sensing:
+            obs = np.array(obs, dtype=float)
+            obs[..., L.O_GROUND] = math.nan
+        return obs
 
 
 class Controller:
@@ -299,6 +317,11 @@ class Controller:
         self.cp, self.d_hip = cp, d_hip
         apex0 = apex_info_from_obs(initial_obs, float(initial_obs[L.O_TH]),
                                    float(initial_obs[L.O_TH]), float(initial_obs[L.O_THD]))
+        if cp.ground_input != "apex":
+            # no ground field is read: 'touchdown' learns the ground at the first touch-down
+            apex0 = dataclasses.replace(apex0, ground=0.0)
+        self._touchdown_ground: Dict[int, float] = {}    # step -> foot height at its touch-down
+        self._ground_known: Optional[float] = None       # the newest ground used
         self.laws = ApexLaws(cp, apex0, leg_damping)
 
     @property
@@ -310,7 +333,35 @@ class Controller:
         c = self.laws.command
         return float(sampled_hip_torque(obs, c.r_vp, c.theta_vp, c.vp_frame, self.d_hip))
 
+    @property
+    def wants_touchdowns(self) -> bool:
+        """Whether on_touchdown uses the touch-downs (the engine skips them otherwise)."""
+        return self.cp.ground_input == "touchdown"
+
+    def on_touchdown(self, obs: np.ndarray):
+        """A touch-down event (its state): with ground_input 'touchdown' the foot height
+        there is the ground of that step, which the apex after it uses (CONVENTIONS.md)."""
+        if self.cp.ground_input == "touchdown":
+            step, g = int(obs[L.O_STEP]), float(obs[L.O_FY])
+            if self._ground_known is None:
+                self.laws.reference_ground(g)          # the first touch-down: step 0's
+                self._ground_known = g
+            self._touchdown_ground[step] = g
+
     def on_apex(self, apex: ApexInfo) -> Command:
+        gi = self.cp.ground_input
+        if gi == "touchdown":
+            # the ground of the step that just ended (or the last one known); by step, so a
+            # touch-down of this new step (realtime: a late command) does not count yet
+            known = [k for k in self._touchdown_ground if k < apex.step]
+            if known:
+                self._ground_known = self._touchdown_ground[max(known)]
+                for k in known:
+                    del self._touchdown_ground[k]
+            g = self._ground_known
+            apex = dataclasses.replace(apex, ground=0.0 if g is None else g)
+        elif gi == "none":
+            apex = dataclasses.replace(apex, ground=0.0)
         return self.laws.on_apex(apex)
 
 
@@ -360,6 +411,9 @@ class Member:
         p._account(I[L.I_NEV], apex, terminal)
         if code == L.RUN_TORQUE:
             p._torque_refused()
+        if self.controller.wants_touchdowns:           # before the apex laws of this call's apex
+            for obs in p.touchdowns(I[L.I_NEV]):
+                self.controller.on_touchdown(obs)
         return apex, terminal, code
 
     def command_next(self):
@@ -435,7 +489,7 @@ class Engine:
             apex, terminal, code = m.after_call()
             n_rec = int(plant._I[L.I_NREC])
             if n_rec and self.on_ticks is not None:
-                self.on_ticks(self._rec[:n_rec].copy())
+                self.on_ticks(plant.blind(self._rec[:n_rec].copy()))
             if self.on_event is not None:
                 for ev in plant.events(int(plant._I[L.I_NEV]), apex):
                     self.on_event(ev)

@@ -73,9 +73,15 @@ class SimParams:
     theta_max: float = math.radians(150.0)   # fall: trunk pitch above this [rad]
     t_step_max: float = 5.0          # fall: a step longer than this [s]
     tau_max: float = 5000.0          # hip torque limit [N m]; a larger command is refused
+    # the plant reports the ground height (State.ground_height, the APEX event's ground);
+    # false: NaN there, a robot that does not perceive the terrain (CONVENTIONS.md)
+    ground_sensing: bool = True
 
     def __post_init__(self):
         _check("mode", self.mode, choices={"sampled", "continuous"})
+        if not isinstance(self.ground_sensing, bool):
+            raise ParameterError(f"parameter 'ground_sensing' = {self.ground_sensing!r} is not "
+                                 "true or false")
         for n in ("control_rate", "h_max", "h_cont", "y_max", "t_step_max", "tau_max"):
             _check(n, getattr(self, n), positive=True)
         _check("y_min", self.y_min, nonneg=True)
@@ -169,6 +175,11 @@ class ControllerParams:
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
     theta_bar_window: str = "step"      # k_theta_bar mean over: 'step' (apex-apex) | 'stance'
     theta_vp_window: str = "stance"     # VP-angle law mean over: 'stance' | 'step'
+    # where the controller's ground comes from (CONVENTIONS.md, "Unperceived drops"):
+    # 'apex' the APEX event's ground (perceived before the step), 'touchdown' the foot
+    # height at the last touch-down (no ground field read; a drop is seen one step late),
+    # 'none' no ground at all (the laws on the body state alone)
+    ground_input: str = "apex"
 
     def __post_init__(self):
         _check("vp_type", self.vp_type, choices={"vp_a", "vp_b"})
@@ -187,6 +198,7 @@ class ControllerParams:
         _check("r_vp_law", self.r_vp_law, choices={"magnitude", "literal"})
         _check("theta_bar_window", self.theta_bar_window, choices={"step", "stance"})
         _check("theta_vp_window", self.theta_vp_window, choices={"step", "stance"})
+        _check("ground_input", self.ground_input, choices={"apex", "touchdown", "none"})
 
     @property
     def frame(self) -> int:

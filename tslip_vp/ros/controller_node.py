@@ -66,7 +66,7 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
-from .convert import contact_to_apex
+from .convert import contact_to_apex, state_to_obs
 from .filters import RUN, U64_MAX, set_filter
 from .wire import HipWire, StateWire, TouchdownWire
 
@@ -241,9 +241,15 @@ class ControllerNode(Node):
         return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
 
     def _on_contact(self, msg: ContactEvent, info=None):
-        if msg.type == ContactEvent.APEX and not self.finished and msg.run_id == self.run_id:
+        if self.finished or msg.run_id != self.run_id:
+            return
+        if msg.type == ContactEvent.APEX:
             self.apex[msg.step] = contact_to_apex(msg)
             self._drain()
+        elif msg.type == ContactEvent.TOUCHDOWN and self.ctrl is not None:
+            # the touch-down's state (kinematics: the foot where it met the ground), for a
+            # controller without a ground input (ground_input 'touchdown')
+            self.ctrl.on_touchdown(state_to_obs(msg.state))
 
     def _drain(self):
         q = self.queue
