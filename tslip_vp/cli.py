@@ -247,6 +247,106 @@ def _add_robustness_command(sub):
     p.set_defaults(func=_cmd_robustness)
 
 
+def _cmd_schedule(args) -> int:
+    """The gain schedule (tslip_vp/gait/schedule.py): tune, validate, write a scenario."""
+    import time
+    from pathlib import Path
+    from .gait import schedule as S
+    t0 = time.time()
+    say = lambda m: print(m, flush=True)
+    try:
+        if args.action == "tune":
+            from .gait import schedule_tune as T
+            sched = T.tune(vps=tuple(args.vp), speeds=args.speeds or T.SPEEDS, seed=args.seed,
+                           generations=args.generations, popsize=args.popsize,
+                           workers=args.workers, scheduler=args.scheduler,
+                           out=Path(args.schedule), runs_dir=Path(args.runs), progress=say)
+            for row in sched.tuning["per_speed"]:
+                say(f"  {row['vp']} {row['speed']:g} m/s: {row['recovered']}/{row['n']} training "
+                    f"terrains recovered, {row['fell']} fell, cost {row['start_cost']:.1f} -> "
+                    f"{row['cost']:.1f} in {row['generations']} generations, {row['wall_s']:.0f} s")
+            say(f"written {args.schedule}; {time.time() - t0:.0f} s")
+            return 0
+        if args.action == "validate":
+            import json
+            from .gait import schedule_tune as T
+            from .gait.cases import HOLD_FOR, RECOVER_WITHIN
+            rows = T.validate(args.schedule, vps=tuple(args.vp), workers=args.workers,
+                              scheduler=args.scheduler, progress=say)
+            out = Path(args.out)
+            out.mkdir(parents=True, exist_ok=True)
+            from .gait.robustness import _shown
+            meta = {"schedule": _shown(args.schedule), "wall_s": time.time() - t0,
+                    "workers": args.scheduler or f"{args.workers or __import__('os').cpu_count()}"
+                    " local processes", "hold": HOLD_FOR, "recover_within": RECOVER_WITHIN}
+            (out / "validation.json").write_text(json.dumps({"meta": meta, "rows": rows},
+                                                            indent=1) + "\n")
+            md = T.validation_markdown(rows, meta)
+            (out / "validation.md").write_text(md)
+            print(md)
+            say(f"written {out / 'validation.md'} (and .json); {time.time() - t0:.0f} s")
+            return 0
+        # scenario
+        from .config import write_scenario
+        from .core.terrain import Terrain
+        from .gait.cases import HOLD_FOR, RECOVER_WITHIN
+        if args.downhill is not None:
+            terrain = Terrain(kind="downhill", drop_per_step=-args.downhill / 100.0,
+                              i_start=args.step)
+        elif args.drop:
+            terrain = Terrain(kind="step_down", step_height=-args.drop / 100.0, i_sd=args.step)
+        else:
+            terrain = Terrain()
+        n = args.steps or args.step + RECOVER_WITHIN + HOLD_FOR
+        sc = S.scenario(args.vp[0], args.speed, terrain, n, S.load_schedule(args.schedule))
+        path = write_scenario(sc, args.write, header=(
+            f"# {args.vp[0].upper()} at {args.speed:g} m/s, {terrain.kind}; gains: the schedule "
+            f"{args.schedule} at {args.speed:g} m/s (written by ./tslip-vp schedule scenario)\n"))
+        say(f"written {path}: ./tslip-vp simulate {path}  (over DDS: ./tslip-vp run {path})")
+        return 0
+    except S.ScheduleError as e:
+        print(f"tslip-vp schedule: {e}", file=sys.stderr)
+        return 2
+
+
+def _add_schedule_command(sub):
+    # nothing heavy is imported here: every command builds this parser
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    p = sub.add_parser("schedule", help="the gain schedule: tune it over terrain distributions, "
+                       "validate it on held-out terrains, write a scenario for any speed")
+    act = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    for name, text in (("tune", "tune config/schedule.yaml (CMA-ES per VP type and speed over "
+                        "random drops, double drops, downhill; resumes from runs/schedule/)"),
+                       ("validate", "the schedule on its training terrains and on held-out ones "
+                        "-> results/schedule/validation.md"),
+                       ("scenario", "write a scenario at any speed in the schedule's range")):
+        q = act.add_parser(name, help=text)
+        q.add_argument("--schedule", default=str(root / "config" / "schedule.yaml"),
+                       help="the schedule file (default config/schedule.yaml)")
+        q.add_argument("--vp", nargs="+", choices=["vp_a", "vp_b"], default=["vp_a", "vp_b"])
+        if name != "scenario":
+            q.add_argument("--workers", type=int, help="local processes (default: one per core)")
+            q.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
+    q = act.choices["tune"]
+    q.add_argument("--speeds", type=_numbers(float), help="m/s (default 2,3,4,5)")
+    q.add_argument("--seed", type=int, default=1)
+    q.add_argument("--generations", type=int, default=40)
+    q.add_argument("--popsize", type=int, default=12)
+    q.add_argument("--runs", default=str(root / "runs" / "schedule"),
+                   help="checkpoints and finished speeds (default runs/schedule; delete to start over)")
+    act.choices["validate"].add_argument("--out", default="results/schedule",
+                                         help="output folder (default results/schedule)")
+    q = act.choices["scenario"]
+    q.add_argument("--speed", type=float, required=True, help="m/s")
+    q.add_argument("--drop", type=float, help="a single drop of this many cm at --step")
+    q.add_argument("--downhill", type=float, help="cm per step from --step on")
+    q.add_argument("--step", type=int, default=3, help="apex of the (first) drop (default 3)")
+    q.add_argument("--steps", type=int, help="n_steps (default: the drop's step + 550)")
+    q.add_argument("--write", required=True, metavar="FILE")
+    p.set_defaults(func=_cmd_schedule)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="tslip-vp",
                                      description="TSLIP + virtual point running biped simulation.")
@@ -293,6 +393,7 @@ def main(argv=None) -> int:
     p.set_defaults(func=_cmd_reproduce)
 
     _add_robustness_command(sub)
+    _add_schedule_command(sub)
 
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:

@@ -40,11 +40,13 @@ def gait_key(vp_type: str, speed: float, drop: float = 0.0) -> str:
     return f"{vp_type}_{speed:.1f}" + (f"_dh{abs(drop) * 100:.0f}" if drop else "")
 
 
-def level_gait(vp_type: str, speed: float, sim: SimParams) -> Tuple[Gait, dict]:
+def level_gait(vp_type: str, speed: float, sim: SimParams, guess=None) -> Tuple[Gait, dict]:
+    """The level gait at `speed`; guess: the solver's start (find_gait), e.g. from the
+    gaits at the neighbouring speeds."""
     cond = dict(duty_factor=level_duty_factor(vp_type, speed),
                 damping_fraction=LEVEL_DAMPING_FRACTION)
     g = find_gait(ModelParams(), dataclasses.replace(sim, mode="continuous"), speed, vp_type,
-                  R_VP[vp_type], tol=1e-8, **cond)
+                  R_VP[vp_type], tol=1e-8, guess=guess, **cond)
     return polished(g, sim, tol=SAMPLED_TOL, **cond), cond
 
 

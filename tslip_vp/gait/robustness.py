@@ -41,6 +41,7 @@ from ..core.terrain import Terrain
 from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
 from .parallel import run_tasks
+from .schedule import SCHEDULE_FILE, Schedule, gait_at, is_schedule_file, load_schedule
 from .tuner import CASES_DIR
 
 KINDS = ("single", "double", "step_up", "misperceived", "random")
@@ -171,11 +172,14 @@ class GainFile:
     controller: ControllerParams
 
 
-def load_gain_files(where=CASES_DIR) -> List[GainFile]:
-    """Gain files: one scenario file or a folder of them. Downhill files are left out
-    (their gains are for a ground that drops at every step)."""
+def load_gain_files(where=CASES_DIR):
+    """Gain files: one scenario file or a folder of them (downhill files are left out:
+    their gains are for a ground that drops at every step), or a gain schedule
+    (schedule.py: one set per VP type and speed, interpolated between speeds)."""
     from ..config import load_scenario
     where = Path(where)
+    if is_schedule_file(where):
+        return load_schedule(where)
     paths = sorted(where.glob("*.yaml")) if where.is_dir() else [where]
     out = []
     for p in paths:
@@ -187,6 +191,16 @@ def load_gain_files(where=CASES_DIR) -> List[GainFile]:
     if not out:
         raise FileNotFoundError(f"no gain files (non-downhill scenario files) in {str(where)!r}")
     return out
+
+
+def schedule_gains(schedule: Schedule, vp: str, speed: float, height: float) -> GainFile:
+    """The schedule's gains at the run's speed (interpolated), whatever the drop."""
+    return GainFile(f"schedule {vp} {speed:g} m/s", vp, speed, None, schedule.gains(vp, speed))
+
+
+def selector(files):
+    """How a run's gains are picked from `files`: by the schedule, or the nearest file."""
+    return schedule_gains if isinstance(files, Schedule) else nearest_gains
 
 
 def nearest_gains(files: Sequence[GainFile], vp: str, speed: float, height: float) -> GainFile:
@@ -203,20 +217,13 @@ def nearest_gains(files: Sequence[GainFile], vp: str, speed: float, height: floa
 # -- gaits ---------------------------------------------------------------------------------
 def gaits_for(vps: Iterable[str], speeds: Iterable[float], lib: Optional[dict] = None,
               progress=print) -> Dict[str, dict]:
-    """Level gait records for every (VP, speed): the library's, or solved now."""
+    """Level gait records for every (VP, speed): the library's, or solved now (seeded from
+    the library's gaits at the neighbouring speeds, schedule.gait_at)."""
     lib = load_library(GAITS_FILE) if lib is None else lib
     out = {}
     for vp in vps:
         for v in speeds:
-            key = gait_key(vp, v)
-            if key in lib:
-                out[key] = lib[key]
-                continue
-            t0 = time.time()
-            g, cond = level_gait(vp, v, SimParams())
-            out[key] = gait_record(g, cond)
-            progress(f"solved the level gait {key}: c = {g.model.c:.0f}, duty "
-                     f"{g.duty_factor:.3f}, residual {g.residual:.1e} ({time.time() - t0:.1f} s)")
+            out[gait_key(vp, v)] = gait_at(vp, v, lib, progress=progress)
     return out
 
 
@@ -497,7 +504,7 @@ TABLE, SUMMARY, META, GAITS = "robustness.csv", "robustness.md", "robustness.jso
 
 def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional[int] = None,
               scheduler: Optional[str] = None, progress=print,
-              select=nearest_gains) -> Tuple[List[dict], dict]:
+              select=None) -> Tuple[List[dict], dict]:
     """Run the grid; write the table, the summary, the gaits and what was run (provenance)
     to `out`; return (rows, meta). The figures are analysis/robustness_figures.py's."""
     import json
@@ -508,6 +515,7 @@ def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
     files = load_gain_files(gains)
+    select = select or selector(files)
     gaits = gaits_for(grid.vps, grid.speeds, progress=progress)
     save_library(gaits, out / GAITS, header="# level gaits the robustness runs start from "
                  "(config/gaits.yaml's, or solved by ./tslip-vp robustness)\n")
@@ -537,7 +545,7 @@ def _shown(path) -> str:
     return str(p.relative_to(ROOT)) if p.is_relative_to(ROOT) else str(p)
 
 
-def row_scenario(out: Path, index: int, select=nearest_gains) -> Tuple[Scenario, dict]:
+def row_scenario(out: Path, index: int, select=None) -> Tuple[Scenario, dict]:
     """The scenario of row `index` of a benchmark's table in `out` (a misperceived row's
     scenario is its true terrain: simulate perceives it exactly)."""
     import json
@@ -551,7 +559,8 @@ def row_scenario(out: Path, index: int, select=nearest_gains) -> Tuple[Scenario,
     meta = json.loads((out / META).read_text())
     gaits = yaml.safe_load((out / GAITS).read_text())
     spec = spec_of(row)
-    gains = select(load_gain_files(ROOT / meta["gains"]), spec.vp, spec.speed, spec.gain_height)
+    files = load_gain_files(ROOT / meta["gains"])
+    gains = (select or selector(files))(files, spec.vp, spec.speed, spec.gain_height)
     if gains.name != row["gains"]:
         raise KeyError(f"row {index} ran with gains {row['gains']!r}; {meta['gains']} now gives "
                        f"{gains.name!r}")

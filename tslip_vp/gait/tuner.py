@@ -95,67 +95,20 @@ class CaseTuner:
         g = self.gains(u)
         return evaluate(self.case, self.lib, g, rho=self.rho(g), sim=self.sim).cost
 
-    def new_optimiser(self):
-        """CMA-ES drawing from its own RandomState(seed): the same samples as cma's `seed`
-        option (which seeds numpy's global generator), but nothing else in the process
-        (an objective, a library) can shift them, so a replay gives the same populations."""
-        import cma
-        rng = np.random.RandomState(self.seed)
-        return cma.CMAEvolutionStrategy(self.x0, SIGMA0, {
-            "randn": rng.randn, "popsize": self.popsize, "verbose": -9})
-
     def header(self) -> dict:
         """What a checkpoint must have been written for: the same search, the same start."""
-        return {"format": CHECKPOINT_FORMAT, "case": self.case.name, "names": self.names,
-                "seed": self.seed, "popsize": self.popsize, "sigma0": SIGMA0,
-                "x0": [float(v) for v in self.x0]}
+        return search_header({"case": self.case.name, "names": self.names}, self.x0,
+                             self.seed, self.popsize)
 
     def run(self, checkpoint: Optional[Path] = None) -> dict:
         """Tune for up to `generations` generations (fewer if CMA-ES stops or the case is
-        recovered and no longer improving), writing `checkpoint` after every generation.
-
-        Resuming replays the checkpoint's generations through a fresh optimiser (their
-        populations must come out exactly as recorded; their costs are not recomputed),
-        so a resumed run continues as if it had never stopped, to the number of
-        generations asked for now.
-        """
-        es = self.new_optimiser()
-        done: List[dict] = []                  # per generation: population "x", costs "f"
-        best, history = (float("inf"), [float(v) for v in self.x0]), []
-        if checkpoint is not None:
-            old = Path(checkpoint).with_suffix(".pkl")
-            if old.exists() and old != Path(checkpoint):
-                self.log(f"{self.case.name}: ignoring {old} (a pickle checkpoint of an older "
-                         "version: pickle can run code, it is never loaded)")
-            if Path(checkpoint).exists():
-                done = read_checkpoint(Path(checkpoint), self.header())
-                self.log(f"{self.case.name}: resuming after generation {len(done)}")
-        replay = done[:self.generations]
-        t0 = time.time()
-        gen = 0
-        while gen < self.generations and not es.stop() and not converged(best, history):
-            pop = es.ask()
-            if gen < len(replay):
-                if not np.array_equal(np.asarray(pop), np.asarray(replay[gen]["x"])):
-                    raise CheckpointError(
-                        f"{checkpoint}: generation {gen + 1} does not replay as recorded (written "
-                        "by another version of cma or numpy?); delete it to start this case over.")
-                costs = list(replay[gen]["f"])
-            else:
-                costs = [float(self.objective(u)) for u in pop]
-            es.tell(pop, costs)
-            j = int(np.argmin(costs))
-            if costs[j] < best[0]:
-                best = (float(costs[j]), [float(v) for v in pop[j]])
-            history.append(float(min(costs)))
-            gen += 1
-            if gen <= len(replay):
-                continue
-            done.append({"x": [[float(v) for v in u] for u in pop], "f": costs})
-            if checkpoint is not None:
-                write_checkpoint(Path(checkpoint), dict(self.header(), generations=done))
-            self.log(f"{self.case.name}: gen {gen:3d}  best {best[0]:10.3f}  "
-                     f"this gen {min(costs):10.3f}  ({time.time() - t0:6.1f} s)")
+        recovered and no longer improving), writing `checkpoint` after every generation
+        (cma_search: a resumed run continues as if it had never stopped)."""
+        header = {"case": self.case.name, "names": self.names}
+        best, history, gen = cma_search(
+            lambda pop: [float(self.objective(u)) for u in pop], self.x0, self.seed,
+            self.popsize, self.generations, header, checkpoint, log=self.log,
+            label=self.case.name)
         best_g = self.gains(best[1])
         out = evaluate(self.case, self.lib, best_g, rho=self.rho(best_g), sim=self.sim, full=True)
         return {"case": self.case.name, "gains": best_g, "cost": out.cost,
@@ -163,6 +116,79 @@ class CaseTuner:
                 "recovered": out.recovered, "steps_to_recover": out.steps_to_recover,
                 "status": out.status, "rho": self.rho(best_g), "generations": gen,
                 "evaluations": gen * self.popsize, "history": history, "seed": self.seed}
+
+
+def new_optimiser(x0, seed: int, popsize: int):
+    """CMA-ES drawing from its own RandomState(seed): the same samples as cma's `seed`
+    option (which seeds numpy's global generator), but nothing else in the process
+    (an objective, a library) can shift them, so a replay gives the same populations."""
+    import cma
+    rng = np.random.RandomState(seed)
+    return cma.CMAEvolutionStrategy(x0, SIGMA0, {"randn": rng.randn, "popsize": popsize,
+                                                 "verbose": -9})
+
+
+def search_header(what: dict, x0, seed: int, popsize: int) -> dict:
+    """A checkpoint's header: what is searched (`what`), from where, with which draws."""
+    return dict({"format": CHECKPOINT_FORMAT}, **what, seed=seed, popsize=popsize,
+                sigma0=SIGMA0, x0=[float(v) for v in np.asarray(x0, dtype=float)])
+
+
+def cma_search(costs, x0, seed: int, popsize: int, generations: int, header: dict,
+               checkpoint: Optional[Path] = None, log=print, label: str = "",
+               converged=None):
+    """CMA-ES from x0 (search units) for up to `generations` generations of `popsize`;
+    costs(population) -> one cost per member. Returns ((best cost, best x), the best cost
+    of each generation, generations run). Stops early when CMA-ES stops or
+    converged(best, history) holds (default: `converged` below).
+
+    `checkpoint` is written after every generation: the search's header and every
+    generation's population and costs, JSON data. Resuming replays those generations
+    through a fresh optimiser (their populations must come out exactly as recorded;
+    their costs are not recomputed), so a resumed run continues as if it had never
+    stopped, to the number of generations asked for now.
+    """
+    converged = globals()["converged"] if converged is None else converged
+    x0 = np.asarray(x0, dtype=float)
+    header = search_header(header, x0, seed, popsize)
+    es = new_optimiser(x0, seed, popsize)
+    done: List[dict] = []                  # per generation: population "x", costs "f"
+    best, history = (float("inf"), [float(v) for v in x0]), []
+    if checkpoint is not None:
+        old = Path(checkpoint).with_suffix(".pkl")
+        if old.exists() and old != Path(checkpoint):
+            log(f"{label}: ignoring {old} (a pickle checkpoint of an older version: pickle "
+                "can run code, it is never loaded)")
+        if Path(checkpoint).exists():
+            done = read_checkpoint(Path(checkpoint), header)
+            log(f"{label}: resuming after generation {len(done)}")
+    replay = done[:generations]
+    t0 = time.time()
+    gen = 0
+    while gen < generations and not es.stop() and not converged(best, history):
+        pop = es.ask()
+        if gen < len(replay):
+            if not np.array_equal(np.asarray(pop), np.asarray(replay[gen]["x"])):
+                raise CheckpointError(
+                    f"{checkpoint}: generation {gen + 1} does not replay as recorded (written "
+                    "by another version of cma or numpy?); delete it to start this search over.")
+            cs = list(replay[gen]["f"])
+        else:
+            cs = [float(c) for c in costs(pop)]
+        es.tell(pop, cs)
+        j = int(np.argmin(cs))
+        if cs[j] < best[0]:
+            best = (float(cs[j]), [float(v) for v in pop[j]])
+        history.append(float(min(cs)))
+        gen += 1
+        if gen <= len(replay):
+            continue
+        done.append({"x": [[float(v) for v in u] for u in pop], "f": cs})
+        if checkpoint is not None:
+            write_checkpoint(Path(checkpoint), dict(header, generations=done))
+        log(f"{label}: gen {gen:3d}  best {best[0]:10.3f}  this gen {min(cs):10.3f}  "
+            f"({time.time() - t0:6.1f} s)")
+    return best, history, gen
 
 
 def converged(best, history) -> bool:

@@ -1,0 +1,120 @@
+"""The gain schedule's machinery (tslip_vp.gait.schedule): interpolation between the
+tabulated speeds, the file's checks, the gait solved between speeds."""
+import math
+
+import pytest
+import yaml
+
+from tslip_vp.gait import schedule as S
+from tslip_vp.gait.library import load_library
+
+
+def _set(speed, k):
+    """A gain set whose every value is a known function of k."""
+    return S.GainSet(speed, {g: 0.01 * (j + 1) * k for j, g in enumerate(S.LAW_GAINS)},
+                     {f: (0.1 * k * (j + 1), -0.02 * k, 0.003 * k) for j, f in enumerate(S.FUNCTIONS)})
+
+
+def _schedule():
+    return S.Schedule({"vp_b": (_set(2.0, 1.0), _set(3.0, 3.0), _set(5.0, 4.0)),
+                       "vp_a": (_set(2.0, 2.0), _set(5.0, 1.0))},
+                      {"vp_b": 5, "vp_a": 3})
+
+
+def test_tabulated_speeds_give_their_set_and_between_them_the_linear_mix():
+    s = _schedule()
+    assert s.gain_set("vp_b", 3.0) == _set(3.0, 3.0)
+    # every gain and coefficient is linear in k, so the mix at 2.5 is the set of k = 2
+    mid = s.gain_set("vp_b", 2.5)
+    want = _set(2.5, 2.0)
+    assert mid.gains == pytest.approx(want.gains, rel=1e-12)
+    for f in S.FUNCTIONS:
+        assert mid.functions[f] == pytest.approx(want.functions[f], rel=1e-12)
+    assert s.gain_set("vp_b", 4.0).gains == pytest.approx(_set(4.0, 3.5).gains, rel=1e-12)
+    cp = s.gains("vp_a", 2.0)
+    assert cp.vp_type == "vp_a" and cp.slope_window == 3 and cp.k_y == _set(2.0, 2.0).gains["k_y"]
+
+
+@pytest.mark.parametrize("speed", [1.9, 5.01, math.nan, math.inf])
+def test_speeds_outside_the_schedule_are_refused(speed):
+    with pytest.raises(S.ScheduleError, match="covers vp_b at 2-5 m/s"):
+        _schedule().gain_set("vp_b", speed)
+
+
+def test_file_round_trip_is_exact(tmp_path):
+    s = _schedule()
+    path = S.save_schedule(s, tmp_path / "s.yaml", header="# test\n")
+    back = S.load_schedule(path)
+    assert back.sets == s.sets and back.slope_window == s.slope_window
+    assert S.is_schedule_file(path) and not S.is_schedule_file(tmp_path / "none.yaml")
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda d: d.pop("format"), "is not a gain schedule"),
+    (lambda d: d["vp_b"]["gains"][0].pop("k_y"), "missing k_y"),
+    (lambda d: d["vp_b"]["gains"][0].update(k_ky=1.0), "unknown gain 'k_ky'"),
+    (lambda d: d["vp_b"]["gains"][1].update(k_xdot=float("nan")), "k_xdot"),
+    (lambda d: d["vp_b"]["gains"][1].update(r_vp_offset=[1.0, 2.0]), "r_vp_offset"),
+    (lambda d: d["vp_b"]["gains"][2].update(speed=2.5), "must be one or more, increasing"),
+    (lambda d: d["vp_b"].update(slope_window=0), "slope_window"),
+    (lambda d: (d.pop("vp_a"), d.pop("vp_b")), "holds no gains"),
+])
+def test_a_bad_file_is_refused_by_name(tmp_path, edit, words):
+    path = S.save_schedule(_schedule(), tmp_path / "s.yaml")
+    doc = yaml.safe_load(path.read_text())
+    edit(doc)
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(S.ScheduleError, match=words):
+        S.load_schedule(path)
+
+
+def test_the_gait_between_tabulated_speeds_is_solved_from_its_neighbours():
+    lib = load_library()
+    assert S.gait_at("vp_b", 3.0, lib) is lib["vp_b_3.0"]
+    g = S.gait_at("vp_b", 3.5, lib)
+    lo, hi = lib["vp_b_3.0"], lib["vp_b_4.0"]
+    # periodic (the library's sampled tolerance), at its speed, between its neighbours
+    assert g["speed"] == 3.5 and g["initial"]["x_dot"] == 3.5 and g["residual"] < 1e-3
+    for k in ("theta_td", "c"):
+        assert min(lo[k], hi[k]) < g[k] < max(lo[k], hi[k])
+    guess = S.neighbour_guess(lib, "vp_b", 3.5)
+    assert guess[3] == pytest.approx(0.5 * (lo["theta_td"] + hi["theta_td"]))
+
+
+def test_the_held_out_draw_shares_no_terrain_with_the_training_draw():
+    from tslip_vp.gait.distribution import Distribution
+    d = Distribution()
+    train = d.sample(1, "vp_b", "train 3")
+    held = d.sample(1001, "vp_b", "held-out 3")
+    assert train == d.sample(1, "vp_b", "train 3")            # seeded: the same draw again
+    assert len(train) == len(held) == 20 and not set(train) & set(held)
+    assert not {s.drops[0] for s in train} & {s.drops[0] for s in held}
+    # stratified: each of the 12 bins of 0-45 cm holds one single drop of each draw
+    for draw in (train, held):
+        singles = sorted(s.drops[0] for s in draw if s.kind == "single")
+        assert [int(h / (0.45 / 12)) for h in singles] == list(range(12))
+    assert all(s.kind != "downhill" for s in d.sample(1, "vp_a", "train 3"))
+
+
+def test_validation_draws_the_training_terrains_from_the_schedules_provenance(tmp_path):
+    import dataclasses
+    from tslip_vp.gait import schedule_tune as T
+    from tslip_vp.gait.distribution import Distribution
+    d = Distribution(counts=(("single", 3), ("double", 1), ("downhill", 0)))
+    s = dataclasses.replace(_schedule(), tuning={"distribution": dataclasses.asdict(d), "seed": 7})
+    back = S.load_schedule(S.save_schedule(s, tmp_path / "s.yaml"))
+    assert T.distribution_of(back.tuning) == d
+    assert T.distribution_of({}) == Distribution()
+
+
+def test_runs_spread_over_the_pool_score_as_run_in_one_process():
+    from tslip_vp.gait import schedule_tune as T
+    from tslip_vp.gait.distribution import Sample
+    lib = load_library()
+    starts = T.case_starts("vp_b", 5.0)
+    samples = [Sample("single", 2, (0.2,)), Sample("double", 1, (0.1, 0.3), gap=10)]
+    one = T.evaluate_sets(starts[:2], "vp_b", lib["vp_b_5.0"], samples, 5, hold=5)
+    two = T.evaluate_sets(starts[:2], "vp_b", lib["vp_b_5.0"], samples, 5, hold=5, workers=2)
+    assert [r["cost"] for r in one] == [r["cost"] for r in two]
+    assert [[s.steps_to_recover for s in r["scores"]] for r in one] == \
+        [[s.steps_to_recover for s in r["scores"]] for r in two]
