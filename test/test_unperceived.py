@@ -81,3 +81,20 @@ def test_touchdown_input_perceives_a_drop_one_step_late_and_none_never():
     assert {k: v for k, v in late.items() if abs(v) > 1e-12} == {
         I_DROP + 1: pytest.approx(-DROP, abs=1e-12)}
     assert set(never.values()) == {0.0}
+
+
+def test_the_robustness_benchmark_runs_unperceived_drops_on_a_blind_plant():
+    from tslip_vp.gait import robustness as R
+    from tslip_vp.gait.library import gait_key, load_library
+    with pytest.raises(ValueError, match="ground_input"):
+        R.Grid(ground_input="foot")
+    with pytest.raises(ValueError, match="misperceived"):
+        R.Grid(ground_input="touchdown")
+    g = R.nearest_gains(R.load_gain_files(), "vp_b", 5.0, 0.2)
+    gait = load_library()[gait_key("vp_b", 5.0)]
+    spec = R.Spec("vp_b", 5.0, "single", 0.2, 3)
+    seen = R.scenario_of(spec, gait, g.controller)
+    blind = R.scenario_of(spec, gait, g.controller, "touchdown")
+    assert (seen.sim.ground_sensing, seen.controller.ground_input) == (True, "apex")
+    assert (blind.sim.ground_sensing, blind.controller.ground_input) == (False, "touchdown")
+    assert dataclasses.replace(blind.controller, ground_input="apex") == seen.controller

@@ -196,7 +196,8 @@ def _cmd_robustness(args) -> int:
     over = {"vps": args.vp and tuple(args.vp), "speeds": args.speeds, "drops": cm(args.drops),
             "steps": args.steps, "double_steps": args.double_steps, "gaps": args.gaps,
             "step_ups": cm(args.step_ups), "errors": cm(args.errors), "aux_steps": args.aux_steps,
-            "seeds": args.seeds, "kinds": args.kinds and tuple(args.kinds)}
+            "seeds": args.seeds, "kinds": args.kinds and tuple(args.kinds),
+            "ground_input": args.ground_input}
     try:
         grid = dataclasses.replace(grid, **{k: v for k, v in over.items() if v is not None})
     except ValueError as e:
@@ -205,7 +206,7 @@ def _cmd_robustness(args) -> int:
     try:
         rows, meta = R.benchmark(out, grid, gains=args.gains or R.CASES_DIR, workers=args.workers,
                                  scheduler=args.scheduler, progress=lambda m: print(m, flush=True))
-    except (FileNotFoundError, KeyError) as e:
+    except (FileNotFoundError, KeyError, R.ScheduleError) as e:
         print(f"tslip-vp robustness: {e}", file=sys.stderr)
         return 2
     if not args.no_figures:
@@ -223,7 +224,8 @@ def _add_robustness_command(sub):
                        "drops, step-ups, misperceived drops, random terrain -> table + figures")
     p.add_argument("--out", default="results/robustness", help="output folder (default results/robustness)")
     p.add_argument("--gains", help="gain files: a scenario file or a folder of them, the nearest "
-                   "by speed then drop height is used (default config/cases)")
+                   "by speed then drop height is used (default config/cases); or a gain "
+                   "schedule file (its gains at each run's speed)")
     p.add_argument("--quick", action="store_true", help="a small grid (a few hundred runs)")
     p.add_argument("--vp", nargs="+", choices=["vp_a", "vp_b"])
     p.add_argument("--kinds", nargs="+", metavar="KIND",
@@ -237,6 +239,10 @@ def _add_robustness_command(sub):
     p.add_argument("--errors", type=_numbers(int), help="cm, perceived minus true drop, e.g. -5,-2,2,5")
     p.add_argument("--aux-steps", type=_numbers(int), help="apex of step-ups and misperceived drops")
     p.add_argument("--seeds", type=int, help="random terrain sequences per VP type and speed")
+    p.add_argument("--ground-input", choices=["apex", "touchdown", "none"],
+                   help="the controller's ground: apex (perceived, default), touchdown (the "
+                   "foot height at touch-down, a drop seen one step late) or none; the last "
+                   "two run a plant that reports no ground (unperceived drops)")
     p.add_argument("--workers", type=int, help="local processes (default: one per core)")
     p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     p.add_argument("--no-figures", action="store_true")
@@ -257,8 +263,17 @@ def _cmd_schedule(args) -> int:
     try:
         if args.action == "tune":
             from .gait import schedule_tune as T
+            from .gait.distribution import Distribution
+            dist = Distribution()
+            if args.terrains:
+                if len(args.terrains) != 3 or min(args.terrains) < 0:
+                    print("tslip-vp schedule: --terrains takes three counts >= 0 (single, "
+                          "double, downhill)", file=sys.stderr)
+                    return 2
+                dist = Distribution(counts=tuple(zip(("single", "double", "downhill"),
+                                                     args.terrains)))
             sched = T.tune(vps=tuple(args.vp), speeds=args.speeds or T.SPEEDS, seed=args.seed,
-                           generations=args.generations, popsize=args.popsize,
+                           generations=args.generations, popsize=args.popsize, dist=dist,
                            workers=args.workers, scheduler=args.scheduler,
                            out=Path(args.schedule), runs_dir=Path(args.runs), progress=say)
             for row in sched.tuning["per_speed"]:
@@ -333,6 +348,9 @@ def _add_schedule_command(sub):
     q.add_argument("--seed", type=int, default=1)
     q.add_argument("--generations", type=int, default=40)
     q.add_argument("--popsize", type=int, default=12)
+    q.add_argument("--terrains", type=_numbers(int), metavar="S,D,H",
+                   help="training terrains per speed: single drops, double drops, downhill "
+                   "runs (default 12,4,4; VP_A draws no downhill)")
     q.add_argument("--runs", default=str(root / "runs" / "schedule"),
                    help="checkpoints and finished speeds (default runs/schedule; delete to start over)")
     act.choices["validate"].add_argument("--out", default="results/schedule",

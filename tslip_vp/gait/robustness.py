@@ -41,10 +41,12 @@ from ..core.terrain import Terrain
 from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
 from .parallel import run_tasks
-from .schedule import SCHEDULE_FILE, Schedule, gait_at, is_schedule_file, load_schedule
+from .schedule import (SCHEDULE_FILE, Schedule, ScheduleError, gait_at, is_schedule_file,
+                       load_schedule)
 from .tuner import CASES_DIR
 
 KINDS = ("single", "double", "step_up", "misperceived", "random")
+GROUND_INPUTS = ("apex", "touchdown", "none")
 RANDOM_STEPS = 2000
 RANDOM_DROPS = (0.0, 0.20)          # m, uniform
 RANDOM_INTERVALS = (8, 30)          # steps, uniform (inclusive)
@@ -72,6 +74,9 @@ class Grid:
     aux_steps: Tuple[int, ...] = (1, 15, 30)              # step_up and misperceived
     seeds: int = 100                                      # random sequences per VP and speed
     kinds: Tuple[str, ...] = KINDS
+    # the controller's ground (CONVENTIONS.md, "Unperceived drops"): 'apex' perceived,
+    # 'touchdown' or 'none' unperceived (the plant then reports no ground: NaN)
+    ground_input: str = "apex"
 
     def __post_init__(self):
         def bad(what, why):
@@ -86,6 +91,10 @@ class Grid:
             bad("speeds/seeds", "must be positive")
         if set(self.kinds) - set(KINDS):
             bad("kinds", f"{sorted(set(self.kinds) - set(KINDS))} are not in {list(KINDS)}")
+        if self.ground_input not in GROUND_INPUTS:
+            bad("ground_input", f"{self.ground_input!r} is not one of {list(GROUND_INPUTS)}")
+        if self.ground_input != "apex" and "misperceived" in self.kinds:
+            bad("kinds", "'misperceived' needs a perceived ground (ground_input 'apex')")
 
     def specs(self) -> List["Spec"]:
         out = []
@@ -248,12 +257,15 @@ class MisperceivingController(Controller):
         return super().on_apex(apex)
 
 
-def scenario_of(spec: Spec, gait: dict, gains: ControllerParams) -> Scenario:
-    """The scenario of a run (what `./tslip-vp simulate` reruns; misperception aside)."""
-    return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
+def scenario_of(spec: Spec, gait: dict, gains: ControllerParams,
+                ground_input: str = "apex") -> Scenario:
+    """The scenario of a run (what `./tslip-vp simulate` reruns; misperception aside);
+    unperceived (ground_input 'touchdown' | 'none'): a plant that reports no ground."""
+    cp = dataclasses.replace(on_gait(gains, gait), ground_input=ground_input)
+    return Scenario(model=ModelParams(c=gait["c"]),
+                    sim=SimParams(ground_sensing=ground_input == "apex"),
                     terrain=Terrain(kind="sequence", heights=spec.heights()),
-                    initial=ApexState(**gait["initial"]), controller=on_gait(gains, gait),
-                    n_steps=spec.n_steps)
+                    initial=ApexState(**gait["initial"]), controller=cp, n_steps=spec.n_steps)
 
 
 def judge(spec: Spec, gait: dict, results, status: str) -> dict:
@@ -280,8 +292,8 @@ def judge(spec: Spec, gait: dict, results, status: str) -> dict:
     return row
 
 
-def run_spec(spec: Spec, gait: dict, gains: GainFile) -> dict:
-    sc = scenario_of(spec, gait, gains.controller)
+def run_spec(spec: Spec, gait: dict, gains: GainFile, ground_input: str = "apex") -> dict:
+    sc = scenario_of(spec, gait, gains.controller, ground_input)
     eng = Engine(sc)
     if spec.kind == "misperceived":
         # the perceived ground is the true one minus the error in the drop's height
@@ -310,13 +322,14 @@ def run_spec(spec: Spec, gait: dict, gains: GainFile) -> dict:
     return row
 
 
-def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile]) -> List[dict]:
+def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile],
+              ground_input: str = "apex") -> List[dict]:
     """Runs of one (VP, speed); gains: the gain file for each drop height."""
-    return [run_spec(s, gait, gains[s.gain_height]) for s in specs]
+    return [run_spec(s, gait, gains[s.gain_height], ground_input) for s in specs]
 
 
 def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
-           size: int = 24, select=nearest_gains) -> List[tuple]:
+           size: int = 24, select=nearest_gains, ground_input: str = "apex") -> List[tuple]:
     by: Dict[tuple, List[Spec]] = {}
     for s in specs:
         by.setdefault((s.vp, s.speed), []).append(s)
@@ -324,17 +337,17 @@ def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, di
     for (vp, v), group in by.items():
         gains = {s.gain_height: select(files, vp, v, s.gain_height) for s in group}
         for j in range(0, len(group), size):
-            out.append((group[j:j + size], gaits[gait_key(vp, v)], gains))
+            out.append((group[j:j + size], gaits[gait_key(vp, v)], gains, ground_input))
     return out
 
 
 def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
              workers: Optional[int] = None, scheduler: Optional[str] = None,
-             progress=print, select=nearest_gains) -> List[dict]:
+             progress=print, select=nearest_gains, ground_input: str = "apex") -> List[dict]:
     """Every run, on a process pool or a Dask cluster; rows in the order of `specs`.
     select(files, vp, speed, height) -> GainFile picks a run's gains (default: the
     nearest file; a gain schedule may interpolate and return a GainFile of its own)."""
-    work = chunks(specs, files, gaits, select=select)
+    work = chunks(specs, files, gaits, select=select, ground_input=ground_input)
     t0 = time.time()
     done, shown, rows = 0, 0.0, {}
     total = len(specs)
@@ -524,7 +537,7 @@ def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional
     progress(f"{len(specs)} runs ({', '.join(grid.kinds)}) with gains from {gains}, "
              f"{'on ' + scheduler if scheduler else f'{workers or os.cpu_count()} local workers'}")
     rows = run_grid(specs, files, gaits, workers=workers, scheduler=scheduler, progress=progress,
-                    select=select)
+                    select=select, ground_input=grid.ground_input)
     meta = {"gains": _shown(gains), "grid": {k: list(v) if isinstance(v, tuple) else v
                                           for k, v in dataclasses.asdict(grid).items()},
             "runs": len(rows), "wall_s": time.time() - t0, "foot_clearance_cm": clearance,
@@ -564,4 +577,5 @@ def row_scenario(out: Path, index: int, select=None) -> Tuple[Scenario, dict]:
     if gains.name != row["gains"]:
         raise KeyError(f"row {index} ran with gains {row['gains']!r}; {meta['gains']} now gives "
                        f"{gains.name!r}")
-    return scenario_of(spec, gaits[gait_key(spec.vp, spec.speed)], gains.controller), row
+    return scenario_of(spec, gaits[gait_key(spec.vp, spec.speed)], gains.controller,
+                       meta["grid"].get("ground_input", "apex")), row
