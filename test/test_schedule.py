@@ -118,3 +118,15 @@ def test_runs_spread_over_the_pool_score_as_run_in_one_process():
     assert [r["cost"] for r in one] == [r["cost"] for r in two]
     assert [[s.steps_to_recover for s in r["scores"]] for r in one] == \
         [[s.steps_to_recover for s in r["scores"]] for r in two]
+
+
+def test_a_scenario_between_the_speeds_is_written_and_read_back(tmp_path):
+    from tslip_vp.config import load_scenario, write_scenario
+    from tslip_vp.core.terrain import Terrain
+    sc = S.scenario("vp_b", 3.5, Terrain(kind="step_down", step_height=-0.25, i_sd=3), 10,
+                    schedule=_schedule())
+    assert sc.controller.k_y == pytest.approx(S.Schedule.gain_set(_schedule(), "vp_b", 3.5)
+                                              .gains["k_y"], rel=1e-12)
+    assert sc.initial.x_dot == 3.5 and sc.controller.xdot_des == 3.5
+    back = load_scenario(write_scenario(sc, tmp_path / "s.yaml"))
+    assert back == sc

@@ -106,7 +106,7 @@ def gait_record(g: Gait, cond: dict, sim: SimParams = SimParams()) -> dict:
     return {
         "open_loop_eigenvalues": sorted((float(abs(e)) for e in eig), reverse=True),
         "vp_type": g.vp_type, "speed": g.speed, "drop": g.drop,
-        "initial": dataclasses.asdict(g.apex),
+        "initial": {k: float(v) for k, v in dataclasses.asdict(g.apex).items()},
         "theta_td": float(g.command.theta_td), "r_vp": float(g.command.r_vp),
         "theta_vp": float(g.command.theta_vp), "c": float(g.model.c),
         "duty_factor": float(s.duty_factor), "mean_theta_step": float(s.mean_theta_step),
