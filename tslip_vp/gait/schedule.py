@@ -1,9 +1,10 @@
 """The gain schedule: one controller per VP type and speed, for any ground drop.
 
-`config/schedule.yaml` holds, per VP type, one gain set at each tabulated speed (2, 3,
-4, 5 m/s): the apex laws' gains (eq. 3's five, k_r, k_theta_vp), the step offsets
-(r'_vp, theta'_vp, theta'_td) and the leg damping offset, each a closed-form function of
-the perceived ground change (CONVENTIONS.md), and the slope window of the damping law.
+`config/schedule.yaml` holds, per VP type, one gain set at each tabulated speed (the
+tuner's 2, 3, 4, 5 m/s by default): the apex laws' gains (eq. 3's five, k_r,
+k_theta_vp), the step offsets (r'_vp, theta'_vp, theta'_td) and the leg damping offset,
+each a closed-form function of the perceived ground change (CONVENTIONS.md), and the
+slope window of the damping law.
 No gain depends on a drop height or a step index: the same set serves every drop.
 
 Between two tabulated speeds every gain and coefficient is interpolated linearly in the
@@ -12,10 +13,11 @@ speed; the run's gait (its targets and its start) is the library's at a tabulate
 gaits), and recovery is judged against that gait. Outside the tabulated range the
 schedule refuses (ScheduleError): it was tuned for none of it.
 
-`controller(vp, speed)` is the controller a scenario gets by default (cases.scenario_for,
-the robustness benchmark, config/default.yaml); `scenario(...)` writes a scenario for any
-speed and terrain. A case that still needs its own gains has its own file in
-config/own_gains/, named as the exception it is (cases.OWN_GAINS_DIR).
+`controller(vp, speed)` is the schedule's controller for a run at that speed and
+`scenario(...)` a scenario for any speed and terrain (`./tslip-vp schedule scenario`);
+`./tslip-vp robustness --gains <schedule file>` measures it. The shipped file is a first
+part (VP_B, 3-4 m/s) and is the default of no scenario yet: the case files stay the
+default until a schedule is measured better than they are (results/README.md).
 """
 from __future__ import annotations
 
