@@ -111,13 +111,16 @@ def test_runs_spread_over_the_pool_score_as_run_in_one_process():
     from tslip_vp.gait import schedule_tune as T
     from tslip_vp.gait.distribution import Sample
     lib = load_library()
-    starts = T.case_starts("vp_b", 5.0)
-    samples = [Sample("single", 2, (0.2,)), Sample("double", 1, (0.1, 0.3), gap=10)]
-    one = T.evaluate_sets(starts[:2], "vp_b", lib["vp_b_5.0"], samples, 5, hold=5)
-    two = T.evaluate_sets(starts[:2], "vp_b", lib["vp_b_5.0"], samples, 5, hold=5, workers=2)
+    starts = T.case_starts("vp_b", 5.0)[-2:]     # two case files' gains, level damping
+    # 8 runs in 6 chunks of the 2 workers: the chunks interleave, two of them hold two runs
+    samples = [Sample("single", 2, (0.2,)), Sample("double", 1, (0.1, 0.3), gap=10),
+               Sample("single", 4, (0.05,)), Sample("single", 3, (0.4,))]
+    one = T.evaluate_sets(starts, "vp_b", lib["vp_b_5.0"], samples, 5, hold=5)
+    two = T.evaluate_sets(starts, "vp_b", lib["vp_b_5.0"], samples, 5, hold=5, workers=2)
+    costs = [[s.cost for s in r["scores"]] for r in one]
+    assert len({c for row in costs for c in row}) == 8          # every run tells itself apart
+    assert [[s.cost for s in r["scores"]] for r in two] == costs
     assert [r["cost"] for r in one] == [r["cost"] for r in two]
-    assert [[s.steps_to_recover for s in r["scores"]] for r in one] == \
-        [[s.steps_to_recover for s in r["scores"]] for r in two]
 
 
 def test_a_scenario_between_the_speeds_is_written_and_read_back(tmp_path):
