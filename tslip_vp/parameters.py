@@ -60,6 +60,9 @@ DESCRIPTIONS = {
     "sim.theta_max": "fall: trunk pitch above this [rad], in [0, pi]",
     "sim.t_step_max": "fall: a step longer than this [s], > 0",
     "sim.tau_max": "hip torque limit [N m], > 0: a larger command is refused",
+    "sim.ground_sensing": "the plant reports the ground height (State, ContactEvent, APEX's "
+                          "ground) [true/false]; false: NaN there, unperceived drops "
+                          "(CONVENTIONS.md)",
     "terrain.kind": "'level' | 'step_down' | 'downhill' | 'sequence'",
     "terrain.step_height": "step_down: signed ground change at step terrain.i_sd [m] "
                            "(-0.2: 20 cm down)",
@@ -106,6 +109,9 @@ DESCRIPTIONS = {
     "r_vp_law": "VP radius law reading: 'magnitude' (sign kept) | 'literal'",
     "theta_bar_window": "k_theta_bar mean pitch over: 'step' (apex to apex) | 'stance'",
     "theta_vp_window": "VP angle law mean pitch over: 'stance' | 'step'",
+    "ground_input": "where the controller's ground comes from: 'apex' (the APEX event's) | "
+                    "'touchdown' (the foot height at the last touch-down, a drop seen one "
+                    "step late) | 'none' (CONVENTIONS.md, Unperceived drops)",
     # transport
     "transport.mode": "'lockstep' (each tick waits for its commands) | 'realtime' "
                       "(ticks on the wall clock, the hold rule)",
