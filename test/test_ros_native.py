@@ -371,9 +371,21 @@ def _start_pair(tmp_path, ns, plant_args, controller_args):
     spin = BackgroundSpin(DOMAIN_ID)
     mon = spin.add(EpisodeMonitor("test_monitor", namespace=ns, context=spin.context))
     spin.start()
-    procs = [NodeProcess(n, [str(_lib() / n)] + a, env=env(),
-                         stdout=open(tmp_path / f"{n}.log", "w"), stderr=subprocess.STDOUT)
-             for n, a in (("plant", plant_args), ("controller", controller_args))]
+
+    def start(n, a):
+        return NodeProcess(n, [str(_lib() / n)] + a, env=env(),
+                           stdout=open(tmp_path / f"{n}.log", "w"), stderr=subprocess.STDOUT)
+    # the plant waits for its controller, not for this monitor: the controller starts once
+    # the monitor has discovered the plant, so no tick (and no final status) can come before
+    # (a 12-step run could otherwise end and its plant exit before discovery completed)
+    procs = [start("plant", plant_args)]
+    if not mon.wait_for(mon.plant_matched, 60.0):
+        from tslip_vp.ros.launch import stop_all
+        stop_all(procs)
+        spin.close()
+        raise AssertionError("the monitor did not discover the plant\n"
+                             + (tmp_path / "plant.log").read_text())
+    procs.append(start("controller", controller_args))
     return spin, mon, procs
 
 
