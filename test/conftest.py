@@ -1,5 +1,25 @@
-"""Shared fixtures: a local Dask cluster for the tests that compare Dask with the pool."""
+"""Shared: a per-test timeout for the tests that run nodes over DDS (pytest-timeout), and a
+local Dask cluster for the tests that compare Dask with the process pool."""
 import pytest
+
+# A DDS test that waits for something that never comes fails after this long instead of
+# holding CI (every other test: pytest.ini's timeout). Its own waits have shorter deadlines.
+DDS_TEST_TIMEOUT = 300
+HARNESSES = {"ros_harness", "record_harness"}
+
+
+def uses_dds(module) -> bool:
+    """The module runs nodes or publishers: it uses one of the DDS harnesses."""
+    for v in vars(module).values():
+        if getattr(v, "__name__", None) in HARNESSES or getattr(v, "__module__", None) in HARNESSES:
+            return True
+    return False
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if item.get_closest_marker("timeout") is None and uses_dds(item.module):
+            item.add_marker(pytest.mark.timeout(DDS_TEST_TIMEOUT))
 
 
 @pytest.fixture(scope="module")

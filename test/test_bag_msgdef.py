@@ -195,11 +195,9 @@ CONTRACT = sorted(p.stem for p in (REPO / "msg_defs/tslip_vp_msgs/msg").glob("*.
 
 
 @pytest.mark.parametrize("name", CONTRACT)
-def test_project_messages_when_installed(name):
-    try:
-        get_package_share_directory("tslip_vp_msgs")
-    except Exception:
-        pytest.skip("tslip_vp_msgs is not built into the venv yet")
+def test_project_messages_are_installed_and_hash_as_rosbags_computes(name):
+    # ./setup builds them: a missing package is a broken setup, a failure (not a skip)
+    get_package_share_directory("tslip_vp_msgs")
     type_name = f"tslip_vp_msgs/msg/{name}"
     store = get_typestore(Stores.EMPTY)
     store.register(get_types_from_msg(schema_text(type_name), type_name))

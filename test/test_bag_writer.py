@@ -300,24 +300,34 @@ def test_the_bag_layer_does_not_import_rclpy():
 def test_writer_refuses_mistakes_with_a_sentence(tmp_path):
     w = BagWriter(tmp_path / "w", {})
     w.add_topic("/clock", "rosgraph_msgs/msg/Clock", default_qos(1))
+    # each refusal names its cause (words of its own sentence) and the thing refused
     bad = [
-        lambda: w.add_topic("/clock", "rosgraph_msgs/msg/Clock", default_qos(1)),
-        lambda: w.add_topic("clock2", "rosgraph_msgs/msg/Clock", default_qos(1)),
-        lambda: w.add_topic("/x", "no_such_msgs/msg/Thing", default_qos(1)),
-        lambda: w.add_topic("/x", "std_msgs/msg/NoSuchType", default_qos(1)),
-        lambda: w.add_topic("/x", "not a type", default_qos(1)),
-        lambda: w.add_topic("/x", "std_msgs/msg/Header", {"depth": 1}),
-        lambda: w.add_topic("/x", "std_msgs/msg/Header", dict(default_qos(), reliability="RELIABLE")),
-        lambda: w.write("/nope", b"\x00\x01\x00\x00", 0),
-        lambda: w.write("/clock", b"\x00\x01\x00\x00", -1),
-        lambda: BagWriter(tmp_path / "w", {}),  # not an empty folder
-        lambda: BagWriter(tmp_path / "p", {"bad": object()}),
-        lambda: BagWriter(tmp_path / "w" / "w_0.mcap" / "x", {}),  # a file in the way
+        (lambda: w.add_topic("/clock", "rosgraph_msgs/msg/Clock", default_qos(1)),
+         ["/clock", "already added"]),
+        (lambda: w.add_topic("clock2", "rosgraph_msgs/msg/Clock", default_qos(1)),
+         ["clock2", "fully qualified"]),
+        (lambda: w.add_topic("/x", "no_such_msgs/msg/Thing", default_qos(1)),
+         ["no_such_msgs", "ament index"]),
+        (lambda: w.add_topic("/x", "std_msgs/msg/NoSuchType", default_qos(1)),
+         ["std_msgs/msg/NoSuchType", "not installed"]),
+        (lambda: w.add_topic("/x", "not a type", default_qos(1)),
+         ["'not a type'", "pkg/msg/Type"]),
+        (lambda: w.add_topic("/x", "std_msgs/msg/Header", {"depth": 1}),
+         ["QoS profile", "reliability", "got ['depth']"]),
+        (lambda: w.add_topic("/x", "std_msgs/msg/Header", dict(default_qos(), reliability="RELIABLE")),
+         ["reliability 'RELIABLE'", "'reliable'"]),
+        (lambda: w.write("/nope", b"\x00\x01\x00\x00", 0), ["/nope", "not added"]),
+        (lambda: w.write("/clock", b"\x00\x01\x00\x00", -1), ["negative", "-1 ns"]),
+        (lambda: BagWriter(tmp_path / "w", {}), ["holds a bag", "never overwritten"]),
+        (lambda: BagWriter(tmp_path / "p", {"bad": object()}), ["provenance", "JSON"]),
+        (lambda: BagWriter(tmp_path / "w" / "w_0.mcap" / "x", {}),   # a file in the way
+         ["w_0.mcap", "Not a directory"]),
     ]
-    for call in bad:
+    for call, words in bad:
         with pytest.raises(BagError) as e:
             call()
-        assert str(e.value).endswith(".") and len(str(e.value)) > 20
+        msg = str(e.value)
+        assert msg.endswith(".") and all(word in msg for word in words), (msg, words)
     w.close()
     with pytest.raises(BagError, match="closed"):
         w.write("/clock", b"\x00\x01\x00\x00", 0)

@@ -1,8 +1,9 @@
 """Player node: record a run, play it back, record the playback, compare the two streams
 (decoded values and log times; not bytes: Fast CDR leaves padding uninitialised); and
 timed playback with a rate factor and the player's own /clock."""
-import re
+import os
 
+import numpy as np
 import pytest
 
 import record_harness as H
@@ -10,7 +11,7 @@ import record_harness as H
 from tslip_vp.bag import open_bag  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = "/play"
+NS = f"/play_{os.getpid()}"       # two test runs on one host stay apart
 NS_PER_S = 1_000_000_000
 
 
@@ -66,18 +67,21 @@ def test_timed_playback_keeps_the_timing_at_a_rate_and_publishes_clock(original)
                                                       f"{NS}/episode_status"]) as play:
             assert play.wait(60) == 0, play.output()
         assert rec.wait(30) == 0, rec.output()
-    span = (src.end_ns - src.start_ns) / NS_PER_S
-    took = float(re.search(r"in ([0-9.]+) s", play.output()).group(1))
-    assert span / rate * 0.95 <= took <= span / rate + 1.0, (took, span)
     got = open_bag(again)
     assert set(got.topics) == {f"{NS}/state", f"{NS}/contact", f"{NS}/episode_status",
                                f"{NS}/clock"}
     assert got.topics[f"{NS}/state"].count == src.topics[f"{NS}/state"].count
-    recs = list(got.records([f"{NS}/state"]))
-    # publish time = the DDS send time (wall clock): spaced like the log times / rate
-    wall = (recs[-1][4] - recs[0][4]) / NS_PER_S
-    sim = (recs[-1][2] - recs[0][2]) / NS_PER_S
-    assert abs(wall - sim / rate) < 0.25, (wall, sim)
+    # every message's publish time (the DDS send time, wall clock) against its log time:
+    # a line of slope 1/rate, the messages close to it
+    recs = list(got.records(list(got.topics)))
+    log = np.array([r[2] for r in recs], dtype=float) / NS_PER_S
+    pub = np.array([r[4] for r in recs], dtype=float) / NS_PER_S
+    assert len(recs) > 500 and log.max() - log.min() > 0.5
+    slope, offset = np.polyfit(log - log.min(), pub - pub.min(), 1)
+    assert abs(slope * rate - 1.0) <= 0.05, slope
+    late = np.abs(pub - pub.min() - (offset + slope * (log - log.min())))
+    # typical jitter small; a stall of the loaded machine may delay a stretch, not the run
+    assert np.median(late) < 0.025 and late.max() < 0.5, (np.median(late), late.max())
     # the player's clock: one tick per distinct log time of what it played, increasing
     played = sorted({t for _, _, t, _ in src.messages([f"{NS}/state", f"{NS}/contact",
                                                         f"{NS}/episode_status"])})

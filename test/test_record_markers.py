@@ -1,18 +1,21 @@
 """Markers node: the robot as a MarkerArray at 30 Hz of simulation time (not every tick),
 drawn from the states it receives, and recorded with the rest of the run."""
 import math
+import os
 
 import record_harness as H
 
+from tslip_vp.core.vp import vp_position  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
-from tslip_vp.ros.markers_node import NAMESPACES, hip_point, vp_point  # noqa: E402
+from tslip_vp.ros.markers_node import NAMESPACES  # noqa: E402
 
-NS = "/rec_markers"
+NS = f"/rec_markers_{os.getpid()}"       # two test runs on one host stay apart
 RATE = 30.0
 
 
 def test_markers_at_the_display_rate_recorded_with_the_run(tmp_path):
-    messages = [m for m in engine_messages(H.short_scenario(n_steps=4)) if m[0] != "markers"]
+    sc = H.short_scenario(n_steps=4)
+    messages = [m for m in engine_messages(sc) if m[0] != "markers"]
     topics = [t for t in H.CONTRACT_TOPICS if t != "markers"]
     with H.recorder(tmp_path, tmp_path / "run", NS) as rec, \
             H.NodeProc("tslip_vp.ros.markers_node", tmp_path, "markers", NS,
@@ -49,9 +52,14 @@ def test_markers_at_the_display_rate_recorded_with_the_run(tmp_path):
         m = {mk_.ns: mk_ for mk_ in arr.markers}
         assert set(m) <= set(NAMESPACES) and {"trunk", "leg", "foot", "com", "ground"} <= set(m)
         assert all(x.header.frame_id == "world" and H.stamp_ns(x) == t for x in arr.markers)
-        hip = hip_point(s)
+        # expected positions from the state and the model (CONVENTIONS.md: the hip sits
+        # d_hip below the CoM on the trunk axis), not from the node's own helpers
+        d = sc.model.d_hip
+        hip = (s.x - d * math.cos(s.theta), s.y - d * math.sin(s.theta))
         leg = m["leg"].points
-        assert math.isclose(leg[0].x, hip[0], abs_tol=1e-12) and leg[1].x == s.foot_x
+        assert math.isclose(leg[0].x, hip[0], abs_tol=1e-9)
+        assert math.isclose(leg[0].y, hip[1], abs_tol=1e-9)
+        assert (leg[1].x, leg[1].y) == (s.foot_x, s.foot_y)
         assert (m["com"].pose.position.x, m["com"].pose.position.y) == (s.x, s.y)
         if s.phase == 1:
             seen_stance = True
@@ -60,8 +68,9 @@ def test_markers_at_the_display_rate_recorded_with_the_run(tmp_path):
             assert math.isclose(arrow[1].y - arrow[0].y, 0.25 * s.grf_y / (80.0 * 9.81),
                                 rel_tol=1e-12)
             c = commands[s.step]
-            v = vp_point(s, c.r_vp, c.theta_vp, c.vp_frame)
-            assert (m["vp"].pose.position.x, m["vp"].pose.position.y) == v
+            vx, vy = vp_position(s.x, s.y, s.theta, c.r_vp, c.theta_vp, c.vp_frame)
+            assert math.isclose(m["vp"].pose.position.x, vx, abs_tol=1e-12)
+            assert math.isclose(m["vp"].pose.position.y, vy, abs_tol=1e-12)
         else:
             assert m["grf"].action == 2 and m["vp"].action == 2    # DELETE in flight
     assert seen_stance
