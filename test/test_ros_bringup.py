@@ -50,7 +50,11 @@ class Lines:
         try:
             self.p.wait(timeout)
         except subprocess.TimeoutExpired:
-            os.killpg(self.p.pid, signal.SIGKILL)       # the nodes too (own session)
+            for pid in [*children_of(self.p.pid), self.p.pid]:   # nodes: sessions of their own
+                try:
+                    os.killpg(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
             self.p.wait()
             raise AssertionError(f"did not exit within {timeout} s: {''.join(self.out)}"
                                  f"{''.join(self.err)}") from None
