@@ -122,7 +122,7 @@ def test_bringup_stops_the_plant_when_the_controller_fails_to_start(tmp_path):
     p = _bringup([str(path), "--namespace", unique_ns("bring_bad"), "--quiet"])
     out, err = Lines(p).finish(120)
     assert p.returncode == 2, (out, err)
-    assert "the controller exited with status 2: stopping the plant" in err
+    assert "the controller exited with status 2" in err and "stopping the plant" in err
     assert "'transport.plant_timeout'" in err       # its own message, shown despite --quiet
     # the plant's final status (interrupted), unless it was stopped before it and the
     # controller had discovered each other
