@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 import pytest
+from scipy.stats import theilslopes
 
 import record_harness as H
 
@@ -72,14 +73,18 @@ def test_timed_playback_keeps_the_timing_at_a_rate_and_publishes_clock(original)
                                f"{NS}/clock"}
     assert got.topics[f"{NS}/state"].count == src.topics[f"{NS}/state"].count
     # every message's publish time (the DDS send time, wall clock) against its log time:
-    # a line of slope 1/rate, the messages close to it
+    # a line of slope 1/rate, the messages close to it. The fit is Theil-Sen's (the median
+    # of the pairwise slopes): a stall of the loaded machine delays a stretch that the player
+    # then catches up, which tilts a least-squares line (seen: slope 0.464 for 0.5)
     recs = list(got.records(list(got.topics)))
     log = np.array([r[2] for r in recs], dtype=float) / NS_PER_S
     pub = np.array([r[4] for r in recs], dtype=float) / NS_PER_S
-    assert len(recs) > 500 and log.max() - log.min() > 0.5
-    slope, offset = np.polyfit(log - log.min(), pub - pub.min(), 1)
+    log, pub = log - log.min(), pub - pub.min()
+    assert len(recs) > 500 and log.max() > 0.5
+    every = np.linspace(0, len(log) - 1, 400).astype(int)      # 80k pairs, not 6M
+    slope, offset = theilslopes(pub[every], log[every])[:2]
     assert abs(slope * rate - 1.0) <= 0.05, slope
-    late = np.abs(pub - pub.min() - (offset + slope * (log - log.min())))
+    late = np.abs(pub - (offset + slope * log))
     # typical jitter small; a stall of the loaded machine may delay a stretch, not the run
     assert np.median(late) < 0.025 and late.max() < 0.5, (np.median(late), late.max())
     # the player's clock: one tick per distinct log time of what it played, increasing
