@@ -1,14 +1,18 @@
 """Bag -> per-step table (CSV), paper-style PNG figures and the GIF, from an in-process
-engine run written as the node suite would record it (real messages, real bag)."""
+engine run written as the node suite would record it (real messages, real bag). The figures
+are checked by what they plot: the artists' arrays against the step results and the recorded
+states, whatever the style."""
 import csv
 import io
+from pathlib import Path
 
+import numpy as np
 import pytest
 from PIL import Image
 
 import record_harness as H
 
-from tslip_vp.analysis.bagtable import load_run, step_results, write_table  # noqa: E402
+from tslip_vp.analysis.bagtable import TOUCHDOWN_EV, load_run, step_results, write_table  # noqa: E402
 from tslip_vp.analysis.figures import FIGURES, ground_changes, stance_curves  # noqa: E402
 from tslip_vp.analysis.report import make_report  # noqa: E402
 from tslip_vp.analysis.table import csv_field, write_csv  # noqa: E402
@@ -42,22 +46,98 @@ def test_step_table_from_the_bag_equals_the_engine(run_bag, tmp_path):
     assert all("[" in c for f, c in units.items() if f not in ("step", "valid", "takeoff_reason"))
 
 
-def test_report_writes_readable_figures_and_the_gif(run_bag, tmp_path):
-    bag, sc, results, summary = run_bag
+@pytest.fixture(scope="module")
+def report(run_bag, tmp_path_factory):
+    """make_report of the bag (with the GIF), keeping each figure object as it is saved."""
+    import matplotlib.figure
+    bag, *_ = run_bag
+    figs, save = {}, matplotlib.figure.Figure.savefig
     out = io.StringIO()
-    report = make_report(bag, tmp_path / "rep", gif=True, out=out)
-    text = out.getvalue()
-    assert report["csv"].read_text() == open(tmp_path / "rep" / "steps.csv").read()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(matplotlib.figure.Figure, "savefig", lambda fig, path, **kw: (
+            figs.setdefault(Path(path).stem, fig), save(fig, path, **kw))[1])
+        rep = make_report(bag, tmp_path_factory.mktemp("rep"), gif=True, out=out)
+    return rep, figs, out.getvalue(), load_run(bag)
+
+
+def series(fig):
+    """Every data series a figure draws, whatever its style: (x, y) of each line (markers
+    included) and of each group of bars (x at the bar's centre, y its height)."""
+    out = []
+    for ax in fig.axes:
+        out += [(np.asarray(ln.get_xdata(), float), np.asarray(ln.get_ydata(), float))
+                for ln in ax.lines]
+        out += [(np.array([p.get_x() + p.get_width() / 2 for p in c]),
+                 np.array([p.get_height() for p in c])) for c in ax.containers]
+    return out
+
+
+def draws(fig, x, y, x_atol=0.0):
+    """The figure has a series of exactly these values (at these x, within x_atol: bars side
+    by side sit off the step's number)."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    return any(len(sx) == len(x) and np.allclose(sy, y, rtol=1e-12, atol=0)
+               and np.allclose(sx, x, rtol=0, atol=x_atol + 1e-12) for sx, sy in series(fig))
+
+
+def test_report_writes_the_table_and_every_figure(run_bag, report):
+    bag, sc, results, summary = run_bag
+    rep, figs, text, _ = report
+    assert rep["csv"].read_text() == (rep["dir"] / "steps.csv").read_text()
     assert "apex y[m]" in text and f"{summary.status} after {summary.steps} steps" in text
-    names = sorted(p.stem for p in report["figures"])
-    assert names == sorted(FIGURES)
-    for p in report["figures"]:
+    assert sorted(p.stem for p in rep["figures"]) == sorted(FIGURES) == sorted(figs)
+    for p in rep["figures"]:
         with Image.open(p) as im:
             assert im.format == "PNG" and im.width >= 900 and im.height >= 700
-            small = im.convert("RGB").resize((64, 64))
-            assert len(small.getcolors(64 * 64)) > 20                          # not blank
-    with Image.open(report["gif"]) as gif:
+    with Image.open(rep["gif"]) as gif:
         assert gif.format == "GIF" and gif.n_frames >= 40 and gif.width >= 500
+
+
+def test_per_step_figures_plot_the_engines_step_results(run_bag, report):
+    bag, sc, results, _ = run_bag
+    _, figs, _, _ = report
+    steps = [r.step for r in results]
+    col = lambda f: np.array([getattr(r, f) for r in results])   # noqa: E731
+    # apex states over the steps
+    assert draws(figs["apex"], steps, col("apex_x_dot"))
+    assert draws(figs["apex"], steps, col("apex_height"))
+    assert draws(figs["apex"], steps, np.degrees(col("apex_theta")))
+    # work per step of the spring, the damper and the hip (positive, negative, net)
+    for f in ("work_spring_pos", "work_spring_neg", "work_damper", "work_hip_pos", "work_hip_neg"):
+        assert draws(figs["work"], steps, col(f), x_atol=0.5), f
+    assert draws(figs["work"], steps, col("work_spring_pos") + col("work_spring_neg"), 0.5)
+    assert draws(figs["work"], steps, col("work_hip_pos") + col("work_hip_neg"), 0.5)
+    # the VP and the touch-down angle commanded for each step
+    assert draws(figs["vp"], steps, col("r_vp"))
+    assert draws(figs["vp"], steps, np.degrees(col("theta_vp")))
+    assert draws(figs["vp"], steps, np.degrees(col("theta_td")))
+
+
+def test_grf_and_com_path_figures_plot_the_recorded_states(run_bag, report):
+    bag, sc, results, _ = run_bag
+    _, figs, _, run = report
+    bw = sc.model.m * sc.model.g
+    st = run.states
+    # one curve per stance over 0..100 % of it, in body weights: the ticks in stance between
+    # the touch-down and the take-off events
+    for s in range(sc.n_steps):
+        m = (st["step"] == s) & (st["phase"] > 0.5)
+        for grf in ("grf_y", "grf_x"):
+            want = st[grf][m] / bw
+            got = [(x, y) for x, y in series(figs["grf"]) if len(y) == len(want) + 2
+                   and np.allclose(y[1:-1], want, rtol=1e-12, atol=0)]
+            assert len(got) == 1, (s, grf)
+            x, y = got[0]
+            assert x[0] == 0.0 and abs(x[-1] - 100.0) < 1e-9 and np.all(np.diff(x) > 0)
+    assert max(max(y) for x, y in series(figs["grf"])[:sc.n_steps]) == pytest.approx(
+        max(r.peak_grf_y_bw for r in results), rel=0.02)                 # sampled vs substeps
+    # the CoM path of the whole run, the apexes, the touch-down foot points near the step
+    assert draws(figs["com_path"], st["x"], st["y"])
+    assert draws(figs["com_path"], [r.apex_x for r in results], [r.apex_y for r in results])
+    td = [(e.foot_x, e.foot_y) for e in run.events if e.type == TOUCHDOWN_EV]
+    feet = [(x, y) for x, y in series(figs["com_path"]) if len(x) >= 4
+            and all(any(p == q for q in td) for p in zip(x, y))]
+    assert feet and np.any(np.abs(feet[0][1] + 0.2) < 1e-9), "no touch-down on the lower ground"
 
 
 def test_run_data_sees_the_step_down_and_normalised_stances(run_bag):
