@@ -1,7 +1,9 @@
 """`./tslip-vp robustness` on a small grid: it writes the table, the summary and the figures,
 and its recovered flags agree with an independent rerun of its rows through
 `./tslip-vp simulate` (judged here from simulate's per-step CSV, not by the tool's code)."""
+import contextlib
 import csv
+import io
 import math
 import subprocess
 import sys
@@ -19,10 +21,21 @@ def cli(*args, timeout=600):
     return p
 
 
+def in_process(*args):
+    """The command line run in this process (the same code as `./tslip-vp ...`, without a
+    Python start-up per call): (exit code, stdout, stderr)."""
+    from tslip_vp.cli import main
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(list(args))
+    return subprocess.CompletedProcess(args, code, out.getvalue(), err.getvalue())
+
+
 def judged_by_simulate(tmp_path, out, index):
     """Rerun row `index` with `./tslip-vp simulate` and judge it from the CSV alone."""
     scen = tmp_path / f"row{index}.yaml"
-    p = cli("robustness", "--out", str(out), "--scenario-of", str(index), "--write", str(scen))
+    p = in_process("robustness", "--out", str(out), "--scenario-of", str(index), "--write",
+                   str(scen))
     assert p.returncode == 0, p.stdout + p.stderr
     from tslip_vp.config import section
     doc = yaml.safe_load(scen.read_text())
@@ -32,7 +45,7 @@ def judged_by_simulate(tmp_path, out, index):
     last = max(i for i in range(1, len(heights)) if heights[i] != heights[i - 1])
     assert n_steps == last + RECOVER_WITHIN + HOLD_FOR
     steps = tmp_path / f"row{index}.csv"
-    p = cli("simulate", str(scen), "--every", "1000", "--csv", str(steps))
+    p = in_process("simulate", str(scen), "--every", "1000", "--csv", str(steps))
     rows = list(csv.DictReader(open(steps)))
     if p.returncode != 0:                       # a fall: never recovered
         assert "completed" not in p.stdout.splitlines()[-1]
