@@ -1,6 +1,8 @@
 """Memory stays flat over a long run: the resident memory of bringup, the plant and the
-controller grows by at most 1 MB each over 100,000 ticks (after a warm-up), with bringup
-writing its per-step table as it goes."""
+controller grows by at most 10 bytes per tick each (256 kB over 25,000 ticks, after a
+warm-up), with bringup writing its per-step table as it goes. Anything kept per tick (a
+message, a float in a list: >= 32 bytes) exceeds it; the readings of a sound run grow by
+0-48 kB over that span."""
 import dataclasses
 import math
 import subprocess
@@ -11,8 +13,8 @@ from identity_harness import rss_kib
 from ros_harness import DOMAIN_ID, LEVEL, children_of, env, scenario, unique_ns
 
 WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled)
-SPAN = 100_000            # ticks between the readings
-LIMIT_KB = 1024
+SPAN = 25_000             # ticks between the readings
+LIMIT_KB = 256            # 10.5 bytes per tick
 
 
 def _role(pid: int) -> str:
@@ -24,7 +26,7 @@ def _role(pid: int) -> str:
     return ""
 
 
-def test_rss_of_bringup_plant_and_controller_is_flat_over_100k_ticks(tmp_path):
+def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
     from tslip_vp.config import load_scenario
     from tslip_vp.core.engine import Engine
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
