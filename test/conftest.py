@@ -20,13 +20,17 @@ def pytest_collection_modifyitems(items):
     for item in items:
         if item.get_closest_marker("timeout") is None and uses_dds(item.module):
             item.add_marker(pytest.mark.timeout(DDS_TEST_TIMEOUT))
+    # the tests on Dask last: they share one cluster, and nothing runs beside its event loop
+    items[:] = ([i for i in items if "dask_scheduler" not in i.fixturenames]
+                + [i for i in items if "dask_scheduler" in i.fixturenames])
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def dask_scheduler():
-    """The address of a local Dask cluster (2 worker processes, 1 thread each), for one
-    module: its scheduler's event loop runs in this process, and must not outlive the
-    module (test_core_physics measures this process's allocations)."""
+    """The address of a local Dask cluster (2 worker processes, 1 thread each), shared by
+    the tests on Dask, which run last (above): its scheduler's event loop runs in this
+    process, and no other test may run beside it (test_core_physics measures this
+    process's allocations). One cluster, not one per module: 4-6 s each to start and stop."""
     import distributed
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:

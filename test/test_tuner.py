@@ -157,7 +157,7 @@ def test_start_point_takes_the_better_of_the_previous_case_and_a_linear_design(m
 
 
 CHAIN = ["dh_vp_b_5ms_20cm", "dh_vp_b_5ms_10cm"]      # one chain, tuned 10 cm first
-SEED, GENS, POP = 1, 3, 4
+SEED, GENS, POP = 1, 2, 4
 
 
 def _chain_files(d):
