@@ -602,7 +602,9 @@ def main(args=None) -> int:
         if note:
             node.get_logger().warning(note)
         settings = {k: p(k) for k in ("topics", "discover", "flush_interval",
-                                      "wall_flush_interval", "compression")}
+                                      "wall_flush_interval", "compression", "fsync",
+                                      "stop_at_episode_end", "stop_when_publishers_gone",
+                                      "end_grace")}
         settings.update(namespace=namespace, time_base="simulation time from message stamps")
         provenance = prov.provenance(config=config, config_file=p("config_file") or None,
                                      extra={"recorder": settings})
