@@ -21,6 +21,8 @@ from pathlib import Path
 
 from tslip_vp.ros.launch import process_domain
 
+from ros_harness import unique_ns  # noqa: E402,F401  (one namespace rule for both harnesses)
+
 DOMAIN_ID = process_domain().domain_id
 os.environ["ROS_DOMAIN_ID"] = str(DOMAIN_ID)
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"

@@ -23,7 +23,7 @@ def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_pat
     path = write_scenario(sc, tmp_path / f"{case}.yaml")
     bag = tmp_path / "bag"
     p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--record",
-                        str(bag), "--namespace", f"/{case}", "--quiet"],
+                        str(bag), "--namespace", H.unique_ns(case), "--quiet"],
                        capture_output=True, text=True, timeout=240, env=H.dds_env())
     assert p.returncode == 0, p.stdout + p.stderr
     over_dds = [r.as_dict() for r in step_results(bag)]

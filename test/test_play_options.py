@@ -1,7 +1,6 @@
 """Player node options: `remap` moves the played topics (recorded again under the new
 prefix, equal to the original), `wait_timeout` ends a wait for subscribers that never come
 (exit 2, the topics named), and a bad bag or rule is one line and exit 2, no traceback."""
-import os
 
 import pytest
 
@@ -9,8 +8,8 @@ import record_harness as H
 
 from tslip_vp.ros.engine_bag import record_engine  # noqa: E402
 
-NS = f"/play_opt_{os.getpid()}"        # two test runs on one host stay apart
-NS2 = f"/replay_opt_{os.getpid()}"
+NS = H.unique_ns("play_opt")
+NS2 = H.unique_ns("replay_opt")
 
 
 @pytest.fixture(scope="module")

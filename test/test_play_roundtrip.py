@@ -1,7 +1,6 @@
 """Player node: record a run, play it back, record the playback, compare the two streams
 (decoded values and log times; not bytes: Fast CDR leaves padding uninitialised); and
 timed playback with a rate factor and the player's own /clock."""
-import os
 
 import numpy as np
 import pytest
@@ -12,7 +11,7 @@ import record_harness as H
 from tslip_vp.bag import open_bag  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = f"/play_{os.getpid()}"       # two test runs on one host stay apart
+NS = H.unique_ns("play")
 NS_PER_S = 1_000_000_000
 
 

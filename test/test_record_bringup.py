@@ -21,8 +21,9 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
     path = write_scenario(dataclasses.replace(sc, terrain=dataclasses.replace(
         sc.terrain, kind="step_down", i_sd=2)), tmp_path / "sc.yaml")
     bag = tmp_path / "run"
+    ns = H.unique_ns("rec_bringup")
     p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--record",
-                        str(bag), "--namespace", "/rec_bringup", "--quiet"],
+                        str(bag), "--namespace", ns, "--quiet"],
                        capture_output=True, text=True, timeout=180, env=H.dds_env())
     assert p.returncode == 0, p.stdout + p.stderr
     # KEEP_LAST writers (no reader can stall the run), lossless by the recorder's progress
@@ -30,7 +31,6 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
     lost = recorder_losses(bag)
     assert not lost, lost
     got, types = H.read_rosbags(bag)                 # every message deserialized
-    ns = "/rec_bringup"
     final = got[f"{ns}/episode_status"][-1][1]
     assert final.final and final.status == "completed" and final.steps == 4
     ticks = [m.tick for _, m in got[f"{ns}/state"]]

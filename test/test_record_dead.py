@@ -15,7 +15,7 @@ import time
 
 import record_harness as H
 
-NS = "/rec_dead"
+NS = H.unique_ns("rec_dead")
 # ~5.7k ticks: the kill comes after 1500 flushed states, when the plant is at most
 # transport.recorder_window (1000) ticks ahead of what was written; thousands are left
 STEPS = 16

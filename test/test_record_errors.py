@@ -77,7 +77,7 @@ def test_the_cli_itself_prints_no_traceback(bags):
 
 
 def test_the_recorder_refuses_to_overwrite_a_bag(bags, tmp_path):
-    with H.recorder(tmp_path, bags / "good", "/rec_err") as rec:
+    with H.recorder(tmp_path, bags / "good", H.unique_ns("rec_err")) as rec:
         assert rec.wait(30) == 2
     err = rec.err_path.read_text()
     assert "already exists" in err and "Traceback" not in err

@@ -14,7 +14,7 @@ from rosbags.rosbag2 import Reader, ReaderError  # noqa: E402
 from tslip_vp.bag import open_bag  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = "/rec_kill"
+NS = H.unique_ns("rec_kill")
 FLUSH_S = 0.5
 NS_PER_S = 1_000_000_000
 

@@ -18,7 +18,7 @@ from rosbags.rosbag2 import Reader  # noqa: E402
 
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = "/rec_lossless"
+NS = H.unique_ns("rec_lossless")
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_bag_layout_qos_and_provenance(recorded):
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_stops_the_recorder_cleanly(tmp_path, sig):
-    ns = f"/rec_sig_{sig.name}"
+    ns = H.unique_ns(f"rec_sig_{sig.name}")
     messages = list(engine_messages(H.short_scenario(n_steps=3)))
     with H.recorder(tmp_path, tmp_path / "run", ns) as rec, H.Publishers(ns) as pubs:
         pubs.wait_matched(1)
@@ -122,7 +122,7 @@ def test_a_stalled_recorder_makes_keep_all_writers_wait_and_reports_what_keep_la
     recorder says how many it lost, from the gaps in the writer's sequence numbers."""
     import threading
     import time
-    ns = "/rec_stall"
+    ns = H.unique_ns("rec_stall")
     messages = [m for m in engine_messages(H.short_scenario(n_steps=20))
                 if m[0] in ("state", "clock") and m[2] <= 6_000_000_000]
     with H.recorder(tmp_path, tmp_path / "run", ns) as rec:

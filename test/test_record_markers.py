@@ -1,7 +1,6 @@
 """Markers node: the robot as a MarkerArray at 30 Hz of simulation time (not every tick),
 drawn from the states it receives, and recorded with the rest of the run."""
 import math
-import os
 
 import record_harness as H
 
@@ -9,7 +8,7 @@ from tslip_vp.core.vp import vp_position  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 from tslip_vp.ros.markers_node import NAMESPACES  # noqa: E402
 
-NS = f"/rec_markers_{os.getpid()}"       # two test runs on one host stay apart
+NS = H.unique_ns("rec_markers")
 RATE = 30.0
 
 

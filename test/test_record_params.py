@@ -5,7 +5,6 @@ stands still: the flush by simulation time is set out of reach), stop_at_episode
 comes after the final status is in the bag), discover (a topic outside the contract under
 the namespace is recorded, with its type), compression (lz4 chunks) and fsync (in the
 bag's provenance with the other settings; the syncing itself: test_bag_writer)."""
-import os
 
 import pytest
 
@@ -14,7 +13,7 @@ import record_harness as H
 from tslip_vp.bag import open_bag  # noqa: E402
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = f"/rec_params_{os.getpid()}"       # two test runs on one host stay apart
+NS = H.unique_ns("rec_params")
 NS_PER_S = 1_000_000_000
 PARAMS = dict(flush_interval=1e6, wall_flush_interval=0.2, stop_at_episode_end=False,
               discover=True, compression="lz4", fsync=True)

@@ -15,7 +15,7 @@ import record_harness as H
 
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = "/rec_stop_order"
+NS = H.unique_ns("rec_stop_order")
 
 
 def test_the_graph_showing_no_publisher_before_the_final_status_is_taken(tmp_path):
