@@ -6,6 +6,7 @@ import os
 import select
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import List, Optional
@@ -68,6 +69,39 @@ def rss_kib(pid: int) -> int:
             if line.startswith("VmRSS:"):
                 return int(line.split()[1])
     raise AssertionError(f"no VmRSS for {pid}")
+
+
+class RssWatch:
+    """The resident memory of a process, read every `period` seconds by a thread until the
+    process ends (a zombie has no VmRSS): `last` is the latest reading taken while it lived,
+    `last_time` when it was taken (time.time()).
+    A node exits soon after its episode ends, which a test watching through DDS may see
+    only later on a loaded machine: a single reading taken then finds no process."""
+
+    def __init__(self, pid: int, period: float = 0.02):
+        self.pid, self.period = pid, period
+        self.last: Optional[int] = None
+        self.last_time: Optional[float] = None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        while not self._stop.is_set():
+            try:
+                self.last, self.last_time = rss_kib(self.pid), time.time()
+            except (OSError, AssertionError):       # gone (a zombie has no VmRSS)
+                return
+            self._stop.wait(self.period)
+
+    def wait_end(self, timeout: float) -> Optional[int]:
+        """The last reading, once the process has ended (before it is reaped: its pid is not
+        reused while this reads), or None if it did not end within timeout."""
+        self._thread.join(timeout)
+        if self._thread.is_alive():
+            self._stop.set()
+            return None
+        return self.last
 
 
 def flock_holders(path) -> List[int]:

@@ -6,7 +6,7 @@ a stranger's: refused with cause STRANGER, counted, published and logged rate-li
 the run is bit-identical to the in-process engine's."""
 import pytest
 
-from identity_harness import Peer, rss_kib
+from identity_harness import Peer, RssWatch, rss_kib
 from ros_harness import LEVEL, Sim, assert_bit_equal, reference, scenario
 
 
@@ -78,18 +78,23 @@ def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_pat
             mon = sim.mon
             assert mon.wait_for(lambda: len(mon.states) > 300, 60), sim.log("plant")
             rss0 = rss_kib(sim.plant.pid)
-            assert mon.wait_for(lambda: mon.final is not None
-                                or len(mon.states) > len(ref.states) - 50, 120)
-            rss1 = rss_kib(sim.plant.pid)
+            # the last reading before the plant exits (the flood lasts until then): a reading
+            # taken once the monitor has seen the end may find no plant on a loaded machine
+            watch = RssWatch(sim.plant.pid)
             final = sim.wait_final(120)
+            rss1 = watch.wait_end(30)
+            assert rss1 is not None, "the plant did not exit after its episode"
+            # the plant refuses (and rate-limits) from its start, before tick 0 too: the flood
+            # begins while it waits for its peers (final.wall_time counts from tick 0)
+            life = watch.last_time - final.start_time
             assert final.status == "completed", (final.reason, sim.log("plant")[-3000:])
             assert_bit_equal(sim, ref)
             got = _refusals(mon)
             assert final.commands_foreign > 1000, final.commands_foreign
             # rate-limited: a burst of 20, then 10 per second; every refusal accounted for
-            assert len(got) <= 20 + 10 * (final.wall_time + 1)
+            assert len(got) <= 20 + 10 * (life + 1), (len(got), life, final.wall_time)
             assert sum(1 + r.suppressed for r in got) <= final.commands_foreign
-            assert len(sim.log("plant").splitlines()) < 40 + 2 * final.wall_time
+            assert len(sim.log("plant").splitlines()) < 40 + 2 * life
             # memory: nothing of the flood is kept
             assert rss1 - rss0 < 4096, (rss0, rss1)
             print(f"flood {kind}{' (DDS filters)' if filters else ''}: "
