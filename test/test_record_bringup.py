@@ -1,8 +1,7 @@
 """The whole bringup records to a bag (./tslip-vp run --record): plant, controller and
 recorder as processes; every message the nodes published is in the bag (counted against
-the plant's final status and tick indices), rosbags deserializes all of it, and the
-report turns it into the table and figures."""
-import io
+the plant's final status and tick indices), rosbags deserializes all of it, and bringup's
+report beside it has the table and the figures."""
 import json
 import subprocess
 import sys
@@ -10,8 +9,6 @@ import sys
 import pytest
 
 import record_harness as H
-
-from tslip_vp.analysis.report import make_report  # noqa: E402
 
 
 def test_bringup_records_everything_the_nodes_published(tmp_path):
@@ -48,9 +45,8 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
     assert got[f"{ns}/markers"], "the markers node runs with --record and is recorded"
     # the bringup wrote the table and figures next to the bag
     beside = tmp_path / "run_report"
-    assert (beside / "steps.csv").exists() and len(list(beside.glob("*.png"))) == 5
-    report = make_report(bag, tmp_path / "report", out=io.StringIO())
-    assert report["csv"].exists() and len(report["figures"]) == 5
+    assert len(list(beside.glob("*.png"))) == 5         # the figures (test_figures_report)
+    assert len((beside / "steps.csv").read_text().splitlines()) == 1 + 4
 
 
 def recorder_losses(bag):
