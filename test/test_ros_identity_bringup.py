@@ -1,6 +1,7 @@
 """Issue 9, items 1, 2, 3 and 7 over whole runs: two runs in one namespace, private domains,
 orphans of a killed bringup, and the signal a bringup passes on."""
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -12,18 +13,22 @@ from ros_harness import (LEVEL, Sim, alive, assert_bit_equal, children_of, env, 
 
 
 def _wait_first_row(p, timeout=90):
-    """Read bringup's stdout up to its first table row; the lines read."""
-    deadline, lines, header = time.monotonic() + timeout, [], False
-    while time.monotonic() < deadline:
-        line = p.stdout.readline()
-        if not line:
-            break
-        lines.append(line)
-        if line.strip().startswith("step"):
-            header = True
-        elif header and line.split() and line.split()[0].isdigit():
-            return lines
-    raise AssertionError("no table row: " + "".join(lines))
+    """Read bringup's stdout up to its first table row, with a deadline (select on the pipe,
+    never a read that can block); the text read, as lines (the last one maybe partial)."""
+    deadline, raw, fd = time.monotonic() + timeout, b"", p.stdout.fileno()
+    while True:
+        r, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+        chunk = os.read(fd, 4096) if r else b""
+        if not chunk:                           # the deadline, or the end of the output
+            raise AssertionError("no table row: " + raw.decode(errors="replace"))
+        raw += chunk
+        lines = raw.decode(errors="replace").splitlines(keepends=True)
+        header = False
+        for line in lines:
+            if line.strip().startswith("step"):
+                header = True
+            elif header and line.endswith("\n") and line.split()[:1] and line.split()[0].isdigit():
+                return lines
 
 
 def _private_env(**extra):
