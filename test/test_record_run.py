@@ -13,7 +13,7 @@ import record_harness as H
 
 from tslip_vp.ros.engine_bag import engine_messages  # noqa: E402
 
-NS = "/rec_one_run"
+NS = H.unique_ns("rec_one_run")
 MINE, OTHER = 0xA11CE, 0xB0B
 
 
