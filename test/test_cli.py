@@ -122,9 +122,9 @@ def test_reproduce_is_1_when_a_case_file_does_not_recover(tmp_path, monkeypatch,
     zero = {f.name: 0.0 for f in dataclasses.fields(sc.controller) if f.name.startswith("k_")}
     write_scenario(dataclasses.replace(sc, controller=dataclasses.replace(sc.controller, **zero)),
                    cases / f"{bad}.yaml")
-    # the pool's workers are forked from this process: they run with these defaults too
-    monkeypatch.setattr(sweep.run_case, "__defaults__",
-                        (str(cases),) + sweep.run_case.__defaults__[1:])
+    # the pool's workers are forked from this process: they read the case files from there too
+    monkeypatch.setattr(sweep.run_cases, "__defaults__",
+                        (str(cases),) + sweep.run_cases.__defaults__[1:])
     out = tmp_path / "out"
     assert cli.main(["reproduce", good, "--out", str(out), "--no-figures", "--workers", "1"]) == 0
     assert "1/1 cases recovered" in capsys.readouterr().out
