@@ -44,7 +44,9 @@ def test_wait_timeout_ends_a_wait_for_subscribers_that_never_come(bag, tmp_path)
                   topics=[f"{NS}/state", f"{NS}/contact"]) as play:
         assert play.wait(60) == 2, play.output()
     err = play.err_path.read_text()
-    assert err.startswith("player: no 1 matched subscriber(s) after 1 s on "), err
+    # one line naming the wait, the timeout and the topics (whatever its wording)
+    assert err.startswith("player: ") and len(err.strip().splitlines()) == 1, err
+    assert "after 1 s" in err and "no matched subscriber" in err, err
     assert f"{NS}/state" in err and f"{NS}/contact" in err and "Traceback" not in err
     assert "published" not in play.out_path.read_text()          # nothing was played
 
