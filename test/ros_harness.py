@@ -127,7 +127,8 @@ class Sim:
 
     def __init__(self, tmp_path, scenario_path, namespace: str, controller: bool = True,
                  plant_params: Optional[dict] = None, controller_params: Optional[dict] = None,
-                 exe=None, monitor: bool = True, streams: bool = True):
+                 exe=None, monitor: bool = True, streams: bool = True,
+                 controller_env: Optional[dict] = None):
         from tslip_vp.ros.launch import executable, params_file_for, ros_args
         from tslip_vp.ros.topics import new_id
         self.tmp = Path(tmp_path)
@@ -154,14 +155,15 @@ class Sim:
                                                     context=self.spin.context))
             self.spin.start()
         self.plant = self._start("plant", ros_args(self.params, self.ns))
-        self.controller = self._start("controller", ros_args(self.params, self.ns, clock_remap=True)) \
-            if controller else None
+        self.controller = self._start("controller", ros_args(self.params, self.ns, clock_remap=True),
+                                      controller_env) if controller else None
 
-    def _start(self, name, args):
+    def _start(self, name, args, extra_env=None):
         from tslip_vp.ros.launch import NodeProcess
         out = open(self.tmp / f"{self.ns.strip('/')}.{name}.out", "w")
         err = open(self.tmp / f"{self.ns.strip('/')}.{name}.err", "w")
-        return NodeProcess(name, self.exe(name) + args, env=env(), stdout=out, stderr=err)
+        return NodeProcess(name, self.exe(name) + args, env=dict(env(), **(extra_env or {})),
+                           stdout=out, stderr=err)
 
     def log(self, name: str) -> str:
         p = self.tmp / f"{self.ns.strip('/')}.{name}.err"

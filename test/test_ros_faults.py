@@ -10,10 +10,28 @@ import pytest
 from ros_harness import DOMAIN_ID, LEVEL, Sim, env, scenario
 
 
+# a participant that stays in the graph for 60 s after it stopped announcing itself
+LONG_LEASE_XML = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="long_lease" is_default_profile="true"><rtps><builtin>
+    <discovery_config><leaseDuration><sec>60</sec><nanosec>0</nanosec></leaseDuration>
+    </discovery_config></builtin></rtps></participant>
+</profiles>
+"""
+
+
 def test_controller_killed_plant_reports_timeout_and_stops_integrating(tmp_path):
+    """The command timeout, not the controller's departure: the killed controller announced
+    a 60 s participant lease, so it stays in the plant's graph well past the 1.5 s timeout
+    however late the plant's checks run (with the suite's 2 s lease the plant may see it
+    leave first on a loaded machine and end with 'controller lost',
+    test_ros_identity_peers.py)."""
     path = scenario(tmp_path, "kill", n_steps=50, terrain=LEVEL)
+    profile = tmp_path / "long_lease.xml"
+    profile.write_text(LONG_LEASE_XML)
     with Sim(tmp_path, path, "kill", plant_params={"transport.command_timeout": 1.5,
-                                                   "transport.wait_log": 0.3}) as sim:
+                                                   "transport.wait_log": 0.3},
+             controller_env={"FASTRTPS_DEFAULT_PROFILES_FILE": str(profile)}) as sim:
         mon = sim.mon
         assert mon.wait_for(lambda: len(mon.states) > 300, 60), sim.log("plant")
         sim.controller.send_signal(signal.SIGKILL)
