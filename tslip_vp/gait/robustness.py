@@ -40,8 +40,9 @@ from ..core.params import ApexState, ControllerParams, ModelParams, SimParams
 from ..core.terrain import Terrain
 from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
+from .distribution import errors
 from .parallel import run_tasks
-from .schedule import (SCHEDULE_FILE, Schedule, ScheduleError, gait_at, is_schedule_file,
+from .schedule import (Schedule, ScheduleError, gait_at, is_schedule_file,
                        load_schedule)
 from .tuner import CASES_DIR
 
@@ -274,9 +275,8 @@ def judge(spec: Spec, gait: dict, results, status: str) -> dict:
     'error')."""
     valid = [r for r in results if r.valid]
     fell = status in ("fall", "damping_limit", "error")
-    err = np.array([max(abs(r.apex_x_dot - spec.speed) / (SPEED_TOL * spec.speed),
-                        abs(r.mean_theta_step - gait["mean_theta_step"]) / PITCH_TOL)
-                    for r in valid])
+    err = errors([r.apex_x_dot for r in valid], [r.mean_theta_step for r in valid],
+                 spec.speed, gait["mean_theta_step"])
     late = err[spec.last_change + RECOVER_WITHIN:]
     row = {"fall_step": len(valid) if fell else -1, "steps_run": len(valid),
            "worst_late": float(late.max()) if len(late) else float("nan")}
