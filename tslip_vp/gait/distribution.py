@@ -17,7 +17,7 @@ from __future__ import annotations
 import hashlib
 import math
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -27,6 +27,7 @@ KINDS = ("single", "double", "downhill")
 TRAIN_HOLD = 150           # steps held after the recovery point, while tuning
 # fall: worse than any run that stands, by how early it fell
 FALL_COST, OFF_COST = 1e4, 100.0
+FELL = ("fall", "damping_limit", "error")      # the run statuses of a run that did not stand
 
 
 @dataclass(frozen=True)
@@ -125,30 +126,50 @@ def errors(x_dot, mean_theta, speed: float, theta_target: float) -> np.ndarray:
                       np.abs(np.asarray(mean_theta) - theta_target) / PITCH_TOL)
 
 
+class Recovery(NamedTuple):
+    recovered: bool
+    steps_to_recover: int      # steps after the last change until the run stays in bounds; -1 unless recovered
+    worst_late: float          # largest error from the recovery point on (inf: no step there)
+
+
+def recovery(err, last_change: int, hold: int, fell: bool) -> Recovery:
+    """THE recovery criterion (the project's; robustness.judge and score_run both decide
+    it here): the run stood, and from RECOVER_WITHIN steps after its last ground change
+    (`last_change`, an apex index) every one of the next `hold` steps is within bounds,
+    i.e. its error (`errors`, per valid step from step 0 on) is <= 1: the apex speed within
+    1 % and the mean trunk pitch within 1 deg of the level gait. The benchmark holds
+    cases.HOLD_FOR (500) steps; the tuner may score with a shorter hold (TRAIN_HOLD)."""
+    err = np.asarray(err, dtype=float)
+    post = err[last_change:]
+    late = post[RECOVER_WITHIN:RECOVER_WITHIN + hold]
+    worst = float(late.max()) if len(late) else math.inf
+    if fell or len(late) < hold or not worst <= 1.0:
+        return Recovery(False, -1, worst)
+    bad = np.nonzero(post[:RECOVER_WITHIN + hold] > 1.0)[0]
+    return Recovery(True, int(bad[-1] + 1) if len(bad) else 0, worst)
+
+
 def score_run(sample: Sample, hold: int, speed: float, theta_target: float, x_dot, mean_theta,
               valid, status: str) -> RunScore:
     """A run's cost (lower is better), from its per-step apex speed, mean pitch and valid
     flags, as cases.score: a fall costs FALL_COST more the earlier it happened; a run that
     stands pays its tracking error over the RECOVER_WITHIN steps after the last change, and
-    OFF_COST plus its worst late error if it has not recovered."""
+    OFF_COST plus its worst late error if it has not recovered (`recovery`)."""
     valid = np.asarray(valid, dtype=bool)
     n_ok = int(valid.sum())
     n_after = sample.n_steps(hold) - sample.last_change
-    fell = status in ("fall", "damping_limit", "error")
+    fell = status in FELL
     e = errors(np.asarray(x_dot)[valid], np.asarray(mean_theta)[valid], speed, theta_target)
-    post = e[sample.last_change:]
-    late = post[RECOVER_WITHIN:]
-    worst = float(late.max()) if len(late) else math.inf
+    rec = recovery(e, sample.last_change, hold, fell)
     if fell:
         survived = max(0, n_ok - sample.last_change) / n_after
-        return RunScore(FALL_COST * (2.0 - survived), False, True, -1, worst)
+        return RunScore(FALL_COST * (2.0 - survived), False, True, -1, rec.worst_late)
+    post = e[sample.last_change:]
     track = float(np.mean(np.minimum(post[:RECOVER_WITHIN], 100.0) ** 2)) / 100.0 if len(post) else 100.0
-    recovered = n_ok >= sample.n_steps(hold) and len(late) > 0 and worst <= 1.0
-    if recovered:
-        bad = np.nonzero(post > 1.0)[0]
-        steps_to = int(bad[-1] + 1) if len(bad) else 0
-        return RunScore(track + steps_to / RECOVER_WITHIN, True, False, steps_to, worst)
-    return RunScore(track + OFF_COST + min(worst, 1e3), False, False, -1, worst)
+    if rec.recovered:
+        return RunScore(track + rec.steps_to_recover / RECOVER_WITHIN, True, False,
+                        rec.steps_to_recover, rec.worst_late)
+    return RunScore(track + OFF_COST + min(rec.worst_late, 1e3), False, False, -1, rec.worst_late)
 
 
 def stop_rule(samples: Sequence[Sample], speed: float, theta_target: float, margin: int = 10):

@@ -82,35 +82,38 @@ def scenarios_for(sets: Sequence[GainSet], vp: str, gait: dict, samples: Sequenc
     return out
 
 
+# what the score reads per step (batch.simulate's fields; the stop rule's columns too)
+RUN_FIELDS = ("apex_x_dot", "mean_theta_step", "valid")
+
+
 def _run_chunk(scenarios: Sequence, index: Sequence[int], stop) -> List[tuple]:
-    """Runs of one worker: per scenario (apex speed, mean pitch, valid) per step and the
-    status; stop(b, rows) ends run b (global index) when it can no longer pass."""
-    from ..core.engine import Engine
-    out = []
-    for b, sc in zip(index, scenarios):
-        eng = Engine(sc)
-        rows, status = [], None
-        for r in eng.steps():
-            rows.append((r.apex_x_dot, r.mean_theta_step, 1.0 if r.valid else 0.0))
-            if r.valid and len(rows) < sc.n_steps and stop(b, np.asarray(rows)):
-                status = "stopped"
-                break
-        out.append((np.asarray(rows, dtype=float).reshape(-1, 3),
-                    status or eng.summary.status))
-    return out
+    """Runs of one worker as one batch (core.batch.simulate): per scenario its rows
+    (apex speed, mean pitch, valid) per step and the status; stop(b, rows) ends run b
+    (global index) when it can no longer pass."""
+    from functools import partial
+    from ..core.batch import simulate
+    res = simulate(scenarios, fields=RUN_FIELDS, stop=partial(_global_stop, stop, list(index)))
+    return [(res.rows[j, :res.n_rows[j]], res.summaries[j].status) for j in range(len(res))]
+
+
+def _global_stop(stop, index: Sequence[int], j: int, rows) -> bool:
+    return stop(index[j], rows)
 
 
 def simulate(scenarios: Sequence, stop, workers: Optional[int] = 1,
-             scheduler: Optional[str] = None) -> List[tuple]:
-    """Every scenario run (chunks on the process pool or Dask when workers > 1), in order."""
+             scheduler: Optional[str] = None, pool=None) -> List[tuple]:
+    """Every scenario run (chunks on the process pool or Dask when workers > 1, or on
+    `pool`, a parallel.Workers kept open between calls), in order."""
     from .parallel import run_tasks
     n = len(scenarios)
+    if pool is not None:
+        workers, scheduler = pool.workers, pool.scheduler
     k = max(1, min(n, (workers or os.cpu_count() or 1) * 3 if (workers != 1 or scheduler) else 1))
     if k == 1:
         return _run_chunk(scenarios, range(n), stop)
     # interleaved chunks: a population's expensive members spread over the workers
     tasks = [([scenarios[b] for b in range(j, n, k)], list(range(j, n, k)), stop) for j in range(k)]
-    parts = run_tasks(_run_chunk, tasks, workers=workers, scheduler=scheduler)
+    parts = run_tasks(_run_chunk, tasks, workers=workers, scheduler=scheduler, pool=pool)
     out = [None] * n
     for j, part in enumerate(parts):
         for b, r in zip(range(j, n, k), part):
@@ -120,13 +123,15 @@ def simulate(scenarios: Sequence, stop, workers: Optional[int] = 1,
 
 def evaluate_sets(sets: Sequence[GainSet], vp: str, gait: dict, samples: Sequence[Sample],
                   window: int, hold: int = TRAIN_HOLD, workers: Optional[int] = 1,
-                  scheduler: Optional[str] = None) -> List[dict]:
+                  scheduler: Optional[str] = None, pool=None) -> List[dict]:
     """Every gain set on every sample: per set, the mean cost, the number recovered and
-    fallen, and the per-sample scores."""
+    fallen, and the per-sample scores. The runs go as batches (core.batch.simulate) to
+    the pool (`workers` local processes, a Dask `scheduler`, or `pool`: a
+    parallel.Workers kept open over many calls, e.g. a whole CMA-ES search)."""
     scs = scenarios_for(sets, vp, gait, samples, window, hold)
     theta = gait["mean_theta_step"]
     stop = stop_rule([smp for _ in sets for smp in samples], gait["speed"], theta)
-    out = simulate(scs, stop, workers, scheduler)
+    out = simulate(scs, stop, workers, scheduler, pool)
     res = []
     k = len(samples)
     for i in range(len(sets)):
