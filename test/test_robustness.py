@@ -155,3 +155,95 @@ def test_dask_gives_the_process_pool_table():
         on_dask = R.run_grid(grid.specs(), files, gaits, scheduler=cluster.scheduler_address,
                              progress=lambda m: None)
     assert on_dask == pool and len(pool) == 2
+
+
+# -- one definition of "recovered" -----------------------------------------------------------
+# The project's criterion, written out here on its own: from 50 steps after the last drop,
+# 500 steps with the apex speed within 1 % and the mean trunk pitch within 1 deg of the level
+# gait, the run standing all along. The benchmark (robustness.judge) and the tuner's score
+# (distribution.score_run) must both say exactly this.
+SPEED, THETA = 3.0, -0.02
+
+
+def recovered_by_definition(x_dot, theta, valid, status, last):
+    if status in ("fall", "damping_limit", "error") or not all(valid):
+        return False
+    held = range(last + 50, last + 50 + 500)
+    return len(x_dot) >= last + 550 and all(
+        abs(x_dot[i] - SPEED) <= 0.01 * SPEED and abs(theta[i] - THETA) <= math.radians(1.0)
+        for i in held)
+
+
+def both_judges(spec, x_dot, theta, valid, status):
+    from tslip_vp.gait.distribution import Sample, score_run
+    row = R.judge(spec, {"mean_theta_step": THETA}, x_dot, theta, valid, status)
+    gap = (spec.gap,) if spec.kind == "double" else ()
+    smp = Sample(spec.kind, spec.step, (spec.drop,) * (1 + len(gap)), gap=spec.gap)
+    sc = score_run(smp, HOLD_FOR, SPEED, THETA, x_dot, theta, valid, status)
+    return (row["recovered"], row["steps_to_recover"]), (sc.recovered, sc.steps_to_recover)
+
+
+def off(x_dot, theta, i, speed=0.0, pitch=0.0):
+    """Step i off by `speed` times the 1 % bound and `pitch` times the 1 deg bound."""
+    x_dot[i] = SPEED * (1 + 0.01 * speed)
+    theta[i] = THETA + math.radians(pitch)
+
+
+@pytest.mark.parametrize("kind", ["single", "double"])
+def test_recovered_is_one_criterion_for_the_benchmark_and_the_tuner(kind):
+    spec = R.Spec("vp_b", SPEED, kind, 0.2, 7, gap=12 if kind == "double" else 0)
+    last, n = spec.last_change, spec.n_steps
+    assert (RECOVER_WITHIN, HOLD_FOR, n) == (50, 500, last + 550)
+
+    def case(edit=None, length=n, status="completed"):
+        x, th = [SPEED] * length, [THETA] * length
+        for i in range(min(last, length)):                      # the drop's own steps: way off
+            off(x, th, i, speed=0.5 * (i % 3), pitch=0.3)
+        off(x, th, last, speed=-7.0, pitch=4.0)
+        if edit:
+            edit(x, th)
+        valid = [True] * length
+        if status == "fall":                                     # the plant's terminal row
+            x, th, valid = x + [0.0], th + [0.0], valid + [False]
+        return x, th, valid, status
+    cases = {
+        "on target": (case(), True, 1),
+        "off at the step before the recovery point": (
+            case(lambda x, th: off(x, th, last + 49, speed=1.01)), True, 50),
+        "off at the recovery point": (case(lambda x, th: off(x, th, last + 50, speed=1.01)), False, -1),
+        "off at the last held step": (case(lambda x, th: off(x, th, n - 1, pitch=-1.01)), False, -1),
+        "just inside at the last held step": (
+            case(lambda x, th: off(x, th, n - 1, speed=-0.99, pitch=0.99)), True, 1),
+        "pitch just out in the middle": (case(lambda x, th: off(x, th, last + 300, pitch=1.01)), False, -1),
+        "speed just out in the middle": (case(lambda x, th: off(x, th, last + 300, speed=-1.01)), False, -1),
+        "one step short": (case(length=n - 1, status="stopped"), False, -1),
+        "a fall after the last held step": (case(status="fall"), False, -1),
+    }
+    for name, ((x, th, valid, status), want, steps_to) in cases.items():
+        assert recovered_by_definition(x, th, valid, status, last) == want, name
+        bench, tuner = both_judges(spec, x, th, valid, status)
+        assert bench == tuner == (want, steps_to), name
+
+
+def test_recovered_agrees_on_random_runs_and_the_stop_rule_never_stops_a_recovery():
+    import numpy as np
+    rng = np.random.default_rng(13)
+    spec = R.Spec("vp_b", SPEED, "single", 0.3, 4)
+    stop = R.off_target([spec], SPEED, {"mean_theta_step": THETA})
+    seen = set()
+    for k in range(300):
+        n = spec.n_steps - (rng.integers(0, 3) if k % 4 == 0 else 0)
+        x, th = [SPEED] * n, [THETA] * n
+        # a few steps off by 0.9-1.1 of a bound, mostly near the recovery point and the end
+        for i in rng.choice(np.r_[np.arange(40, 70), np.arange(n - 20, n)], rng.integers(0, 3)):
+            off(x, th, int(i), **{("speed", "pitch")[k % 2]: float(rng.uniform(-1.1, 1.1))})
+        status = "fall" if k % 9 == 0 else "completed" if n == spec.n_steps else "stopped"
+        valid = [True] * n
+        want = recovered_by_definition(x, th, valid, status, spec.last_change)
+        bench, tuner = both_judges(spec, x, th, valid, status)
+        assert bench[0] == tuner[0] == want and bench == tuner, k
+        seen.add(want)
+        rows = np.c_[x, th, valid]
+        stopped = any(stop(0, rows[:i + 1]) for i in range(n))
+        assert not (stopped and want), k            # a stopped run could not have recovered
+    assert seen == {True, False}

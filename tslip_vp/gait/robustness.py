@@ -30,17 +30,19 @@ import math
 import os
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..core.engine import Controller, Engine, Plant, Scenario
+from ..core.batch import simulate
+from ..core.engine import Controller, Scenario
 from ..core.params import ApexState, ControllerParams, ModelParams, SimParams
 from ..core.terrain import Terrain
-from .cases import HOLD_FOR, PITCH_TOL, RECOVER_WITHIN, SPEED_TOL, on_gait
+from .cases import HOLD_FOR, RECOVER_WITHIN, on_gait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library, save_library
-from .distribution import errors
+from .distribution import FELL, _Stop, errors, recovery
 from .parallel import run_tasks
 from .schedule import (Schedule, ScheduleError, gait_at, is_schedule_file,
                        load_schedule)
@@ -269,63 +271,75 @@ def scenario_of(spec: Spec, gait: dict, gains: ControllerParams,
                     initial=ApexState(**gait["initial"]), controller=cp, n_steps=spec.n_steps)
 
 
-def judge(spec: Spec, gait: dict, results, status: str) -> dict:
-    """Recovered / steps to recover / fall step from a run's per-step results and how it
-    ended ('completed', 'stopped' off target, or the plant's 'fall' | 'damping_limit' |
-    'error')."""
-    valid = [r for r in results if r.valid]
-    fell = status in ("fall", "damping_limit", "error")
-    err = errors([r.apex_x_dot for r in valid], [r.mean_theta_step for r in valid],
-                 spec.speed, gait["mean_theta_step"])
+# what a run keeps per step (batch.simulate's fields): judge needs no more
+RUN_FIELDS = ("apex_x_dot", "mean_theta_step", "valid")
+
+
+def judge(spec: Spec, gait: dict, x_dot, mean_theta, valid, status: str) -> dict:
+    """Recovered / steps to recover / fall step from a run's per-step apex speed, mean
+    pitch and valid flags and how it ended ('completed', 'stopped' off target, or the
+    plant's 'fall' | 'damping_limit' | 'error'); recovered as distribution.recovery
+    decides it, with the benchmark's hold (HOLD_FOR steps)."""
+    valid = np.asarray(valid, dtype=bool)
+    fell = status in FELL
+    err = errors(np.asarray(x_dot)[valid], np.asarray(mean_theta)[valid], spec.speed,
+                 gait["mean_theta_step"])
+    n_valid = len(err)
     late = err[spec.last_change + RECOVER_WITHIN:]
-    row = {"fall_step": len(valid) if fell else -1, "steps_run": len(valid),
+    row = {"fall_step": n_valid if fell else -1, "steps_run": n_valid,
            "worst_late": float(late.max()) if len(late) else float("nan")}
-    complete = not fell and len(valid) >= spec.n_steps
     if spec.kind == "random":
-        row.update(recovered=complete, steps_to_recover=-1)
+        row.update(recovered=not fell and n_valid >= spec.n_steps, steps_to_recover=-1)
     else:
-        ok = complete and bool(len(late)) and float(late.max()) <= 1.0
-        bad = np.nonzero(err[spec.last_change:] > 1.0)[0]
-        row.update(recovered=ok, steps_to_recover=(int(bad[-1] + 1) if len(bad) else 0) if ok else -1)
+        rec = recovery(err, spec.last_change, HOLD_FOR, fell)
+        row.update(recovered=rec.recovered, steps_to_recover=rec.steps_to_recover)
     row["status"] = ("recovered" if row["recovered"] else status if fell else
                      "survived" if spec.kind == "random" else "off_target")
     return row
 
 
-def run_spec(spec: Spec, gait: dict, gains: GainFile, ground_input: str = "apex") -> dict:
-    sc = scenario_of(spec, gait, gains.controller, ground_input)
-    eng = Engine(sc)
-    if spec.kind == "misperceived":
-        # the perceived ground is the true one minus the error in the drop's height
-        eng.controller = MisperceivingController(sc.controller, sc.model.d_hip,
-                                                 Plant.from_scenario(sc).observation(),
-                                                 sc.model.c, spec.step, -spec.error)
-    results = []
-    start = spec.last_change + RECOVER_WITHIN
-    tol_v, target_th = SPEED_TOL * spec.speed, gait["mean_theta_step"]
-    status = None
-    for r in eng.steps():
-        results.append(r)
-        if not r.valid:
-            status = eng.plant.status
-            break
-        # past the recovery point a step off target decides the run: stop there
-        if spec.kind != "random" and r.step >= start and (
-                abs(r.apex_x_dot - spec.speed) > tol_v or abs(r.mean_theta_step - target_th) > PITCH_TOL):
-            status = "stopped"
-            break
-    if status is None:
-        status = eng.summary.status
-    row = dataclasses.asdict(spec)
-    row.update(judge(spec, gait, results, status), gains=gains.name,
-               reason=eng.plant.reason if status in ("fall", "damping_limit", "error") else "")
-    return row
+def off_target(specs: Sequence[Spec], speed: float, gait: dict) -> _Stop:
+    """The runs' stop rule: past its recovery point a step off target (error > 1, as
+    `recovery` judges it) decides a run, it cannot recover: it is stopped there. Random
+    terrain runs to its end."""
+    return _Stop([s.n_steps if s.kind == "random" else s.last_change + RECOVER_WITHIN
+                  for s in specs], speed, gait["mean_theta_step"], margin=0)
+
+
+def _controller(shifts: Dict[int, Tuple[int, float]], b: int, sc: Scenario, obs0):
+    """Run b's controller: a MisperceivingController for the runs in `shifts`."""
+    if b not in shifts:
+        return None
+    step, shift = shifts[b]
+    return MisperceivingController(sc.controller, sc.model.d_hip, obs0, sc.model.c, step, shift)
 
 
 def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile],
               ground_input: str = "apex") -> List[dict]:
-    """Runs of one (VP, speed); gains: the gain file for each drop height."""
-    return [run_spec(s, gait, gains[s.gain_height], ground_input) for s in specs]
+    """Runs of one (VP, speed), as one batch (core.batch.simulate); gains: the gain file
+    for each drop height. A row per spec, in order."""
+    speed = specs[0].speed if specs else 0.0
+    if any((s.vp, s.speed) != (specs[0].vp, speed) for s in specs):
+        raise ValueError("run_chunk: the runs of one chunk share their VP type and speed")
+    scs = [scenario_of(s, gait, gains[s.gain_height].controller, ground_input) for s in specs]
+    # misperceived: the perceived ground is the true one minus the error in the drop's height
+    shifts = {b: (s.step, -s.error) for b, s in enumerate(specs) if s.kind == "misperceived"}
+    res = simulate(scs, fields=RUN_FIELDS, stop=off_target(specs, speed, gait),
+                   controller=partial(_controller, shifts) if shifts else None)
+    out = []
+    for b, spec in enumerate(specs):
+        r, summ = res.rows[b, :res.n_rows[b]], res.summaries[b]
+        row = dataclasses.asdict(spec)
+        row.update(judge(spec, gait, r[:, 0], r[:, 1], r[:, 2] > 0.5, summ.status),
+                   gains=gains[spec.gain_height].name,
+                   reason=summ.reason if summ.status in FELL else "")
+        out.append(row)
+    return out
+
+
+def run_spec(spec: Spec, gait: dict, gains: GainFile, ground_input: str = "apex") -> dict:
+    """One run of the benchmark: its row."""
+    return run_chunk([spec], gait, {spec.gain_height: gains}, ground_input)[0]
 
 
 def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
