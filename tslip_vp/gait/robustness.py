@@ -315,16 +315,17 @@ def _controller(shifts: Dict[int, Tuple[int, float]], b: int, sc: Scenario, obs0
 
 
 def run_chunk(specs: Sequence[Spec], gait: dict, gains: Dict[float, GainFile],
-              ground_input: str = "apex") -> List[dict]:
+              ground_input: str = "apex", full: bool = False) -> List[dict]:
     """Runs of one (VP, speed), as one batch (core.batch.simulate); gains: the gain file
-    for each drop height. A row per spec, in order."""
+    for each drop height. A row per spec, in order. Unless `full`, a run off target past
+    its recovery point is stopped there (`off_target`); full: every run to its end."""
     speed = specs[0].speed if specs else 0.0
     if any((s.vp, s.speed) != (specs[0].vp, speed) for s in specs):
         raise ValueError("run_chunk: the runs of one chunk share their VP type and speed")
     scs = [scenario_of(s, gait, gains[s.gain_height].controller, ground_input) for s in specs]
     # misperceived: the perceived ground is the true one minus the error in the drop's height
     shifts = {b: (s.step, -s.error) for b, s in enumerate(specs) if s.kind == "misperceived"}
-    res = simulate(scs, fields=RUN_FIELDS, stop=off_target(specs, speed, gait),
+    res = simulate(scs, fields=RUN_FIELDS, stop=None if full else off_target(specs, speed, gait),
                    controller=partial(_controller, shifts) if shifts else None)
     out = []
     for b, spec in enumerate(specs):
@@ -343,7 +344,11 @@ def run_spec(spec: Spec, gait: dict, gains: GainFile, ground_input: str = "apex"
 
 
 def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
-           size: int = 24, select=nearest_gains, ground_input: str = "apex") -> List[tuple]:
+           size: int = 24, select=nearest_gains, ground_input: str = "apex",
+           full: bool = False) -> List[tuple]:
+    """run_chunk's tasks: runs of one (VP, speed), `size` at most, the longest first (the
+    most steps to run: random terrain), so that no worker is left with a long chunk at
+    the end."""
     by: Dict[tuple, List[Spec]] = {}
     for s in specs:
         by.setdefault((s.vp, s.speed), []).append(s)
@@ -351,17 +356,19 @@ def chunks(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, di
     for (vp, v), group in by.items():
         gains = {s.gain_height: select(files, vp, v, s.gain_height) for s in group}
         for j in range(0, len(group), size):
-            out.append((group[j:j + size], gaits[gait_key(vp, v)], gains, ground_input))
-    return out
+            out.append((group[j:j + size], gaits[gait_key(vp, v)], gains, ground_input, full))
+    return sorted(out, key=lambda task: -sum(s.n_steps for s in task[0]))
 
 
 def run_grid(specs: Sequence[Spec], files: Sequence[GainFile], gaits: Dict[str, dict],
              workers: Optional[int] = None, scheduler: Optional[str] = None,
-             progress=print, select=nearest_gains, ground_input: str = "apex") -> List[dict]:
+             progress=print, select=nearest_gains, ground_input: str = "apex",
+             full: bool = False) -> List[dict]:
     """Every run, on a process pool or a Dask cluster; rows in the order of `specs`.
     select(files, vp, speed, height) -> GainFile picks a run's gains (default: the
-    nearest file; a gain schedule may interpolate and return a GainFile of its own)."""
-    work = chunks(specs, files, gaits, select=select, ground_input=ground_input)
+    nearest file; a gain schedule may interpolate and return a GainFile of its own).
+    full: no run is stopped off target (run_chunk)."""
+    work = chunks(specs, files, gaits, select=select, ground_input=ground_input, full=full)
     t0 = time.time()
     done, shown, rows = 0, 0.0, {}
     total = len(specs)
@@ -548,13 +555,19 @@ def benchmark(out: Path, grid: Grid = Grid(), gains=CASES_DIR, workers: Optional
                  "(config/gaits.yaml's, or solved by ./tslip-vp robustness)\n")
     clearance = {k: 100 * foot_clearance(g) for k, g in gaits.items()}
     specs = grid.specs()
+    t_runs = time.time()
     progress(f"{len(specs)} runs ({', '.join(grid.kinds)}) with gains from {gains}, "
              f"{'on ' + scheduler if scheduler else f'{workers or os.cpu_count()} local workers'}")
     rows = run_grid(specs, files, gaits, workers=workers, scheduler=scheduler, progress=progress,
                     select=select, ground_input=grid.ground_input)
     meta = {"gains": _shown(gains), "grid": {k: list(v) if isinstance(v, tuple) else v
                                           for k, v in dataclasses.asdict(grid).items()},
-            "runs": len(rows), "wall_s": time.time() - t0, "foot_clearance_cm": clearance,
+            "runs": len(rows), "wall_s": time.time() - t0,
+            # where the time went: gain files and gaits (solving those the library lacks),
+            # then the runs; and how many steps they simulated (valid steps)
+            "phases_s": {"gains_and_gaits": t_runs - t0, "runs": time.time() - t_runs},
+            "steps_simulated": int(sum(r["steps_run"] for r in rows)),
+            "foot_clearance_cm": clearance,
             "workers": scheduler or f"{workers or os.cpu_count()} local processes",
             "tslip_vp": __version__, "git_revision": git_revision(),
             "python": platform.python_version(),
