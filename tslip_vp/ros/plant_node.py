@@ -944,13 +944,13 @@ def run(node: PlantNode, stop: StopFlag) -> int:
                 time.sleep(wait)
                 continue
             loop.take_all()
-            loop.serve()
-            if now >= node._next_audit:
-                node.audit(now)
             if node.finished or node.conflict is not None:
                 break
             pacer.started(now)
             node.realtime_tick()
+            # the state is out: services and the strangers' audit take the rest of the period
+            loop.serve()
+            node.audit(time.monotonic())
     if node.conflict is not None and not node.finished:
         return give_way(node)
     if stop and not node.finished:

@@ -8,10 +8,8 @@ every message it holds before waiting again: over 30,000 messages per second.
 
 Handlers get (data, info): data is the message (bytes for raw subscriptions),
 info rmw's message info dict (source_timestamp, received_timestamp, ...).
-The node's services (parameters, type description) are served between waits
-by an ordinary executor, at most every `service_period` seconds; it may take a
-subscription's message itself, and then calls the same handler (the
-subscription callback is the handler), so nothing is handled twice or lost.
+The node's services (parameters, type description) are served between waits, at
+most every `service_period` seconds (serve()).
 """
 from __future__ import annotations
 
@@ -61,11 +59,35 @@ class TakeLoop:
         return n
 
     def serve(self):
-        """Serve the node's services and parameters if service_period has passed."""
+        """Serve the node's services and parameters if service_period has passed.
+
+        Each service's waiting requests are taken and answered here, and a subscription
+        outside this loop (rclpy's TimeSource on /clock, with use_sim_time) gets what it
+        holds: a take that finds nothing costs microseconds. The executor's spin_once(0)
+        rebuilds a wait set of every entity of the node and waits on it: 0.5-0.9 ms per
+        call measured in the plant and controller, which made a 1 kHz realtime tick late
+        ten times a second. A node with timers, clients or guard conditions (none of
+        tslip_vp's) is served by the executor as before."""
         now = time.monotonic()
-        if now >= self._next_service:
-            self._next_service = now + self._service_period
+        if now < self._next_service:
+            return
+        self._next_service = now + self._service_period
+        node = self.node
+        if any(True for _ in node.timers) or any(True for _ in node.clients) or \
+                any(True for _ in node.guards):
             self._executor.spin_once(timeout_sec=0)
+            return
+        for srv in list(node.services):
+            while True:
+                with srv.handle:
+                    request, header = srv.handle.service_take_request(srv.srv_type.Request) \
+                        or (None, None)
+                if header is None:
+                    break
+                srv.send_response(srv.callback(request, srv.srv_type.Response()), header)
+        for sub in list(node.subscriptions):
+            if sub not in self._subs:
+                self._drain(sub, lambda msg, info, cb=sub.callback: cb(msg))
 
     def spin_once(self, timeout_s: float, budget_s: Optional[float] = None) -> int:
         """Wait up to timeout_s for messages; handle all that are ready (for at most budget_s
