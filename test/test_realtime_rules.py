@@ -14,7 +14,7 @@ from tslip_vp.config import load_scenario
 from tslip_vp.core import layout as L
 from tslip_vp.core.apex import Command
 from tslip_vp.core.engine import Controller, Engine, Plant
-from tslip_vp.ros.realtime import LatencyHistogram, Pacer, RealtimeRules
+from tslip_vp.ros.realtime import LatencyHistogram, Pacer, RealtimeRules, SlackGC
 
 from ros_harness import DEFAULT
 
@@ -102,6 +102,10 @@ def test_on_time_realtime_run_equals_the_engine(on_time):
     r = on_time.rules
     assert (r.hip_late, r.hip_missing, r.td_too_late, r.td_missing) == (0, 0, 0, 0)
     assert on_time.refusals == []
+    # every answer's latency (the script's 0.1 ms) but tick 0's: the plant waits for that
+    # one before its clock starts (the controller's start-up is no latency)
+    assert r.latency.count == len(on_time.sent_hip) - 1 > 1000
+    assert r.latency.max == pytest.approx(1e-4) and r.latency.quantile(0.5) <= r.latency.max
 
 
 def _ticks_to_touchdown(run, step):
@@ -231,3 +235,39 @@ def test_latency_histogram_quantiles_within_a_bin_and_bounded_memory():
         exact = s[int(math.ceil(q * len(s))) - 1]
         assert exact <= h.quantile(q) <= exact * 10 ** (1 / h.per_decade) * (1 + 1e-12)
     assert h.max == s[-1] and h.quantile(1.0) == s[-1]
+
+
+def test_slack_gc_collects_young_garbage_and_the_older_generations_by_their_counts():
+    import gc
+    import weakref
+    assert gc.isenabled()
+
+    class Node:
+        pass
+    slack = SlackGC(threshold=200)
+    gc.collect()
+    keep = [[] for _ in range(100)]        # below the threshold: nothing is collected
+    a = Node()
+    a.self = a                             # a cycle: only the collector frees it
+    alive = weakref.ref(a)
+    del a
+    before = gc.get_count()[0]
+    slack()
+    assert gc.get_count()[0] >= before and alive() is not None
+    keep += [[] for _ in range(300)]       # over it: a collection, the cycle freed
+    slack()
+    assert alive() is None and gc.get_count()[0] < 200
+    # generation 1 every 10th collection (the collector's threshold), 2 every 10th of those
+    seen = []
+    gc.callbacks.append(lambda phase, info: seen.append(info["generation"])
+                        if phase == "stop" else None)
+    try:
+        gc.collect()
+        for _ in range(100):
+            keep += [[] for _ in range(250)]
+            slack()
+    finally:
+        gc.callbacks.pop()
+    gens = seen[1:]
+    assert gens.count(2) >= 1 and 8 <= gens.count(1) + gens.count(2) <= 11 and \
+        gens.count(0) >= 85, gens

@@ -77,7 +77,7 @@ from ..core.params import ParameterError
 from ..parameters import PLANT_TRANSPORT
 from . import topics as T
 from . import cdr
-from .realtime import Pacer, RealtimeRules, realtime_text
+from .realtime import Pacer, RealtimeRules, SlackGC, realtime_text
 from .takeloop import RecorderGate, TakeLoop, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
                      check_sections_apply, declare_all,
@@ -935,6 +935,7 @@ def run(node: PlantNode, stop: StopFlag) -> int:
         # a robot's fixed-rate loop: sleep to the deadline, take whatever has arrived, tick
         # (one wake-up per tick; the latency is measured from DDS's reception time)
         precise_sleep()
+        slack_gc = SlackGC()
         pacer = node.pacer = Pacer(1.0 / node.rate, time.monotonic())
         node.t_start = pacer.deadline            # wall_time counts the paced ticks
         while not node.finished and not stop and node.conflict is None:
@@ -948,9 +949,11 @@ def run(node: PlantNode, stop: StopFlag) -> int:
                 break
             pacer.started(now)
             node.realtime_tick()
-            # the state is out: services and the strangers' audit take the rest of the period
+            # the state is out: services, the strangers' audit and the garbage collector
+            # take the rest of the period
             loop.serve()
             node.audit(time.monotonic())
+            slack_gc()
     if node.conflict is not None and not node.finished:
         return give_way(node)
     if stop and not node.finished:

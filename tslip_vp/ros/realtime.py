@@ -23,11 +23,14 @@ the node only converts messages, publishes and waits.
   (the simulated world pauses while the plant cannot run, rather than catching up in
   a burst that no controller could answer).
 - Latency (state k published -> hip torque k received) goes into a histogram:
-  bounded memory however long the run.
+  bounded memory however long the run. Tick 0 is not in it: the plant waits for its
+  answer (the controller builds itself from that state) before the wall clock starts.
+- Python's cyclic garbage collector runs between ticks (SlackGC), not inside one.
 """
 from __future__ import annotations
 
 import dataclasses
+import gc
 import math
 from typing import Dict, List, NamedTuple, Optional
 
@@ -116,6 +119,27 @@ class Pacer:
             self.deadline += self.period
 
 
+class SlackGC:
+    """Python's cyclic collector in the slack of the period, not inside a tick.
+
+    The automatic collector starts a generation-0 collection when allocations outrun
+    deallocations by its threshold (700), wherever that happens: in the plant about every
+    250 ticks, 0.15-0.25 ms each (measured), possibly between the deadline and the state's
+    publication. Called after a tick is published, this runs the same collection a little
+    earlier (at `threshold` < 700), and generations 1 and 2 by the collector's own counts
+    (every 10th of the one below), so the automatic one rarely has to."""
+
+    def __init__(self, threshold: int = 500):
+        self.threshold = threshold
+        self.t1, self.t2 = gc.get_threshold()[1:]
+
+    def __call__(self):
+        c0, c1, c2 = gc.get_count()
+        if c0 < self.threshold:
+            return
+        gc.collect(2 if c1 + 1 >= self.t1 and c2 + 1 >= self.t2 else 1 if c1 + 1 >= self.t1 else 0)
+
+
 class RealtimeRules:
     """A core Plant run by the realtime rules above; feed it commands and call tick()."""
 
@@ -154,7 +178,7 @@ class RealtimeRules:
         if tick > self.hip_newest:
             self.hip_newest = tick
         j = tick % self.SENT_RING
-        if self._sent_tick[j] == tick:
+        if tick and self._sent_tick[j] == tick:      # tick 0: start-up, before the clock
             self.latency.add(wall - self._sent_wall[j])
         if tick < k:
             self.hip_late += 1
