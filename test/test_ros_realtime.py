@@ -127,3 +127,54 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     # the 6 steps (the one for the apex that ended the run came after the end)
     assert final.commands_received == hip_received + 6
     assert math.isfinite(final.latency_max)
+
+
+def test_takeloop_serve_answers_parameter_services_and_feeds_the_sim_clock():
+    """TakeLoop.serve (between the receive loop's waits) answers the node's services and
+    gives rclpy's TimeSource its /clock messages (use_sim_time), without the executor."""
+    import time
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+    from rclpy.parameter_client import AsyncParameterClient
+    from rosgraph_msgs.msg import Clock
+    from ros_harness import DOMAIN_ID, unique_ns
+    from tslip_vp.ros import topics as T
+    from tslip_vp.ros.monitor import BackgroundSpin
+    from tslip_vp.ros.takeloop import TakeLoop
+    ns = unique_ns("serve")
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=DOMAIN_ID)
+    spin = BackgroundSpin(DOMAIN_ID)
+    try:
+        node = Node("served", namespace=ns, context=ctx,
+                    parameter_overrides=[Parameter("use_sim_time", value=True)])
+        node.declare_parameter("gain", 1.0)
+        loop = TakeLoop(node, service_period=0.0)
+        peer = spin.add(Node("peer", namespace=ns, context=spin.context))
+        clock_pub = peer.create_publisher(Clock, "/clock", T.CLOCK_QOS)   # TimeSource's topic
+        client = AsyncParameterClient(peer, f"{ns}/served")
+        spin.start()
+        deadline = time.monotonic() + 30
+        m = Clock()
+        m.clock.sec, m.clock.nanosec = 1234, 5
+        fut = None
+        while time.monotonic() < deadline:
+            loop.spin_once(0.01)
+            clock_pub.publish(m)
+            if fut is None and client.services_are_ready():
+                fut = client.set_parameters([Parameter("gain", value=2.5)])
+            if fut is not None and fut.done() and \
+                    node.get_clock().now().nanoseconds == 1234_000_000_005:
+                break
+        assert fut is not None and fut.done(), "the parameter service was not answered"
+        assert fut.result().results[0].successful
+        assert node.get_parameter("gain").value == 2.5
+        assert node.get_clock().now().nanoseconds == 1234_000_000_005, \
+            "the node's clock did not follow /clock"
+        loop.destroy()
+        node.destroy_node()
+    finally:
+        spin.close()
+        rclpy.shutdown(context=ctx)
