@@ -12,7 +12,6 @@ import pytest
 
 from tslip_vp.config import load_scenario
 from tslip_vp.core import layout as L
-from tslip_vp.core.apex import Command
 from tslip_vp.core.engine import Controller, Engine, Plant
 from tslip_vp.ros.realtime import LatencyHistogram, Pacer, RealtimeRules, SlackGC
 

@@ -71,3 +71,32 @@ def test_command_and_clock_bytes_equal_the_message_path():
         clock = Clock()
         tick_stamp(clock.clock, k, 1000.0)
         assert _same_but_padding(ClockWire(1000.0).encode(k), clock)
+
+
+def test_contact_and_summary_bytes_equal_the_message_path():
+    """Every event of a run (touch-down, take-off, apex with its step means, the step
+    summaries, a fall's) as bytes equals convert.py's message through rclpy."""
+    from builtin_interfaces.msg import Time
+    from tslip_vp.config import load_scenario
+    from tslip_vp.core import layout as L
+    from tslip_vp.core.engine import Engine
+    from tslip_vp.ros.convert import event_to_contact, result_to_summary, tick_stamp
+    from tslip_vp.ros.wire import ContactWire, SummaryWire
+    events = []
+    sc = dataclasses.replace(load_scenario(DEFAULT), n_steps=3)
+    Engine(sc, on_event=events.append).run()
+    fall = dataclasses.replace(sc, n_steps=30, controller=dataclasses.replace(
+        sc.controller, theta_td=1.0))         # a steep leg: the run falls
+    Engine(fall, on_event=events.append).run()
+    types = {ev.type for ev in events}
+    assert {L.EV_TOUCHDOWN, L.EV_TAKEOFF, L.EV_APEX, L.EV_FALL} <= types, types
+    rate, run_id = sc.sim.control_rate, 2**64 - 3
+    cw, sw = ContactWire(run_id, rate), SummaryWire(run_id, rate)
+    n_summaries = 0
+    for ev in events:
+        assert _same_but_padding(cw.encode(ev), event_to_contact(ev, rate, run_id)), ev.type
+        if ev.step_result is not None:
+            n_summaries += 1
+            m = result_to_summary(ev.step_result, tick_stamp(Time(), ev.tick, rate), run_id)
+            assert _same_but_padding(sw.encode(ev.step_result, ev.tick), m)
+    assert n_summaries >= 4

@@ -217,13 +217,14 @@ class ControllerNode(Node):
         self._drain()
 
     def _filter_run(self, first: bool = False):
-        # `state` only with transport.dds_filters: a filter there costs the plant a
-        # deserialization of every State it writes (about +100 us per tick), and the run_id
-        # check after decoding is two integer compares
+        # `state` and `contact` only with transport.dds_filters: a filter costs the plant a
+        # deserialization of every sample it writes there (State: about +100 us per tick;
+        # ContactEvent: ~0.3 ms measured, before the State of its tick, in a realtime
+        # period of 1 ms), and the run_id check here is an integer compare
         ids = (self.run_id, self.run_id) if self.run_id else (1, U64_MAX)
-        subs = [self.sub_contact, self.sub_status]
+        subs = [self.sub_status]
         if self.transport["transport.dds_filters"]:
-            subs.insert(0, self.sub_state)
+            subs[:0] = [self.sub_state, self.sub_contact]
         for sub in subs:
             if not set_filter(sub.handle, RUN, ids) and first:
                 break                         # no content filtering here: the checks remain

@@ -83,8 +83,8 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
-from .convert import event_to_contact, result_to_summary, tick_stamp, touchdown_to_command
-from .wire import ClockWire, HipWire, StateWire, TouchdownWire
+from .convert import tick_stamp, touchdown_to_command
+from .wire import ClockWire, ContactWire, HipWire, StateWire, SummaryWire, TouchdownWire
 from .filters import IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter
 
 # transport.* defaults and every description: tslip_vp/parameters.py
@@ -213,7 +213,8 @@ class PlantNode(Node):
                 self.transport["transport.recorder_timeout"], self._recorder_lost,
                 self._recorder_news, self._recorder_wait, self.transport["transport.wait_log"])
         # the codec follows the installed .msg files and must match the type support in use
-        cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.sub_hip, self.sub_td])
+        cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.pub_contact,
+                                  self.pub_summary, self.sub_hip, self.sub_td])
         self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
         # the run's identity is checked here, on every command (two integer compares after
         # the decode). With transport.dds_filters also inside DDS (filters.py): these readers
@@ -340,6 +341,8 @@ class PlantNode(Node):
         self._hip_wall = 0.0           # realtime: wall time of the last valid hip torque
         self._silent_logged = False
         self._state_wire, self._clock_wire = StateWire(self.run_id, self.rate), ClockWire(self.rate)
+        self._contact_wire = ContactWire(self.run_id, self.rate)
+        self._summary_wire = SummaryWire(self.run_id, self.rate)
         # realtime: the rules (hold, touch-down during flight, counts, latency) and the clock
         self.rt = RealtimeRules(self.plant, self.rate, self.transport["transport.hold_timeout"])
         self.pacer: Optional[Pacer] = None
@@ -402,13 +405,13 @@ class PlantNode(Node):
         self._publish_tick([])
 
     def _publish_tick(self, events: List[Event]):
-        p, rate = self.plant, self.rate
+        p = self.plant
         apex = False
-        for ev in events:
-            publish_waiting(self.pub_contact, event_to_contact(ev, rate, self.run_id))
+        for ev in events:       # as bytes: objects cost ~0.4 ms of a realtime period
+            publish_waiting(self.pub_contact, self._contact_wire.encode(ev))
             if ev.step_result is not None:
-                publish_waiting(self.pub_summary, result_to_summary(
-                    ev.step_result, tick_stamp(_stamp(), ev.tick, rate), self.run_id))
+                publish_waiting(self.pub_summary,
+                                self._summary_wire.encode(ev.step_result, ev.tick))
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
                 apex = True
@@ -878,11 +881,6 @@ def precise_sleep():
         pass
 
 
-def _stamp():
-    from builtin_interfaces.msg import Time
-    return Time()
-
-
 def run(node: PlantNode, stop: StopFlag) -> int:
     loop = node.loop
     log = node.get_logger()
@@ -944,13 +942,16 @@ def run(node: PlantNode, stop: StopFlag) -> int:
             if wait > 0.0:
                 time.sleep(wait)
                 continue
-            loop.take_all()
-            if node.finished or node.conflict is not None:
+            # at the deadline only the commands (each take costs, even of nothing) ...
+            loop.take(node.sub_hip)
+            loop.take(node.sub_td)
+            if node.finished:
                 break
             pacer.started(now)
             node.realtime_tick()
-            # the state is out: services, the strangers' audit and the garbage collector
-            # take the rest of the period
+            # ... the state is out: the other topics (another plant's status), services, the
+            # strangers' audit and the garbage collector take the rest of the period
+            loop.take_all()
             loop.serve()
             node.audit(time.monotonic())
             slack_gc()

@@ -182,3 +182,76 @@ class TouchdownWire:
 
     def decode(self, data: bytes) -> Touchdown:
         return Touchdown(*self._get(self._lay.unpack(data)))
+
+
+class ContactWire:
+    """ContactEvent of a core Event (the message convert.event_to_contact makes) as bytes.
+
+    Not a per-tick message, but on the realtime path: the contact events of tick k are
+    published before State k, and as message objects they cost ~0.4 ms of a 1 ms period
+    (measured in the plant at 1 kHz; bytes: ~0.05 ms)."""
+
+    _STATE = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "run_id", "tick",
+              "step", "phase") + tuple(n for n, _ in STATE_FLOATS)
+    _APEX = ("mean_theta_step", "mean_theta_stance", "theta_dot_takeoff")
+
+    def __init__(self, run_id: int = 0, rate: float = 1000.0):
+        self.rate = rate
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/ContactEvent", (
+            "header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "run_id", "type",
+            "reason", "step", "tick", "time") + self._APEX
+            + tuple("state." + n for n in self._STATE))
+        self._v, i = lay.template, lay.i
+        self._i = i
+        self._v[i["header.frame_id"]] = self._v[i["state.header.frame_id"]] = FRAME_ID
+        self._v[i["run_id"]] = self._v[i["state.run_id"]] = run_id
+        self._floats = [(i["state." + n], o) for n, o in STATE_FLOATS]
+        self._apex = [i[n] for n in self._APEX]
+        self._apex_default = [self._v[j] for j in self._apex]
+
+    def encode(self, ev) -> bytes:
+        v, i = self._v, self._i
+        o = ev.obs.tolist() if isinstance(ev.obs, np.ndarray) else list(ev.obs)
+        tick, step, t = int(ev.tick), int(o[L.O_STEP]), float(o[L.O_T])
+        v[i["header.stamp.sec"]], v[i["header.stamp.nanosec"]] = tick_time(tick, self.rate)
+        v[i["type"]], v[i["reason"]] = int(ev.type), int(ev.reason)
+        v[i["step"]] = v[i["state.step"]] = step
+        v[i["tick"]] = v[i["state.tick"]] = tick
+        v[i["time"]] = t
+        v[i["state.phase"]] = int(o[L.O_PHASE])
+        for leaf, j in self._floats:
+            v[leaf] = o[j]
+        # the state's stamp is the event's exact time (convert.time_stamp)
+        v[i["state.header.stamp.sec"]], v[i["state.header.stamp.nanosec"]] = \
+            divmod(int(round(t * 1e9)), 1_000_000_000)
+        a = ev.apex
+        values = (self._apex_default if a is None else
+                  (float(a.mean_theta_step), float(a.mean_theta_stance),
+                   float(a.theta_dot_takeoff)))
+        for leaf, x in zip(self._apex, values):
+            v[leaf] = x
+        return self._lay.pack(v)
+
+
+class SummaryWire:
+    """StepSummary of a core StepResult at tick k (convert.result_to_summary's message)."""
+
+    def __init__(self, run_id: int = 0, rate: float = 1000.0):
+        from .convert import SUMMARY_FLOATS, SUMMARY_INTS
+        self.rate = rate
+        lay = self._lay = _Layout("tslip_vp_msgs/msg/StepSummary", (
+            "header.stamp.sec", "header.stamp.nanosec", "run_id") + SUMMARY_INTS
+            + tuple(SUMMARY_FLOATS))
+        self._v, i = lay.template, lay.i
+        self._i = i
+        self._v[i["run_id"]] = run_id
+        self._floats = [(i[f], f) for f in SUMMARY_FLOATS]
+
+    def encode(self, r, tick: int) -> bytes:
+        v, i = self._v, self._i
+        v[i["header.stamp.sec"]], v[i["header.stamp.nanosec"]] = tick_time(tick, self.rate)
+        v[i["step"]], v[i["valid"]] = int(r.step), bool(r.valid)
+        v[i["takeoff_reason"]] = int(r.takeoff_reason)
+        for leaf, f in self._floats:
+            v[leaf] = float(getattr(r, f))
+        return self._lay.pack(v)
