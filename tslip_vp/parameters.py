@@ -162,8 +162,9 @@ ROLE_DESCRIPTIONS = {
     ("controller", "transport.discovery_timeout"):
         "give up (exit 2) if no State of its run arrives within this [s], > 0; fixed at start",
     ("controller", "transport.dds_filters"):
-        "true: other runs' states are also kept off the state reader inside DDS (a content "
-        "filter), at a CPU cost per tick (false: dropped by the controller's own checks) "
+        "true: other runs' states and contact events are also kept off their readers inside "
+        "DDS (content filters), at a CPU cost per sample (false: dropped by the controller's "
+        "own checks) "
         "[true/false]; fixed at start",
     ("controller", "transport.plant_timeout"):
         "give up (exit 2) when its plant has been silent this long [s], > 0 (a plant that "

@@ -32,9 +32,9 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
   transport.plant_timeout      [s] give up (exit 2) when its plant has been silent this long
                                (default 10); a plant that leaves the graph (killed: its
                                participant lease, 2 s) ends the controller sooner
-  transport.dds_filters        true: other runs' states are also kept off the state reader
-                               inside DDS (a content filter: CPU per tick in the plant);
-                               default false: checked here
+  transport.dds_filters        true: other runs' states and contact events are also kept off
+                               their readers inside DDS (content filters: CPU per sample in the
+                               plant); default false: checked here
 
 Exit status: 0 the episode ended (or Ctrl-C / SIGTERM), 2 invalid parameter, no plant,
 plant lost or silent.
@@ -112,8 +112,8 @@ class ControllerNode(Node):
         self.n_undecodable = 0
         self.ctrl = None
         self.controller_id = T.new_id()
-        # the plant run it answers: given, or that of the first State of tick 0; its contact
-        # events and statuses filtered in DDS too (filters.py), its states checked here
+        # the plant run it answers: given, or that of the first State of tick 0; its
+        # statuses filtered in DDS too (filters.py), its states and contact events checked here
         self.run_id = self.transport["transport.run_id"]
         self._hip_wire.set_ids(self.run_id, self.controller_id)
         self._td_wire.set_ids(self.run_id, self.controller_id)
