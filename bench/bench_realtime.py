@@ -145,7 +145,6 @@ def role_paced(args):
             missing += 1              # the answer to state k is not in at its deadline
         st["k"] = k + 1
         send(k + 1)
-        loop.serve()
     print(json.dumps({"ticks": args.ticks, "late": st["late"], "missing": missing,
                       "overruns": pacer.overruns, "overrun_max": pacer.overrun_max,
                       "p50": lat.quantile(0.5), "p99": lat.quantile(0.99), "max": lat.max,
