@@ -133,3 +133,12 @@ def test_a_scenario_between_the_speeds_is_written_and_read_back(tmp_path):
     assert sc.initial.x_dot == 3.5 and sc.controller.xdot_des == 3.5
     back = load_scenario(write_scenario(sc, tmp_path / "s.yaml"))
     assert back == sc
+
+
+def test_each_vp_sections_provenance_is_its_own_else_the_files():
+    whole = {"seed": 7, "per_speed": [{"vp": "vp_b"}]}
+    s = S.Schedule(_schedule().sets, _schedule().slope_window, whole)
+    assert s.provenance("vp_b") is whole and s.provenance("vp_a") is whole
+    own = {"vp_b": {"seed": 3}, "vp_a": {"seed": 4}}
+    s = S.Schedule(_schedule().sets, _schedule().slope_window, own)
+    assert s.provenance("vp_b")["seed"] == 3 and s.provenance("vp_a")["seed"] == 4

@@ -1,26 +1,29 @@
-"""The shipped schedule on a held-out grid (issue 13): drops, steps and a speed the tuner
+"""The shipped schedule on a held-out grid (issue 13): drops, steps and speeds the design
 never ran, judged by the robustness benchmark's own run and criterion (from 50 steps after
 the last drop, 500 steps within 1 % of the speed and 1 deg of the mean pitch). It fails if
-the schedule is good only at its training points. The shipped file covers VP_B at 3-4 m/s
-(config/schedule.yaml); 3.5 m/s has no gain set of its own: its gains are interpolated and
-its gait solved here."""
+the schedule is good only at its training points. VP_B's sets are at 2, 3, 4, 5 m/s
+(config/schedule.yaml); 2.5, 3.5 and 4.5 m/s have no gain set of their own: their gains
+are interpolated and their gaits solved here. The heights are off the design's drop grid
+(multiples of 2.5 cm) and off the training draw."""
 import pytest
 
 from tslip_vp.gait import robustness as R
 from tslip_vp.gait.schedule import gait_at, load_schedule
+from tslip_vp.gait.schedule_design import DROPS
 from tslip_vp.gait.schedule_tune import distribution_of
 
-HELD_OUT = [R.Spec("vp_b", 3.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single", 0.28, 17),
-            R.Spec("vp_b", 3.5, "double", 0.18, 4, gap=12), R.Spec("vp_b", 4.0, "single", 0.33, 26)]
+HELD_OUT = [R.Spec("vp_b", 2.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single", 0.28, 17),
+            R.Spec("vp_b", 4.5, "double", 0.18, 4, gap=12), R.Spec("vp_b", 4.5, "single", 0.37, 26)]
 
 
 @pytest.mark.parametrize("spec", HELD_OUT, ids=lambda s: f"{s.kind}-{100 * s.drop:g}cm-{s.speed:g}ms")
 def test_the_shipped_schedule_recovers_off_its_training_points(spec):
     sched = load_schedule()
-    assert 3.5 not in sched.speeds("vp_b")
-    # not one of the tuner's terrains (its training draw, from the schedule's provenance)
-    train = distribution_of(sched.tuning).sample(sched.tuning["seed"], spec.vp,
-                                                 f"train {spec.speed:g}")
+    assert spec.speed not in sched.speeds("vp_b")
+    assert all(abs(spec.drop - d) > 0.004 for d in DROPS)
+    # not one of the design's training terrains (its draw, from the schedule's provenance)
+    prov = sched.provenance(spec.vp)
+    train = distribution_of(prov).sample(prov["seed"], spec.vp, f"train {spec.speed:g}")
     assert not any(t.kind == spec.kind and t.step == spec.step
                    and abs(t.drops[0] - spec.drop) < 0.01 for t in train)
     gains = R.schedule_gains(sched, spec.vp, spec.speed, spec.drop)

@@ -282,6 +282,14 @@ def _cmd_schedule(args) -> int:
                     f"{row['cost']:.1f} in {row['generations']} generations, {row['wall_s']:.0f} s")
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
+        if args.action == "design":
+            from .gait import schedule_design as SD
+            for vp in args.vp:
+                SD.design_schedule(vp, speeds=args.speeds or (2.0, 3.0, 4.0, 5.0), seed=args.seed,
+                                   damping=not args.no_damping, out=Path(args.schedule),
+                                   runs_dir=Path(args.runs), workers=args.workers, progress=say)
+            say(f"written {args.schedule}; {time.time() - t0:.0f} s")
+            return 0
         if args.action == "validate":
             import json
             from .gait import schedule_tune as T
@@ -333,6 +341,10 @@ def _add_schedule_command(sub):
     act = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     for name, text in (("tune", "tune config/schedule.yaml (CMA-ES per VP type and speed over "
                         "random drops, double drops, downhill; resumes from runs/schedule/)"),
+                       ("design", "design one VP type's section of config/schedule.yaml from "
+                        "the physics: offsets solved per drop on the engine, damping from the "
+                        "downhill gaits, the laws chosen on the training draw; resumes from "
+                        "runs/schedule_design/"),
                        ("validate", "the schedule on its training terrains and on held-out ones "
                         "-> results/schedule/validation.md"),
                        ("scenario", "write a scenario at any speed in the schedule's range")):
@@ -353,6 +365,13 @@ def _add_schedule_command(sub):
                    "runs (default 12,4,4; VP_A draws no downhill)")
     q.add_argument("--runs", default=str(root / "runs" / "schedule"),
                    help="checkpoints and finished speeds (default runs/schedule; delete to start over)")
+    q = act.choices["design"]
+    q.add_argument("--speeds", type=_numbers(float), help="m/s (default 2,3,4,5)")
+    q.add_argument("--seed", type=int, default=1, help="of the training draw (default 1)")
+    q.add_argument("--no-damping", action="store_true",
+                   help="no damping command: the level damping on every step")
+    q.add_argument("--runs", default=str(root / "runs" / "schedule_design"),
+                   help="finished speeds (default runs/schedule_design; delete to start over)")
     act.choices["validate"].add_argument("--out", default="results/schedule",
                                          help="output folder (default results/schedule)")
     q = act.choices["scenario"]

@@ -67,6 +67,12 @@ class Schedule:
     slope_window: Dict[str, int]
     tuning: dict = field(default_factory=dict)           # provenance; never read back as gains
 
+    def provenance(self, vp: str) -> dict:
+        """How vp's section was made: tuning.<vp> (each VP type's section is made on its
+        own), else the file's whole tuning section (a schedule tuned in one run)."""
+        own = self.tuning.get(vp)
+        return own if isinstance(own, dict) else self.tuning
+
     def speeds(self, vp: str) -> Tuple[float, ...]:
         return tuple(s.speed for s in self._sets(vp))
 

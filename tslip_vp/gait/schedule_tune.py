@@ -324,11 +324,12 @@ def validate(schedule_file=SCHEDULE_FILE, vps=("vp_a", "vp_b"), speeds=None,
     from .schedule import gait_at, load_schedule
     hold = HOLD_FOR if hold is None else hold
     s = load_schedule(schedule_file)
-    # the training draw is the tuner's own (its distribution and seed, from the provenance)
-    dist = dist if dist is not None else distribution_of(s.tuning)
-    seed = seed if seed is not None else int(s.tuning.get("seed", 1))
     rows = []
+    given_dist, given_seed = dist, seed
     for vp in vps:
+        # the training draw is the tuner's own (its distribution and seed, from the provenance)
+        dist = given_dist if given_dist is not None else distribution_of(s.provenance(vp))
+        seed = given_seed if given_seed is not None else int(s.provenance(vp).get("seed", 1))
         tab = tuple(speeds) if speeds is not None else s.speeds(vp)
         mid = (tuple(held_out_speeds) if held_out_speeds is not None
                else tuple(0.5 * (a + b) for a, b in zip(tab, tab[1:])))
