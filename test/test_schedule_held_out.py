@@ -30,3 +30,23 @@ def test_the_shipped_schedule_recovers_off_its_training_points(spec):
     row = R.run_spec(spec, gait_at(spec.vp, spec.speed), gains)
     assert row["recovered"], row
     assert row["fall_step"] == -1 and 0 <= row["steps_to_recover"] <= R.RECOVER_WITHIN
+
+
+def test_the_shipped_schedule_reaches_a_downhill_gait_it_never_ran():
+    """A downhill of 27 cm per step from apex 6 at 3.5 m/s (gains interpolated, gait
+    solved): the damping and touch-down angle come from the slope laws, the run holds the
+    level gait's speed and mean pitch (the downhill gaits keep both) for 500 steps."""
+    from tslip_vp.gait.cases import HOLD_FOR
+    from tslip_vp.gait.distribution import Sample
+    from tslip_vp.gait.schedule_tune import evaluate_sets
+    sched = load_schedule()
+    vp, v = "vp_b", 3.5
+    assert v not in sched.speeds(vp) and sched.slope_estimate[vp] == "consecutive"
+    smp = Sample("downhill", 6, (0.27,))
+    prov = sched.provenance(vp)
+    train = distribution_of(prov).sample(prov["seed"], vp, f"train {v:g}")
+    assert not any(t.kind == "downhill" and abs(t.drops[0] - 0.27) < 0.01 for t in train)
+    res = evaluate_sets([sched.gain_set(vp, v)], vp, gait_at(vp, v), [smp],
+                        sched.slope_window[vp], HOLD_FOR, estimate="consecutive")[0]
+    sc = res["scores"][0]
+    assert sc.recovered and not sc.fell, sc

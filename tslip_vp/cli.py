@@ -286,7 +286,7 @@ def _cmd_schedule(args) -> int:
             from .gait import schedule_design as SD
             for vp in args.vp:
                 SD.design_schedule(vp, speeds=args.speeds or (2.0, 3.0, 4.0, 5.0), seed=args.seed,
-                                   damping=not args.no_damping, out=Path(args.schedule),
+                                   slope=args.slope, out=Path(args.schedule),
                                    runs_dir=Path(args.runs), workers=args.workers, progress=say)
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
@@ -368,8 +368,10 @@ def _add_schedule_command(sub):
     q = act.choices["design"]
     q.add_argument("--speeds", type=_numbers(float), help="m/s (default 2,3,4,5)")
     q.add_argument("--seed", type=int, default=1, help="of the training draw (default 1)")
-    q.add_argument("--no-damping", action="store_true",
-                   help="no damping command: the level damping on every step")
+    q.add_argument("--slope", choices=["consecutive", "mean", "off"], default="consecutive",
+                   help="the slope laws: consecutive (default: damping and touch-down angle of "
+                   "the downhill gaits on the consecutive-change slope estimate), mean (the "
+                   "damping on the mean of the perceived changes), off (level damping)")
     q.add_argument("--runs", default=str(root / "runs" / "schedule_design"),
                    help="finished speeds (default runs/schedule_design; delete to start over)")
     act.choices["validate"].add_argument("--out", default="results/schedule",

@@ -104,6 +104,11 @@ DESCRIPTIONS = {
                           "slope_window apexes [N s/m^2]",
     "slope_window": "apexes whose perceived ground changes are averaged for the leg "
                     "damping law [1], integer >= 1",
+    "slope_estimate": "what the slope estimate averages: 'mean' (every perceived change) | "
+                      "'consecutive' (the part a change repeats of the one before: a slope, "
+                      "not a single drop; the step offsets act on the rest)",
+    "theta_td_slope_offset": "touch-down angle added for a slope: coefficients [a1, a2, a3] "
+                             "of the offsets' form at the slope estimate [rad]",
     "ky_reference": "height change k_y acts on: 'ground_next' | 'ground_last' | 'world' | "
                     "'signed' (CONVENTIONS.md, Readings)",
     "r_vp_law": "VP radius law reading: 'magnitude' (sign kept) | 'literal'",

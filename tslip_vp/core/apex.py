@@ -57,6 +57,7 @@ class ApexLaws:
         self.cp = cp
         self.leg_damping = leg_damping
         self._changes = deque([0.0] * cp.slope_window, maxlen=cp.slope_window)
+        self._last_change = 0.0             # dy of the apex before (slope_estimate 'consecutive')
         self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame,
                                self._damping())
         self._theta_td = cp.theta_td        # eq. 3's state: the law's value without offsets
@@ -72,10 +73,25 @@ class ApexLaws:
 
     @property
     def slope(self) -> float:
-        """The estimate of the ground change per step: the mean of the last slope_window
-        perceived changes (a downhill ramps it up over that many steps, a single drop
-        raises it for that many steps)."""
+        """The estimate of the ground change per step: the mean over the last slope_window
+        apexes of the perceived changes ('mean': a downhill ramps it up over that many
+        steps, a single drop raises it for that many steps) or of their repeated parts
+        ('consecutive': a single drop leaves it at 0, a downhill ramps it up from its
+        second apex)."""
         return sum(self._changes) / len(self._changes)
+
+    def _split(self, dy: float) -> float:
+        """The part of dy the step offsets answer (the rest is the slope's)."""
+        if self.cp.slope_estimate == "consecutive":
+            last = self._last_change
+            rep = math.copysign(min(abs(dy), abs(last)), dy) if dy * last > 0.0 else 0.0
+            self._changes.append(rep)
+            step = dy - rep
+        else:
+            self._changes.append(dy)
+            step = dy
+        self._last_change = dy
+        return step
 
     def _damping(self) -> float:
         return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope))
@@ -98,7 +114,7 @@ class ApexLaws:
 
     def on_apex(self, a: ApexInfo) -> Command:
         cp, c = self.cp, self.command
-        dy = self.perceived_drop(a)
+        dy = self._split(self.perceived_drop(a))     # the change the step offsets answer
         mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
         self._theta_td = (self._theta_td
                           + cp.k_y * self._height_change(a)
@@ -106,7 +122,8 @@ class ApexLaws:
                           + cp.k_xdot * (a.x_dot - self._prev.x_dot)
                           + cp.k_theta * abs(cp.theta_des - a.theta)
                           + cp.k_theta_bar * (cp.theta_des - mean_bar))
-        theta_td = self._theta_td + offset_value(cp.theta_td_offset, dy)
+        theta_td = (self._theta_td + offset_value(cp.theta_td_offset, dy)
+                    + offset_value(cp.theta_td_slope_offset, self.slope))
 
         # the offsets are exactly zero where the ground does not change
         d_rate = abs(a.theta_dot_takeoff - self._theta_dot0)
@@ -122,8 +139,6 @@ class ApexLaws:
         mean_vp = a.mean_theta_stance if cp.theta_vp_window == "stance" else a.mean_theta_step
         theta_vp = (cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
                     + offset_value(cp.theta_vp_offset, dy))
-
-        self._changes.append(dy)
 
         self._ground_before_prev = self._prev.ground
         self._prev = a

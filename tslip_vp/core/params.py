@@ -170,6 +170,13 @@ class ControllerParams:
     # changes perceived at the last slope_window apexes (CONVENTIONS.md, "Leg damping")
     leg_damping_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)  # [N s/m^2]
     slope_window: int = 1            # apexes [1]
+    # what the slope estimate s averages: 'mean' every perceived change dy (a single drop
+    # counts), 'consecutive' only the part of dy the change before it repeats (same sign,
+    # the smaller magnitude): a slope, not a single drop; the step offsets then act on the
+    # rest, dy minus that part (CONVENTIONS.md, "Leg damping")
+    slope_estimate: str = "mean"
+    # the touch-down angle a slope needs, a function of s of the offsets' form [rad]
+    theta_td_slope_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
     ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world' | 'signed'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
@@ -187,10 +194,11 @@ class ControllerParams:
                   "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp"):
             _check(n, getattr(self, n))
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
-        for n in OFFSETS + ("leg_damping_offset",):
+        for n in OFFSETS + ("leg_damping_offset", "theta_td_slope_offset"):
             object.__setattr__(self, n, _coefficients(n, getattr(self, n)))
         _check("slope_window", self.slope_window, integer=True, lo=1)
         object.__setattr__(self, "slope_window", int(self.slope_window))
+        _check("slope_estimate", self.slope_estimate, choices={"mean", "consecutive"})
         if self.r_vp == 0.0:
             raise ParameterError("parameter 'r_vp' = 0.0: the VP must not sit on the CoM")
         _check("ky_reference", self.ky_reference, choices={"ground_next", "ground_last", "world",

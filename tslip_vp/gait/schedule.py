@@ -38,9 +38,15 @@ from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEDULE_FILE = ROOT / "config" / "schedule.yaml"
-FORMAT = "tslip_vp gain schedule 1"
+# format 2 adds a section's slope_estimate and the function theta_td_slope_offset (format 1
+# files are read with their defaults: 'mean', zero)
+FORMAT = "tslip_vp gain schedule 2"
+FORMATS = ("tslip_vp gain schedule 1", FORMAT)
 LAW_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp")
-FUNCTIONS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset")
+FUNCTIONS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset",
+             "theta_td_slope_offset")
+# functions a file may leave out (zero)
+OPTIONAL_FUNCTIONS = ("theta_td_slope_offset",)
 SPEED_EPS = 1e-9
 
 
@@ -62,10 +68,11 @@ class GainSet:
 
 @dataclass(frozen=True)
 class Schedule:
-    """Gain sets per VP type (sorted by speed) and each type's slope window."""
+    """Gain sets per VP type (sorted by speed), each type's slope window and estimate."""
     sets: Dict[str, Tuple[GainSet, ...]]
     slope_window: Dict[str, int]
     tuning: dict = field(default_factory=dict)           # provenance; never read back as gains
+    slope_estimate: Dict[str, str] = field(default_factory=dict)   # default 'mean'
 
     def provenance(self, vp: str) -> dict:
         """How vp's section was made: tuning.<vp> (each VP type's section is made on its
@@ -106,7 +113,8 @@ class Schedule:
         on the run's gait with cases.on_gait, or use `controller`)."""
         g = self.gain_set(vp, speed)
         return ControllerParams(vp_type=vp, **g.gains, **g.functions,
-                                slope_window=self.slope_window[vp])
+                                slope_window=self.slope_window[vp],
+                                slope_estimate=self.slope_estimate.get(vp, "mean"))
 
     def controller(self, vp: str, speed: float, gait: Optional[dict] = None) -> ControllerParams:
         """The controller for a run at `speed` on `gait` (a library record; default: the
@@ -140,27 +148,31 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
         doc = yaml.safe_load(path.read_text())
     except yaml.YAMLError as e:
         raise ScheduleError(f"schedule file {str(path)!r} is not valid YAML: {e}") from None
-    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+    if not isinstance(doc, dict) or doc.get("format") not in FORMATS:
         raise ScheduleError(f"{str(path)!r} is not a gain schedule (no 'format: {FORMAT}')")
-    sets, windows = {}, {}
+    sets, windows, estimates = {}, {}, {}
     for vp in ("vp_a", "vp_b"):
         if vp not in doc:
             continue
         sec = doc[vp]
         where = f"{path.name}: {vp}"
         try:
-            windows[vp] = ControllerParams(slope_window=sec.get("slope_window", 1)).slope_window
+            cp0 = ControllerParams(slope_window=sec.get("slope_window", 1),
+                                   slope_estimate=sec.get("slope_estimate", "mean"))
+            windows[vp], estimates[vp] = cp0.slope_window, cp0.slope_estimate
             rows = []
             for e in sec["gains"]:
                 unknown = sorted(set(e) - {"speed", *LAW_GAINS, *FUNCTIONS})
                 if unknown:
                     raise ScheduleError(f"{where}: unknown gain {', '.join(map(repr, unknown))}")
-                missing = [k for k in ("speed", *LAW_GAINS, *FUNCTIONS) if k not in e]
+                missing = [k for k in ("speed", *LAW_GAINS, *FUNCTIONS)
+                           if k not in e and k not in OPTIONAL_FUNCTIONS]
                 if missing:
                     raise ScheduleError(f"{where} at {e.get('speed')!r} m/s: missing "
                                         f"{', '.join(missing)}")
                 # ControllerParams checks every value (finite, three coefficients, k_r ...)
-                cp = ControllerParams(vp_type=vp, **{k: e[k] for k in (*LAW_GAINS, *FUNCTIONS)})
+                cp = ControllerParams(vp_type=vp, **{k: e[k] for k in (*LAW_GAINS, *FUNCTIONS)
+                                                     if k in e})
                 speed = e["speed"]
                 if isinstance(speed, bool) or not isinstance(speed, (int, float)) \
                         or not math.isfinite(speed) or speed <= 0:
@@ -176,13 +188,14 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
         sets[vp] = tuple(rows)
     if not sets:
         raise ScheduleError(f"{str(path)!r} holds no gains (sections vp_a, vp_b)")
-    return Schedule(sets, windows, doc.get("tuning") or {})
+    return Schedule(sets, windows, doc.get("tuning") or {}, estimates)
 
 
 def save_schedule(s: Schedule, path=SCHEDULE_FILE, header: str = "") -> Path:
     doc = {"format": FORMAT}
     for vp in sorted(s.sets):
         doc[vp] = {"slope_window": int(s.slope_window[vp]),
+                   "slope_estimate": s.slope_estimate.get(vp, "mean"),
                    "gains": [g.as_dict() for g in s.sets[vp]]}
     if s.tuning:
         doc["tuning"] = s.tuning
@@ -204,7 +217,7 @@ def is_schedule_file(path) -> bool:
         doc = yaml.safe_load(path.read_text())
     except (yaml.YAMLError, UnicodeDecodeError):
         return False
-    return isinstance(doc, dict) and doc.get("format") == FORMAT
+    return isinstance(doc, dict) and doc.get("format") in FORMATS
 
 
 _SHIPPED: Dict[str, Schedule] = {}

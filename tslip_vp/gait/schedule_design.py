@@ -48,7 +48,7 @@ STEP_OFFSETS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset")
 HEADER = ("# The gain schedule (tslip_vp.gait.schedule): one gain set per VP type and speed\n"
           "# serving every ground drop; between the speeds the gains are interpolated.\n"
           "# Each VP section's provenance is tuning.<vp> (VP_B: ./tslip-vp schedule design --vp\n"
-          "# vp_b --no-damping). The default of NO scenario: results/README.md (\"The gain\n"
+          "# vp_b --slope consecutive). The default of NO scenario: results/README.md (\"The gain\n"
           "# schedule\") says why, measured. Use: ./tslip-vp robustness --gains <this file>,\n"
           "# ./tslip-vp schedule scenario, ./tslip-vp schedule validate.\n")
 # the design grid of drop heights [m] and what a solve runs
@@ -92,10 +92,29 @@ def damping_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[floa
     return fit_function([p[0] for p in pts], [p[1] for p in pts])
 
 
+def downhill_theta_td(vp: str, speed: float, lib: Optional[dict] = None) -> List[Tuple[float, float]]:
+    """(drop per step, theta_td_downhill - theta_td_level) of the library's downhill gaits."""
+    lib = load_library() if lib is None else lib
+    t0 = lib[gait_key(vp, speed)]["theta_td"]
+    return sorted((-r["drop"], r["theta_td"] - t0) for r in lib.values()
+                  if isinstance(r, dict) and r.get("vp_type") == vp and r.get("speed") == speed
+                  and r.get("drop", 0.0) < 0.0 and "theta_td" in r)
+
+
+def theta_td_slope_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
+    """theta_td_slope_offset's coefficients through the downhill gaits' touch-down angles
+    (the angle a periodic downhill gait has; eq. 3's integrator would reach it only slowly)."""
+    pts = downhill_theta_td(vp, speed, lib)
+    if not pts:
+        return (0.0, 0.0, 0.0)
+    return fit_function([p[0] for p in pts], [p[1] for p in pts])
+
+
 # -- 2. the step offsets, solved per drop ----------------------------------------------------------
-def _controller(gs: GainSet, vp: str, gait: dict, window: int) -> ControllerParams:
-    return on_gait(ControllerParams(vp_type=vp, **gs.gains, **gs.functions, slope_window=window),
-                   gait)
+def _controller(gs: GainSet, vp: str, gait: dict, window: int,
+                estimate: str = "consecutive") -> ControllerParams:
+    return on_gait(ControllerParams(vp_type=vp, **gs.gains, **gs.functions, slope_window=window,
+                                    slope_estimate=estimate), gait)
 
 
 def _with_values(gs: GainSet, drop: float, values: Sequence[float]) -> GainSet:
@@ -108,11 +127,11 @@ def _with_values(gs: GainSet, drop: float, values: Sequence[float]) -> GainSet:
 
 
 def _scenario(gs: GainSet, vp: str, gait: dict, heights: Sequence[float], n_steps: int,
-              window: int) -> Scenario:
+              window: int, estimate: str = "consecutive") -> Scenario:
     return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
                     terrain=Terrain(kind="sequence", heights=tuple(heights)),
                     initial=ApexState(**gait["initial"]),
-                    controller=_controller(gs, vp, gait, window), n_steps=n_steps)
+                    controller=_controller(gs, vp, gait, window, estimate), n_steps=n_steps)
 
 
 def residuals(batch, b: int, n_steps: int, speed: float, theta: float) -> np.ndarray:
@@ -130,8 +149,8 @@ def residuals(batch, b: int, n_steps: int, speed: float, theta: float) -> np.nda
 
 
 def solve_drop(gs: GainSet, vp: str, gait: dict, drop: float, x0: Sequence[float],
-               window: int, n_steps: int = SOLVE_STEPS, iterations: int = 12
-               ) -> Tuple[np.ndarray, float, int]:
+               window: int, n_steps: int = SOLVE_STEPS, iterations: int = 12,
+               estimate: str = "consecutive") -> Tuple[np.ndarray, float, int]:
     """The three offset values at `drop` (theta'_td [rad], r'_vp [m], theta'_vp [rad]) that
     minimise the speed and pitch errors of the apexes after the drop: Levenberg-Marquardt with
     a forward-difference Jacobian, each iteration's 4 runs one batch. Returns the values, the
@@ -141,7 +160,7 @@ def solve_drop(gs: GainSet, vp: str, gait: dict, drop: float, x0: Sequence[float
     h = np.asarray(FD_STEP)
 
     def runs(points):
-        scs = [_scenario(_with_values(gs, drop, p), vp, gait, heights, n_steps, window)
+        scs = [_scenario(_with_values(gs, drop, p), vp, gait, heights, n_steps, window, estimate)
                for p in points]
         out = simulate(scs, fields=FIELDS)
         return [residuals(out, b, n_steps, speed, theta) for b in range(len(points))]
@@ -178,7 +197,7 @@ def solve_drop(gs: GainSet, vp: str, gait: dict, drop: float, x0: Sequence[float
 
 
 def solve_grid(gs: GainSet, vp: str, gait: dict, window: int, drops: Sequence[float] = DROPS,
-               log=None, starts=None) -> List[dict]:
+               log=None, starts=None, estimate: str = "consecutive") -> List[dict]:
     """solve_drop over the drops by continuation: each drop starts from the best (on its
     residual) of the previous drop's solution, no offsets, and `starts(drop)` (e.g. the
     offsets a case file tuned, at this drop)."""
@@ -188,12 +207,13 @@ def solve_grid(gs: GainSet, vp: str, gait: dict, window: int, drops: Sequence[fl
     for d in drops:
         t0 = time.time()
         pts = [x, np.zeros(3)] + ([np.asarray(starts(d), dtype=float)] if starts else [])
-        scs = [_scenario(_with_values(gs, d, p), vp, gait, (0.0, -d), SOLVE_STEPS, window)
-               for p in pts]
+        scs = [_scenario(_with_values(gs, d, p), vp, gait, (0.0, -d), SOLVE_STEPS, window,
+                         estimate) for p in pts]
         ev = simulate(scs, fields=FIELDS)
         cost = [float(np.sum(residuals(ev, b, SOLVE_STEPS, speed, theta) ** 2))
                 for b in range(len(pts))]
-        x, rms, used = solve_drop(gs, vp, gait, d, pts[int(np.argmin(cost))], window)
+        x, rms, used = solve_drop(gs, vp, gait, d, pts[int(np.argmin(cost))], window,
+                                  estimate=estimate)
         used += len(pts)
         rows.append({"drop": d, "values": [float(v) for v in x], "rms": rms, "runs": used,
                      "wall_s": time.time() - t0})
@@ -219,54 +239,53 @@ def fit_error(rows: Sequence[dict], funcs: Dict[str, Tuple[float, float, float]]
             for j, name in enumerate(STEP_OFFSETS)}
 
 
+SLOPES = ("consecutive", "mean", "off")
+
+
 def design(gs: GainSet, vp: str, gait: dict, window: int, lib=None, log=None,
-           damping: bool = True) -> Tuple[GainSet, dict]:
-    """gs's laws with the designed damping law (or none) and, solved with it, the step
-    offsets; and the design's record."""
+           slope: str = "consecutive") -> Tuple[GainSet, dict]:
+    """gs's laws with the designed slope laws and, solved with them, the step offsets; and
+    the design's record. slope: 'consecutive' (the damping and touch-down angle of the
+    downhill gaits, on the consecutive-change slope estimate: a single drop gets neither),
+    'mean' (the damping on the mean of the perceived changes: a single drop gets it for
+    slope_window steps), 'off' (the level damping and no slope law)."""
     t0 = time.time()
-    fc = damping_law(vp, gait["speed"], lib) if damping else (0.0, 0.0, 0.0)
+    fc = damping_law(vp, gait["speed"], lib) if slope != "off" else (0.0, 0.0, 0.0)
+    ftd = theta_td_slope_law(vp, gait["speed"], lib) if slope == "consecutive" else (0.0, 0.0, 0.0)
     base = dataclasses.replace(gs, functions={**{n: (0.0, 0.0, 0.0) for n in FUNCTIONS},
-                                              "leg_damping_offset": fc})
+                                              "leg_damping_offset": fc,
+                                              "theta_td_slope_offset": ftd})
     own = {n: gs.functions[n] for n in STEP_OFFSETS}
     rows = solve_grid(base, vp, gait, window, log=log,
-                      starts=lambda d: [offset_value(own[n], -d) for n in STEP_OFFSETS])
+                      starts=lambda d: [offset_value(own[n], -d) for n in STEP_OFFSETS],
+                      estimate=estimator(slope))
     funcs = fit_offsets(rows)
     out = dataclasses.replace(base, functions={**base.functions, **funcs})
-    return out, {"damping": list(fc), "solutions": rows, "fit": {k: list(v) for k, v in funcs.items()},
+    return out, {"damping": list(fc), "theta_td_slope": list(ftd), "solutions": rows, "fit": {k: list(v) for k, v in funcs.items()},
                  "fit_error": fit_error(rows, funcs), "wall_s": time.time() - t0}
 
 
-# -- energy: what the damping law takes out --------------------------------------------------------
-def energy_check(vp: str, speed: float, drop: float, fc, window: int, lib=None) -> dict:
-    """Extra damper work (over the level gait's) of the steps after a single drop, with the
-    damping law's boost for `window` steps and otherwise the level gait's command held
-    (no other control), against the drop's m g |dy|."""
-    lib = load_library() if lib is None else lib
-    g = lib[gait_key(vp, speed)]
-    m = ModelParams()
-    cp = on_gait(ControllerParams(vp_type=vp, leg_damping_offset=tuple(fc), slope_window=window,
-                                  k_y=0.0, k_xdot0=0.0, k_xdot=0.0, k_theta=0.0, k_theta_bar=0.0,
-                                  k_r=0.0, k_theta_vp=0.0), g)
-    sc = Scenario(model=ModelParams(c=g["c"]), sim=SimParams(),
-                  terrain=Terrain(kind="sequence", heights=(0.0, -drop)),
-                  initial=ApexState(**g["initial"]), controller=cp, n_steps=window + 1)
-    out = simulate([sc, dataclasses.replace(sc, terrain=Terrain())], fields=["work_damper", "valid"])
-    wd = out.column("work_damper")
-    n = min(out.n_rows[0], out.n_rows[1], window + 1)
-    extra = float(-(np.nansum(wd[0, 1:n]) - np.nansum(wd[1, 1:n])))
-    return {"drop": drop, "extra_damper_J": extra, "mgdy_J": m.m * m.g * drop,
-            "ratio": extra / (m.m * m.g * drop), "steps": int(n - 1)}
-
-
 # -- one speed, the whole schedule -------------------------------------------------------------------
-def candidates(vp: str, speed: float, cases_dir=None) -> Dict[str, Dict[str, float]]:
+def estimator(slope: str) -> str:
+    """The controller's slope_estimate for a design's slope mode."""
+    if slope not in SLOPES:
+        raise ValueError(f"slope {slope!r} is not one of {', '.join(SLOPES)}")
+    return "consecutive" if slope == "consecutive" else "mean"
+
+
+def candidates(vp: str, speed: float, cases_dir=None, downhill: bool = False
+               ) -> Dict[str, Dict[str, float]]:
     """The apex laws' gains to design from: each shipped step-down case file's at this speed,
-    with its own offsets (a start of the solves)."""
+    with its own offsets (a start of the solves), and with `downhill` the downhill case
+    files' (no offsets)."""
     from ..config import load_scenario
     from .tuner import CASES_DIR
     from pathlib import Path
     out = {}
-    for p in sorted(Path(cases_dir or CASES_DIR).glob(f"sd_{vp}_{speed:.0f}ms_*cm.yaml")):
+    kinds = ("sd", "dh") if downhill else ("sd",)
+    files = [p for k in kinds
+             for p in sorted(Path(cases_dir or CASES_DIR).glob(f"{k}_{vp}_{speed:.0f}ms_*cm.yaml"))]
+    for p in files:
         sc = load_scenario(p)
         out[p.stem] = {"laws": {k: float(getattr(sc.controller, k)) for k in LAW_GAINS},
                        "functions": {**{n: (0.0, 0.0, 0.0) for n in FUNCTIONS},
@@ -274,7 +293,7 @@ def candidates(vp: str, speed: float, cases_dir=None) -> Dict[str, Dict[str, flo
     return out
 
 
-def design_speed(vp: str, speed: float, samples, window: int, damping: bool = True,
+def design_speed(vp: str, speed: float, samples, window: int, slope: str = "consecutive",
                  lib=None, extra: Optional[Dict[str, Dict[str, float]]] = None, workers=1,
                  log=print) -> dict:
     """Every candidate's laws with designed offsets, scored on the training draw `samples`
@@ -283,12 +302,13 @@ def design_speed(vp: str, speed: float, samples, window: int, damping: bool = Tr
     lib = load_library() if lib is None else lib
     gait = lib[gait_key(vp, speed)]
     t0 = time.time()
-    cands = {**candidates(vp, speed), **(extra or {})}
+    cands = {**candidates(vp, speed, downhill=slope == "consecutive"), **(extra or {})}
     rows, best = [], None
     for name, gains in cands.items():
         gs, rec = design(GainSet(float(speed), dict(gains["laws"]), gains["functions"]),
-                         vp, gait, window, lib, damping=damping)
-        ev = evaluate_sets([gs], vp, gait, samples, window, workers=workers)[0]
+                         vp, gait, window, lib, slope=slope)
+        ev = evaluate_sets([gs], vp, gait, samples, window, workers=workers,
+                           estimate=estimator(slope))[0]
         kinds = {}
         for smp, sc in zip(samples, ev["scores"]):
             k = kinds.setdefault(smp.kind, [0, 0, 0])
@@ -312,7 +332,7 @@ def design_speed(vp: str, speed: float, samples, window: int, damping: bool = Tr
 
 
 def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1,
-                    dist=None, damping: bool = True, out=None, runs_dir=None, workers=1,
+                    dist=None, slope: str = "consecutive", out=None, runs_dir=None, workers=1,
                     progress=print, header: str = ""):
     """Design one VP type's section of the schedule file (`out`, default the shipped one):
     per speed the designed set of the best candidate laws on the training draw (seed, label
@@ -331,7 +351,7 @@ def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1
     from .tuner import ROOT
     dist = Distribution() if dist is None else dist
     out = Path(out or SCHEDULE_FILE)
-    runs = Path(runs_dir or ROOT / "runs" / "schedule_design")
+    runs = Path(runs_dir or ROOT / "runs" / "schedule_design") / slope
     runs.mkdir(parents=True, exist_ok=True)
     t0 = time.time()
     lib = load_library()
@@ -344,14 +364,15 @@ def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1
             progress(f"{vp} {v:g} m/s: read back from {done}")
         else:
             samples = dist.sample(seed, vp, f"train {v:g}")
-            r = design_speed(vp, v, samples, window, damping=damping, lib=lib,
+            r = design_speed(vp, v, samples, window, slope=slope, lib=lib,
                              workers=workers, log=progress)
             tmp = done.with_name(done.name + ".tmp")
             tmp.write_text(json.dumps(r) + "\n")
             tmp.replace(done)
         results.append(r)
     sets = tuple(GainSet(r["speed"], {k: r["best"]["set"][k] for k in LAW_GAINS},
-                         {f: tuple(r["best"]["set"][f]) for f in FUNCTIONS}) for r in results)
+                         {f: tuple(r["best"]["set"].get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS})
+                 for r in results)
     old = load_schedule(out) if out.exists() else None
     tuning = {}
     for other in (old.sets if old is not None else {}):
@@ -367,8 +388,12 @@ def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1
     tuning[vp] = {
         "tool": "tslip_vp.gait.schedule_design (offsets solved per drop on the engine, "
                 "damping from the downhill gaits, laws chosen on the training draw)",
-        "damping": "leg_damping_offset fitted through config/gaits.yaml's downhill gaits"
-                   if damping else "none (level damping on every step)",
+        "slope": {"consecutive": "slope_estimate consecutive; leg_damping_offset and "
+                                 "theta_td_slope_offset fitted through config/gaits.yaml's "
+                                 "downhill gaits",
+                  "mean": "slope_estimate mean; leg_damping_offset fitted through "
+                          "config/gaits.yaml's downhill gaits",
+                  "off": "no slope law (the level damping on every step)"}[slope],
         "drop_grid_m": list(DROPS), "solve_steps": SOLVE_STEPS,
         "objective": "laws chosen by the mean over the training terrains of "
                      f"distribution.score_run (hold {TRAIN_HOLD} steps)",
@@ -390,6 +415,8 @@ def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1
     s_sets[vp] = sets
     windows = dict(old.slope_window) if old is not None else {}
     windows[vp] = window
-    sched = Schedule(s_sets, windows, tuning)
+    estimates = dict(old.slope_estimate) if old is not None else {}
+    estimates[vp] = estimator(slope)
+    sched = Schedule(s_sets, windows, tuning, estimates)
     save_schedule(sched, out, header=header or HEADER)
     return sched

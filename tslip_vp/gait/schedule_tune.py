@@ -43,7 +43,9 @@ SLOPE_WINDOW = {"vp_a": 5, "vp_b": 5}
 # search scale of the offset coefficients (a1, a2) [their units], one CMA-ES unit
 COEF_SCALE = {"r_vp_offset": 0.05, "theta_vp_offset": 0.03, "theta_td_offset": 0.02,
               "leg_damping_offset": 2000.0}
-NAMES = LAW_GAINS + tuple(f"{f}.a{j}" for f in FUNCTIONS for j in (1, 2))
+# the functions CMA-ES searches (the slope's touch-down angle stays zero: schedule_design)
+TUNED = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset")
+NAMES = LAW_GAINS + tuple(f"{f}.a{j}" for f in TUNED for j in (1, 2))
 
 
 def scale() -> np.ndarray:
@@ -55,26 +57,27 @@ def to_gain_set(u, speed: float) -> GainSet:
     g = {n: float(v) for n, v in zip(NAMES, x)}
     gains = {k: g[k] for k in LAW_GAINS}
     gains["k_r"] = abs(gains["k_r"])                      # eq. 4a: k_r >= 0
-    funcs = {f: (g[f"{f}.a1"], g[f"{f}.a2"], 0.0) for f in FUNCTIONS}
+    funcs = {f: (g[f"{f}.a1"], g[f"{f}.a2"], 0.0) if f in TUNED else (0.0, 0.0, 0.0)
+             for f in FUNCTIONS}
     return GainSet(float(speed), gains, funcs)
 
 
 def from_gain_set(s: GainSet) -> np.ndarray:
-    x = [s.gains[k] for k in LAW_GAINS] + [s.functions[f][j] for f in FUNCTIONS for j in (0, 1)]
+    x = [s.gains[k] for k in LAW_GAINS] + [s.functions[f][j] for f in TUNED for j in (0, 1)]
     return np.array(x) / scale()
 
 
 # -- the objective --------------------------------------------------------------------------
 def scenarios_for(sets: Sequence[GainSet], vp: str, gait: dict, samples: Sequence[Sample],
-                  window: int, hold: int):
+                  window: int, hold: int, estimate: str = "mean"):
     from ..core.engine import Scenario
     from ..core.terrain import Terrain
     from .cases import on_gait
     from ..core.params import ControllerParams
     out = []
     for s in sets:
-        cp = on_gait(ControllerParams(vp_type=vp, **s.gains, **s.functions, slope_window=window),
-                     gait)
+        cp = on_gait(ControllerParams(vp_type=vp, **s.gains, **s.functions, slope_window=window,
+                                      slope_estimate=estimate), gait)
         for smp in samples:
             out.append(Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
                                 terrain=smp.terrain(hold), initial=ApexState(**gait["initial"]),
@@ -123,12 +126,14 @@ def simulate(scenarios: Sequence, stop, workers: Optional[int] = 1,
 
 def evaluate_sets(sets: Sequence[GainSet], vp: str, gait: dict, samples: Sequence[Sample],
                   window: int, hold: int = TRAIN_HOLD, workers: Optional[int] = 1,
-                  scheduler: Optional[str] = None, pool=None) -> List[dict]:
+                  scheduler: Optional[str] = None, pool=None,
+                  estimate: str = "mean") -> List[dict]:
     """Every gain set on every sample: per set, the mean cost, the number recovered and
     fallen, and the per-sample scores. The runs go as batches (core.batch.simulate) to
     the pool (`workers` local processes, a Dask `scheduler`, or `pool`: a
-    parallel.Workers kept open over many calls, e.g. a whole CMA-ES search)."""
-    scs = scenarios_for(sets, vp, gait, samples, window, hold)
+    parallel.Workers kept open over many calls, e.g. a whole CMA-ES search).
+    estimate: the sets' slope_estimate."""
+    scs = scenarios_for(sets, vp, gait, samples, window, hold, estimate)
     theta = gait["mean_theta_step"]
     stop = stop_rule([smp for _ in sets for smp in samples], gait["speed"], theta)
     out = simulate(scs, stop, workers, scheduler, pool)
@@ -170,6 +175,7 @@ def case_starts(vp: str, speed: float, cases_dir=None) -> List[GainSet]:
     funcs = {f: fit([getattr(sc.controller, f)[0] * uu for sc, uu in zip(sds, u)])
              for f in ("r_vp_offset", "theta_vp_offset", "theta_td_offset")}
     funcs["leg_damping_offset"] = (0.0, 0.0, 0.0)
+    funcs["theta_td_slope_offset"] = (0.0, 0.0, 0.0)
     if vp == "vp_b":
         lib = load_library()
         lv = lib.get(f"{vp}_{speed:.1f}")
@@ -251,7 +257,7 @@ def tune_chain(vp: str, speeds: Sequence[float], seed: int, generations: int, po
             write_checkpoint(done, r)
         out.append(r)
         prev = GainSet(float(v), {k: r["set"][k] for k in LAW_GAINS},
-                       {f: tuple(r["set"][f]) for f in FUNCTIONS})
+                       {f: tuple(r["set"].get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS})
     return out
 
 
@@ -269,7 +275,8 @@ def tune(vps=("vp_a", "vp_b"), speeds=SPEEDS, seed: int = 1, generations: int = 
     chains = [tune_chain(vp, tuple(speeds), seed, generations, popsize, dist, str(runs_dir),
                          workers=workers, scheduler=scheduler, log=progress) for vp in vps]
     sets = {vp: tuple(GainSet(r["speed"], {k: r["set"][k] for k in LAW_GAINS},
-                              {f: tuple(r["set"][f]) for f in FUNCTIONS}) for r in ch)
+                              {f: tuple(r["set"].get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS})
+                        for r in ch)
             for vp, ch in zip(vps, chains)}
     sched = Schedule(sets, {vp: SLOPE_WINDOW[vp] for vp in vps},
                      provenance(chains, vps, speeds, seed, generations, popsize, dist,
@@ -340,7 +347,8 @@ def validate(schedule_file=SCHEDULE_FILE, vps=("vp_a", "vp_b"), speeds=None,
                 samples = dist.sample(seed if which == "training" else seed + 1000, vp, label)
                 res = evaluate_sets([s.gain_set(vp, v)], vp, gait_at(vp, v, progress=progress),
                                     samples, s.slope_window[vp], hold, workers=workers,
-                                    scheduler=scheduler)[0]
+                                    scheduler=scheduler,
+                                    estimate=s.slope_estimate.get(vp, "mean"))[0]
                 rows += [{"vp": vp, "speed": v, "set": which, "terrain": smp.kind,
                           "label": smp.label(), "recovered": sc.recovered, "fell": sc.fell,
                           "steps_to_recover": sc.steps_to_recover, "cost": sc.cost}

@@ -1,0 +1,67 @@
+"""The controller's slope estimate (CONVENTIONS.md, "Leg damping"): 'consecutive' tells a
+slope from a single drop, so the damping and touch-down angle a slope needs are not given
+to a drop, and the step offsets answer only the change the slope does not explain."""
+import pytest
+
+from tslip_vp.core.apex import ApexInfo, ApexLaws
+from tslip_vp.core.params import ControllerParams, ParameterError, offset_value
+
+C0 = 700.0
+DAMP = (9000.0, -3000.0, 0.0)
+TD_SLOPE = (0.08, -0.02, 0.0)
+TD_STEP = (-0.01, 0.004, 0.0)
+
+
+def _apex(i, ground=0.0):
+    return ApexInfo(i, 1.05 + ground, 5.0, 1.43, 0.42, ground, 1.43, 1.43, 0.42)
+
+
+def _laws(estimate, n=3):
+    # every eq. 3 / 4 gain zero: the commands are the offsets and slope laws alone
+    cp = ControllerParams(theta_td=1.17, r_vp=-0.3, xdot_des=5.0, theta_des=1.43,
+                          leg_damping_offset=DAMP, theta_td_slope_offset=TD_SLOPE,
+                          theta_td_offset=TD_STEP, slope_window=n, slope_estimate=estimate)
+    return ApexLaws(cp, _apex(0), C0)
+
+
+def _run(laws, ground):
+    return [laws.on_apex(_apex(i, g)) for i, g in enumerate(ground[1:], start=1)]
+
+
+def test_a_single_drop_gets_the_step_offsets_and_no_slope_law():
+    ground = [0.0, 0.0, -0.3, -0.3, -0.3, -0.3, -0.3]
+    got = _run(_laws("consecutive"), ground)
+    assert [c.leg_damping for c in got] == [C0] * 6
+    assert got[1].theta_td == pytest.approx(1.17 + offset_value(TD_STEP, -0.3), abs=1e-15)
+    assert [c.theta_td for c in got[2:]] == [1.17] * 4
+    # 'mean' gives the same drop the damping of a slope of 10 cm per step for 3 steps
+    mean = _run(_laws("mean"), ground)
+    assert [c.leg_damping for c in mean[1:4]] == pytest.approx(
+        [C0 + offset_value(DAMP, -0.1)] * 3, rel=1e-12)
+
+
+def test_a_slope_ramps_the_damping_and_angle_from_its_second_apex():
+    n, dy = 3, -0.2
+    ground = [0.0] + [dy * i for i in range(1, 10)]
+    got = _run(_laws("consecutive", n), ground)
+    s = [0.0] + [dy * min(k, n) / n for k in range(1, 9)]     # slope estimate at apex 1..9
+    assert [c.leg_damping for c in got] == pytest.approx(
+        [C0 + offset_value(DAMP, v) for v in s], rel=1e-12)
+    # the first apex is a drop like any other (step offset); from the second the slope
+    # explains the change: no step offset, the slope's angle
+    want = [1.17 + offset_value(TD_STEP, dy)] + [1.17 + offset_value(TD_SLOPE, v) for v in s[1:]]
+    assert [c.theta_td for c in got] == pytest.approx(want, abs=1e-15)
+
+
+def test_a_slope_that_changes_keeps_only_the_repeated_part():
+    # 10 cm then 30 cm per step: 10 cm of the second change is the slope's, 20 cm a drop
+    laws = _laws("consecutive", 1)
+    got = _run(laws, [0.0, -0.1, -0.4])
+    assert got[1].leg_damping == pytest.approx(C0 + offset_value(DAMP, -0.1), rel=1e-12)
+    assert got[1].theta_td == pytest.approx(
+        1.17 + offset_value(TD_STEP, -0.2) + offset_value(TD_SLOPE, -0.1), abs=1e-15)
+
+
+def test_an_unknown_estimate_is_refused_by_name():
+    with pytest.raises(ParameterError, match="slope_estimate"):
+        ControllerParams(slope_estimate="median")
