@@ -123,7 +123,7 @@ vp_b:
     - 0.05669944558811129
 tuning:
   vp_b:
-    tool: tslip_vp.gait.schedule_design (offsets solved per drop on the engine, damping from the downhill
+    tool: tslip_vp.gait.design_vp_b (offsets solved per drop on the engine, damping from the downhill
       gaits, laws chosen on the training draw)
     slope: slope_estimate consecutive; leg_damping_offset and theta_td_slope_offset fitted through config/gaits.yaml's
       downhill gaits

@@ -9,7 +9,7 @@ import pytest
 
 from tslip_vp.gait import robustness as R
 from tslip_vp.gait.schedule import gait_at, load_schedule
-from tslip_vp.gait.schedule_design import DROPS
+from tslip_vp.gait.design_vp_b import DROPS
 from tslip_vp.gait.schedule_tune import distribution_of
 
 HELD_OUT = [R.Spec("vp_b", 2.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single", 0.28, 17),

@@ -283,7 +283,7 @@ def _cmd_schedule(args) -> int:
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
         if args.action == "design":
-            from .gait import schedule_design as SD
+            from .gait import design_vp_b as SD
             for vp in args.vp:
                 SD.design_schedule(vp, speeds=args.speeds or (2.0, 3.0, 4.0, 5.0), seed=args.seed,
                                    slope=args.slope, out=Path(args.schedule),

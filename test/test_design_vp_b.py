@@ -1,11 +1,11 @@
-"""The physics design of the schedule's offsets (gait/schedule_design.py)."""
+"""The physics design of the schedule's offsets (gait/design_vp_b.py)."""
 import dataclasses
 
 import numpy as np
 import pytest
 
 from tslip_vp.core.params import offset_value
-from tslip_vp.gait import schedule_design as D
+from tslip_vp.gait import design_vp_b as D
 from tslip_vp.gait.library import load_library
 from tslip_vp.gait.schedule import FUNCTIONS, GainSet
 

@@ -1,4 +1,5 @@
-"""The gain schedule's offsets designed from the physics (issue 13), before any tuning.
+"""VP_B's gain schedule designed from the physics (issue 13), before any tuning
+(`./tslip-vp schedule design --vp vp_b`; VP_A's design is its own module, schedule_design).
 
 A drop of dy brings the energy m g |dy|; a downhill of dy per step brings it at every step.
 Two parts of one gain set follow from that, not from a blind search over terrains:
@@ -386,7 +387,7 @@ def design_schedule(vp: str = "vp_b", speeds=(2.0, 3.0, 4.0, 5.0), seed: int = 1
     import cma  # noqa: F401  (the versions below; cma is not used by the design)
     import numba
     tuning[vp] = {
-        "tool": "tslip_vp.gait.schedule_design (offsets solved per drop on the engine, "
+        "tool": "tslip_vp.gait.design_vp_b (offsets solved per drop on the engine, "
                 "damping from the downhill gaits, laws chosen on the training draw)",
         "slope": {"consecutive": "slope_estimate consecutive; leg_damping_offset and "
                                  "theta_td_slope_offset fitted through config/gaits.yaml's "
