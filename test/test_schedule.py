@@ -142,3 +142,19 @@ def test_each_vp_sections_provenance_is_its_own_else_the_files():
     own = {"vp_b": {"seed": 3}, "vp_a": {"seed": 4}}
     s = S.Schedule(_schedule().sets, _schedule().slope_window, own)
     assert s.provenance("vp_b")["seed"] == 3 and s.provenance("vp_a")["seed"] == 4
+
+
+def test_a_format_1_file_is_read_with_the_slope_laws_off(tmp_path):
+    path = S.save_schedule(_schedule(), tmp_path / "s.yaml")
+    doc = yaml.safe_load(path.read_text())
+    assert doc["format"] == S.FORMAT and doc["vp_b"]["slope_estimate"] == "mean"
+    doc["format"] = "tslip_vp gain schedule 1"
+    for vp in ("vp_a", "vp_b"):
+        doc[vp].pop("slope_estimate")
+        for g in doc[vp]["gains"]:
+            g.pop("theta_td_slope_offset")
+    path.write_text(yaml.safe_dump(doc))
+    back = S.load_schedule(path)
+    assert back.gains("vp_b", 2.0).slope_estimate == "mean"
+    assert back.gain_set("vp_b", 3.0).functions["theta_td_slope_offset"] == (0.0, 0.0, 0.0)
+    assert back.gain_set("vp_b", 3.0).gains == _set(3.0, 3.0).gains
