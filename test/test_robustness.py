@@ -247,3 +247,29 @@ def test_recovered_agrees_on_random_runs_and_the_stop_rule_never_stops_a_recover
         stopped = any(stop(0, rows[:i + 1]) for i in range(n))
         assert not (stopped and want), k            # a stopped run could not have recovered
     assert seen == {True, False}
+
+
+def test_the_stop_rule_decides_as_the_error_it_stands_for():
+    """distribution._Stop (the benchmark's and the tuner's stop rule) computes the latest
+    step's error in Python floats: it must stop exactly where errors(...) > 1, NaN included
+    (a NaN never stops), at and next to the bounds too."""
+    import numpy as np
+    from tslip_vp.gait.cases import PITCH_TOL, SPEED_TOL
+    from tslip_vp.gait.distribution import _Stop, errors
+    rng = np.random.default_rng(7)
+    stop = _Stop([0], SPEED, THETA, 0)
+    def around(a):           # a and its 2 neighbouring floats on each side
+        lo = [np.nextafter(a, -np.inf)]
+        hi = [np.nextafter(a, np.inf)]
+        return [np.nextafter(lo[0], -np.inf), lo[0], a, hi[0], np.nextafter(hi[0], np.inf)]
+    xs = [v for s in (-1, 1) for v in around(SPEED + s * SPEED * SPEED_TOL)]
+    xs += list(SPEED + 0.05 * rng.normal(size=40)) + [np.nan]
+    ths = [v for s in (-1, 1) for v in around(THETA + s * PITCH_TOL)]
+    ths += list(THETA + 0.03 * rng.normal(size=40)) + [np.nan]
+    decided = set()
+    for x in xs:
+        for th in ths:
+            want = bool(errors(x, th, SPEED, THETA) > 1.0)
+            assert stop(0, np.array([[x, th, 1.0]])) == want, (x, th)
+            decided.add(want)
+    assert decided == {True, False}

@@ -190,5 +190,9 @@ class _Stop:
         i = len(rows) - 1
         if i < self.starts[b % len(self.starts)] + self.margin:
             return False
-        r = rows[-1]
-        return bool(errors(r[0], r[1], self.speed, self.theta) > 1.0)
+        # errors(...) > 1.0 of the latest step in Python floats (the same IEEE operations,
+        # a NaN never stops, as np.maximum's NaN > 1.0), called after every step of a run
+        x_dot, theta = rows[-1, 0].item(), rows[-1, 1].item()
+        e_v = abs(x_dot - self.speed) / (SPEED_TOL * self.speed)
+        e_th = abs(theta - self.theta) / PITCH_TOL
+        return not (math.isnan(e_v) or math.isnan(e_th)) and (e_v > 1.0 or e_th > 1.0)
