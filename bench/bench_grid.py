@@ -162,7 +162,9 @@ def main():
           f"CPU {m.cpu:.1f} s (its processes); others kept {m.others:.2f} cores busy; "
           f"load {l0} -> {l1}")
     print(f"   ratio to the target (60 s): {TARGET_GRID_S / wall:.2f}  "
-          f"[this grid has {n_specs} runs of {steps / n_specs:.0f} steps on average]")
+          f"[this grid has {n_specs} runs of {steps / n_specs:.0f} steps on average]; on "
+          f"{args.workers} free cores about {m.cpu / args.workers:.1f} s (its CPU time / "
+          f"{args.workers}: an estimate, low by the serial start-up and figures)")
 
     # 2. every run to its end
     m2, rows2, l0, l1 = full_length(args.gains, args.workers)
@@ -175,8 +177,10 @@ def main():
           f"in {m2.wall:.1f} s: {n_specs / m2.wall:.1f} runs/s, {steps2 / m2.wall:.0f} steps/s "
           f"({steps2 / m2.cpu:.0f} per CPU s); others kept {m2.others:.2f} cores busy; "
           f"load {l0} -> {l1}")
+    t_free = RUNS * STEPS / (steps2 / m2.cpu) / args.workers
     print(f"   {RUNS} runs of {STEPS} steps at this rate: {t_target:.1f} s; ratio to the target "
-          f"(60 s): {TARGET_GRID_S / t_target:.2f}")
+          f"(60 s): {TARGET_GRID_S / t_target:.2f}; on {args.workers} free cores (at the rate per "
+          f"CPU s, an estimate): {t_free:.1f} s, ratio {TARGET_GRID_S / t_free:.2f}")
 
     # 3. the tuner
     gens = args.generations

@@ -19,8 +19,9 @@ The controller comes from gain files: scenario files whose controller section is
 re-targeted to the run's gait (cases.on_gait). Default: the shipped step-down case files,
 the nearest by speed, then by drop height (today's per-case gains); a file without a
 tuned height (a per-speed gain set) serves every drop. Runs are grouped by (VP, speed)
-into chunks; chunks go to a local process pool or a Dask scheduler (parallel.py), the
-same function either way, so the table is the same.
+into chunks, each chunk run as one batch (core.batch.simulate: every run bit for bit its
+Engine run); chunks go to a local process pool or a Dask scheduler (parallel.py), the
+same function either way, so the table is the same. `bench/bench_grid.py` measures it.
 """
 from __future__ import annotations
 
