@@ -29,6 +29,7 @@ class TakeLoop:
         self._per_sub = per_sub
         self._subs: Dict[object, Callable] = {}   # Subscription -> handler(data, info)
         self._waitset = None
+        self._entries: list = []
         self._executor = SingleThreadedExecutor(context=node.context)
         self._executor.add_node(node)
         self._service_period = service_period
@@ -97,45 +98,64 @@ class TakeLoop:
         if not self._subs:
             time.sleep(timeout_s)
             return 0
-        if self._waitset is None:
-            self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
-                                           self.node.context.handle)
         ws = self._waitset
+        if ws is None:
+            ws = self._build_waitset()
         ws.clear_entities()
-        for sub in self._subs:
-            ws.add_subscription(sub.handle)
+        for e in self._entries:
+            ws.add_subscription(e[0])
         ws.wait(int(timeout_s * 1e9))
-        ready = set(ws.get_ready_entities("subscription"))
-        todo = [(sub, h) for sub, h in list(self._subs.items()) if sub.handle.pointer in ready]
+        ready = ws.get_ready_entities("subscription")
+        if len(ready) == 1 and budget_s is None:      # the lockstep case: one topic ready
+            p = ready[0]
+            for e in self._entries:
+                if e[1] == p:
+                    return self._take(e, self._per_sub)
+            return 0
+        todo = [e for e in self._entries if e[1] in ready]
         if budget_s is None and self._per_sub is None:
-            return sum(self._drain(sub, h) for sub, h in todo)
+            return sum(self._take(e, None) for e in todo)
         # rounds of at most per_sub (64) messages per subscription: none waits behind a busy one
         per = self._per_sub or 64
         until = None if budget_s is None else time.monotonic() + budget_s
         n = 0
         while todo:
             still = []
-            for sub, h in todo:
-                k = self._drain(sub, h, per)
+            for e in todo:
+                k = self._take(e, per)
                 n += k
                 if k == per:
-                    still.append((sub, h))
+                    still.append(e)
             todo = still
             if until is not None and time.monotonic() >= until:
                 break
         return n
 
+    def _build_waitset(self):
+        # per subscription, what a wait and a take need, looked up once (not per message)
+        self._entries = [(sub.handle, sub.handle.pointer, sub.msg_type, sub.raw, h)
+                         for sub, h in self._subs.items()]
+        self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
+                                       self.node.context.handle)
+        return self._waitset
+
     @staticmethod
-    def _drain(sub, handler, limit: Optional[int] = None) -> int:
+    def _take(entry, limit: Optional[int]) -> int:
+        handle, _, msg_type, raw, handler = entry
         n = 0
-        with sub.handle:
+        with handle:
+            take = handle.take_message
             while limit is None or n < limit:
-                got = sub.handle.take_message(sub.msg_type, sub.raw)
+                got = take(msg_type, raw)
                 if got is None:
                     return n
                 handler(got[0], got[1])
                 n += 1
         return n
+
+    @staticmethod
+    def _drain(sub, handler, limit: Optional[int] = None) -> int:
+        return TakeLoop._take((sub.handle, None, sub.msg_type, sub.raw, handler), limit)
 
     def destroy(self):
         self._executor.remove_node(self.node)
