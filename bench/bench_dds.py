@@ -26,6 +26,7 @@ the bytes ping-pong.
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import os
 import statistics
@@ -206,15 +207,36 @@ def role_pong(args):
         i_csec, i_cnsec = cc.index("header.stamp.sec"), cc.index("header.stamp.nanosec")
         tdv = list(ct.from_msg(td))
 
+    # answers held until both writers are matched with the ping side (as the controller
+    # node's outbox does): the ping side starts once it sees these writers, but a writer
+    # may see its reader later, and a volatile answer sent before that is lost (the run
+    # then hung until its 300 s limit, 2 of ~25 runs on a loaded machine)
+    outbox, matched = [], [False]
+
+    def publish(pub, m):
+        if matched[0]:
+            pub.publish(m)
+        else:
+            outbox.append((pub, m))
+            flush()
+
+    def flush():
+        if not matched[0] and pub_hip.get_subscription_count() >= 1 \
+                and pub_td.get_subscription_count() >= 1:
+            matched[0] = True
+            for pub, m in outbox:
+                pub.publish(m)
+            outbox.clear()
+
     def send_td(sec, nsec, tick, step):
         if raw:
             tdv[ct.index("header.stamp.sec")], tdv[ct.index("header.stamp.nanosec")] = sec, nsec
             tdv[ct.index("tick")], tdv[ct.index("step")] = tick, step
-            pub_td.publish(ct.pack(tdv))
+            publish(pub_td, ct.pack(tdv))
         else:
             td.header.stamp.sec, td.header.stamp.nanosec = sec, nsec
             td.tick, td.step = tick, step
-            pub_td.publish(td)
+            publish(pub_td, td if matched[0] else copy.deepcopy(td))
 
     def on_state(m):
         if not st["started"]:
@@ -224,14 +246,14 @@ def role_pong(args):
             tick = v[i_tick]
             if tick == 0:      # tick 0 gets the step-0 touch-down command too
                 send_td(v[0], v[1], 0, 0)
-            pub_hip.publish(ch.pack((v[0], v[1], "", 0, 0, tick, v[i_tau])))
+            publish(pub_hip, ch.pack((v[0], v[1], "", 0, 0, tick, v[i_tau])))
         else:
             hip.header.stamp = m.header.stamp
             hip.tick = m.tick
             hip.torque = m.hip_torque
             if m.tick == 0:
                 send_td(m.header.stamp.sec, m.header.stamp.nanosec, 0, 0)
-            pub_hip.publish(hip)
+            publish(pub_hip, hip if matched[0] else copy.deepcopy(hip))
         st["last"], st["started"], st["c1"] = time.monotonic(), True, time.process_time()
 
     def on_contact(m):
@@ -246,7 +268,8 @@ def role_pong(args):
     ex.subscribe(ContactEvent, T.CONTACT, on_contact, T.STREAM_QOS, raw)
     t0 = time.monotonic()
     while True:
-        ex.spin_once(timeout_sec=0.1)
+        ex.spin_once(timeout_sec=0.1 if matched[0] else 0.01)
+        flush()
         now = time.monotonic()
         if st["started"] and now - st["last"] > 1.0 or now - t0 > 300:
             break
@@ -375,7 +398,7 @@ def main():
             cpu[kind].append({n: 1e6 * v / t for n, v in c.items()})
             line.append(f"{kind} {t} ticks in {w:.3f} s = {t / w:5.0f}/s (cpu/tick "
                         f"{cpu[kind][-1]['plant']:.0f} + {cpu[kind][-1]['controller']:.0f} us)")
-        print(f"run {i + 1}: " + ";  ".join(line), flush=True)
+        print(f"run {i + 1} (load {os.getloadavg()[0]:.2f}): " + ";  ".join(line), flush=True)
     med = statistics.median
     load = os.getloadavg()
     print(f"\nobject ping-pong on the {args.executor} executor, {args.steps} steps of the default scenario, "
