@@ -410,8 +410,11 @@ def main():
               f"{med(r['controller'] for r in cpu[kind]):4.0f} us")
     best, mid = {k: max(v) for k, v in rate.items()}, {k: med(v) for k, v in rate.items()}
     for base, target in (("object ping-pong", "1.2 (stretch 1.5)"), ("bytes ping-pong", "0.9")):
+        # run i's kinds ran one after the other: their ratio drifts less than rates between runs
+        paired = [a / b for a, b in zip(rate["lockstep"], rate[base])]
         print(f"ratio lockstep / {base}: {best['lockstep'] / best[base]:.2f} (best), "
-              f"{mid['lockstep'] / mid[base]:.2f} (median); target >= {target}")
+              f"{mid['lockstep'] / mid[base]:.2f} (median), {med(paired):.2f} (median of the runs' "
+              f"own ratios {' '.join(f'{r:.2f}' for r in paired)}); target >= {target}")
 
 if __name__ == "__main__":
     sys.exit(main())
