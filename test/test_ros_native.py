@@ -239,17 +239,37 @@ class WaitingPair:
         from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args
         from tslip_vp.ros.monitor import BackgroundSpin
         self.ns = unique_ns(name)
-        wait = {"transport.wait_for": ["state:9"], "transport.discovery_timeout": 300.0}
+        # the controller waits as long (its 30 s for a State of tick 0 could otherwise run
+        # out while the plant starts, and its parameters go with it)
+        wait = {"plant": {"transport.wait_for": ["state:9"], "transport.discovery_timeout": 300.0},
+                "controller": {"transport.discovery_timeout": 300.0}}
         self.scenario = scenario(tmp_path, name, n_steps=6) if params_file else None
-        pf = params_file_for(self.scenario, tmp_path, self.ns, plant=wait) if params_file \
+        pf = params_file_for(self.scenario, tmp_path, self.ns, **wait) if params_file \
             else None
         args = {n: ros_args(pf, self.ns, clock_remap=n == "controller",
-                            params=None if params_file or n != "plant" else wait)
+                            params=None if params_file else wait[n])
                 for n in ("plant", "controller")}
         self.procs = [NodeProcess(n, executable(n) + args[n],
                                   env=env(), stdout=open(tmp_path / f"{n}.waiting.out", "w"),
                                   stderr=subprocess.STDOUT) for n in ("plant", "controller")]
-        self.spin = BackgroundSpin(DOMAIN_ID).start()
+        from tslip_vp.ros.monitor import EpisodeMonitor
+        self.spin = BackgroundSpin(DOMAIN_ID)
+        mon = self.spin.add(EpisodeMonitor("test_monitor", namespace=self.ns,
+                                           context=self.spin.context))
+        self.spin.start()
+        # a node's parameter services are in the graph from its first line on, but answered
+        # only once it has started (its kernel loaded: minutes with numba's cache cold on a
+        # busy machine): wait for the nodes to say they are up, then call. The plant's first
+        # status comes after its warm-up, the controller's hip_torque writer after its own.
+        up = lambda: mon.status is not None and mon.count_publishers(  # noqa: E731
+            f"{self.ns}/hip_torque") > 0
+        if not mon.wait_for(up, 120.0):
+            self.close()
+            raise AssertionError(
+                f"the pair did not finish starting in 120 s (plant status: {mon.status}; "
+                f"controller publishing: {mon.count_publishers(f'{self.ns}/hip_torque') > 0})\n"
+                + "".join((tmp_path / f"{n}.waiting.out").read_text()
+                          for n in ("plant", "controller")))
         self.clients = {n: ParamClient(self.spin, f"{self.ns}/{n}")
                         for n in ("plant", "controller")}
 
