@@ -23,7 +23,8 @@ is removed by the next one.
 
 Exit status: the plant's: 0 completed, 1 fall or damping limit, 2 error; with --record
 also 2 when BAG cannot be a new bag (checked before any node starts) or when the
-recording is not the whole run (the recorder died: RECORDING.md, "A recorder that dies").
+recording is not the whole run (the recorder died: RECORDING.md, "A recorder that dies";
+or the markers node died: said on stderr, with its last line under --quiet).
 """
 from __future__ import annotations
 
@@ -159,6 +160,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     code = 2
     recorder = None
     recorder_lost = None     # why the recording stopped before the end of the run
+    markers_lost = None      # why the markers node stopped drawing before the end
     try:
         pp = dict(plant_params or {})
         pp["transport.run_id"] = run_id
@@ -178,6 +180,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         plant = next(p for p in procs if p.name == "plant")
         ctrl = next(p for p in procs if p.name == "controller")
         recorder = next((p for p in procs if p.name == "recorder"), None)
+        markers = next((p for p in procs if p.name == "markers"), None)
         # the plant waits (transport.wait_for) for this process and the controller
         out.write(header() + "\n")
         out.flush()
@@ -225,6 +228,18 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                 print(f"bringup: the recorder {recorder_lost} after step "
                       f"{last['step'] or 0}: the run goes on unrecorded; "
                       "its bag is repaired at the end", file=sys.stderr, flush=True)
+            if markers is not None and markers_lost is None and markers.poll() not in (None, 0):
+                # (it exits 0 by itself once the state publisher has gone: the plant's end)
+                markers_lost = _exit_text(markers.returncode)
+                if last["step"] is None and not monitor.running:
+                    # before tick 0: the plant would wait for its subscription until timeout
+                    print(f"bringup: the markers node {markers_lost} before the run started"
+                          f"{_last_line(child_log, 'markers: ')}: stopping", file=sys.stderr)
+                    early = True
+                    break
+                print(f"bringup: the markers node {markers_lost} after step {last['step'] or 0}"
+                      f"{_last_line(child_log, 'markers: ')}: the run goes on; the bag has no "
+                      "marker arrays after that", file=sys.stderr, flush=True)
             if timeout is not None and now - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
                 early = True
@@ -283,6 +298,14 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         if recorder is not None:
             ok = _finish_bag(record, recorder_lost, final, gif, out)
             code = code if ok else 2
+        if markers_lost is None and markers is not None and markers.returncode not in (
+                0, None, -signal.SIGINT, -signal.SIGTERM):
+            markers_lost = _exit_text(markers.returncode)
+        if markers_lost is not None:
+            # its marker arrays are part of what --record promises (RECORDING.md)
+            print(f"bringup: the markers node {markers_lost}: the bag's markers are not the "
+                  "whole run", file=sys.stderr)
+            code = 2
         return code
     finally:
         if csv_rows is not None:
