@@ -5,14 +5,20 @@
 
 The node list is tslip_vp.ros.launch.simulation_nodes(), the same function bringup
 (`./tslip-vp run`) starts its processes from; this file only turns it into launch_ros
-Node actions.
+Node actions. The nodes die with the launch process however it dies, as bringup's do
+(ros/common.py die_with_parent: it is armed by the parent's PID in their environment):
+seen without it, a SIGTERM or kill -9 of `ros2 launch` left both nodes running the
+episode to its end.
 """
+import os
+
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
 from tslip_vp.config import default_scenario_path
+from tslip_vp.ros.common import PARENT_ENV
 from tslip_vp.ros.launch import simulation_nodes
 
 ARGUMENTS = [
@@ -34,7 +40,8 @@ def _nodes(context):
     # override dicts by the node's name and they win over every section of the file
     return [Node(package="tslip_vp", executable=s.executable, name=s.name,
                  namespace=s.namespace or "/", parameters=list(s.parameters),
-                 remappings=list(s.remappings), output="screen")
+                 remappings=list(s.remappings), output="screen",
+                 additional_env={PARENT_ENV: str(os.getpid())})    # this launch process
             for s in specs]
 
 

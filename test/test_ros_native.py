@@ -126,11 +126,14 @@ def test_launch_file_is_installed_and_starts_the_node_list(monkeypatch):
     opaque = [a for a in desc if isinstance(a, Opaque)][0]
     context = dict(args, namespace="sim2", record="/tmp/bag")
     opaque.function(context)
+    from tslip_vp.ros.common import PARENT_ENV
     from tslip_vp.ros.launch import simulation_nodes
     specs = simulation_nodes(args["scenario"], "sim2", transport="lockstep", record="/tmp/bag")
+    # each node dies with the launch process (this one here), however it dies
     assert made["nodes"] == [dict(package="tslip_vp", executable=s.executable, name=s.name,
                                   namespace="/sim2", parameters=list(s.parameters),
-                                  remappings=list(s.remappings), output="screen")
+                                  remappings=list(s.remappings), output="screen",
+                                  additional_env={PARENT_ENV: str(os.getpid())})
                              for s in specs]
 
 
