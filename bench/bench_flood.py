@@ -14,7 +14,8 @@ process with Fast DDS's default settings, publishing at --rate messages per seco
              controller_id (a second controller answering this plant)
 
 Printed per mode (medians over the rounds): ticks/s (EpisodeStatus ticks / wall_time), the
-slowdown against the undisturbed run, the strangers' commands the plant counted per second,
+slowdown against the undisturbed run, the strangers' commands the plant counted per second
+of the run (from tick 0; those it took while waiting for its peers are printed apart),
 the plant's CPU time per tick, and its RSS growth from tick ~300 to the end.
 """
 from __future__ import annotations
@@ -84,8 +85,15 @@ def run(mode, scenario_path, tmp, env, rate):
         procs[0].wait(30)
         m = re.findall(r"([0-9.]+) s cpu", log.read_text())
         cpu = float(m[-1]) if m else float("nan")
-        return {"tps": f.ticks / f.wall_time, "foreign": f.commands_foreign / f.wall_time,
-                "cpu_us": 1e6 * cpu / f.ticks, "rss_kib": rss1 - rss0}
+        # commands_foreign counts from the plant's start, wall_time from tick 0: the rate is
+        # over the ticks (what the status said at tick 0 subtracted); the flood the plant
+        # took while it waited for its peers is given apart
+        with mon.cond:
+            t0 = next(s for s in mon.statuses if s.code != s.STARTING)
+        return {"tps": f.ticks / f.wall_time,
+                "foreign": (f.commands_foreign - t0.commands_foreign) / (f.wall_time - t0.wall_time),
+                "before": t0.commands_foreign, "cpu_us": 1e6 * cpu / f.ticks,
+                "rss_kib": rss1 - rss0}
     finally:
         if peer is not None:
             peer.kill()
@@ -123,7 +131,7 @@ def main():
             r = run(mode, path, tmp, env, args.rate)
             results[mode].append(r)
             print(f"round {i + 1} {mode:9s}: {r['tps']:6.0f} ticks/s, strangers counted "
-                  f"{r['foreign']:6.0f}/s, plant cpu {r['cpu_us']:5.0f} us/tick, RSS "
+                  f"{r['foreign']:6.0f}/s (and {r['before']:.0f} before tick 0), plant cpu {r['cpu_us']:5.0f} us/tick, RSS "
                   f"{r['rss_kib']:+6d} KiB", flush=True)
     load = os.getloadavg()
     print(f"\n{args.steps} steps of the default scenario, flood {args.rate:.0f} msg/s, "

@@ -100,11 +100,16 @@ def main() -> int:
             rclpy.spin_once(node, timeout_sec=0.1)
         return 0
 
-    # flood: batches of 1 ms worth of messages, paced by the wall clock
-    t0, n = time.monotonic(), 0
+    # flood: batches of 1 ms worth of messages, paced by the wall clock, never above --rate:
+    # what a stall kept from being sent (a full KEEP_ALL writer blocks publish() 100 ms, as
+    # while the plant warms up) is dropped, not sent later in a burst (that made the plant
+    # count 17-19k strangers per second of its run for a 10k/s flood)
+    t0, n, sent = time.monotonic(), 0, 0
     far = 10 ** 9
+    batch = max(1, int(a.rate / 1000))
     while time.monotonic() < end:
         due = int((time.monotonic() - t0) * a.rate)
+        n = max(n, due - batch)
         while n < due:
             if a.kind == "nan":
                 msg.tick, msg.torque = latest[0], math.nan
@@ -115,12 +120,13 @@ def main() -> int:
                 msg.tick, msg.torque = latest[0] + 1 + n % 5, a.torque
             try:
                 pub.publish(msg)
+                sent += 1
             except Exception:
                 pass
             n += 1
         rclpy.spin_once(node, timeout_sec=0.0005)
-        if n % 20000 < a.rate / 1000:
-            sys.stderr.write(f"dds_peer: {n} sent\n")
+        if n % 20000 < batch:
+            sys.stderr.write(f"dds_peer: {sent} sent, {n - sent} not\n")
     return 0
 
 
