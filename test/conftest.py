@@ -1,5 +1,6 @@
-"""Shared: a per-test timeout for the tests that run nodes over DDS (pytest-timeout), and a
-local Dask cluster for the tests that compare Dask with the process pool."""
+"""Shared: a per-test timeout for the tests that run nodes over DDS (pytest-timeout), the
+kernel compiled before the first of them, and a local Dask cluster for the tests that
+compare Dask with the process pool."""
 import pytest
 
 # A DDS test that waits for something that never comes fails after this long instead of
@@ -14,6 +15,22 @@ def uses_dds(module) -> bool:
         if getattr(v, "__name__", None) in HARNESSES or getattr(v, "__module__", None) in HARNESSES:
             return True
     return False
+
+
+@pytest.fixture(scope="session")
+def compiled_kernel():
+    """numba's cache filled in this process before the first test that starts nodes: a node
+    that compiles the kernel at its start takes minutes on a busy machine (after a change
+    of the kernel's sources that ./setup has not compiled yet) while the test's and its
+    peers' deadlines run (ros/launch.py compile_kernel). From the cache: a few seconds."""
+    from tslip_vp.ros.launch import compile_kernel
+    compile_kernel()
+
+
+@pytest.fixture(autouse=True)
+def _kernel_before_nodes(request):
+    if uses_dds(request.module):
+        request.getfixturevalue("compiled_kernel")
 
 
 def pytest_collection_modifyitems(items):

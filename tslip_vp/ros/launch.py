@@ -276,6 +276,28 @@ def stop_all(procs: Iterable[NodeProcess], grace: float = 5.0, sig=signal.SIGINT
             p.stop(grace=1.0, sig=signal.SIGTERM)
 
 
+# -- the compiled kernel -------------------------------------------------------------------
+def compile_kernel() -> float:
+    """Compile (or load from numba's cache) what the nodes and the engine run, in this
+    process, through their own warm-ups; returns the seconds it took. numba caches beside
+    the sources until they change; a node that compiles at its start took 222 s at load 12
+    (3-4 s from the cache), while its parameter services were already in the graph and its
+    peers' timeouts ran (a controller gives up after 30 s without a State). ./setup and the
+    tests (conftest.py) call it before any node starts."""
+    import types
+    t0 = time.monotonic()
+    from ..config import default_scenario_path, load_scenario
+    from ..core.batch import warm_up
+    from .controller_node import ControllerNode
+    from .plant_node import PlantNode
+    sc = load_scenario(default_scenario_path())
+    PlantNode._warm_up(types.SimpleNamespace(scenario=sc))
+    ControllerNode._warm_up(types.SimpleNamespace(cp=sc.controller, d_hip=sc.model.d_hip,
+                                                  c_model=sc.model.c))
+    warm_up()
+    return time.monotonic() - t0
+
+
 # -- private domains ---------------------------------------------------------------------
 # 1..101: 0 is everyone's default; above 101 Fast DDS's ports (7400 + 250 * id + ...) run into
 # Linux's ephemeral port range (32768-60999).
