@@ -159,8 +159,8 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
     executor.add_node(monitor)
     code = 2
     recorder = None
-    recorder_lost = None     # why the recording stopped before the end of the run
-    markers_lost = None      # why the markers node stopped drawing before the end
+    # why the recorder stopped recording / the markers node drawing before the end
+    lost = dict.fromkeys(HELPERS)
     try:
         pp = dict(plant_params or {})
         pp["transport.run_id"] = run_id
@@ -180,7 +180,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         plant = next(p for p in procs if p.name == "plant")
         ctrl = next(p for p in procs if p.name == "controller")
         recorder = next((p for p in procs if p.name == "recorder"), None)
-        markers = next((p for p in procs if p.name == "markers"), None)
+        helpers = [p for p in procs if p.name in HELPERS]
         # the plant waits (transport.wait_for) for this process and the controller
         out.write(header() + "\n")
         out.flush()
@@ -216,30 +216,27 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
                           "stopping it", file=sys.stderr)
                     early = True
                     break
-            if recorder is not None and recorder_lost is None and recorder.poll() is not None:
-                recorder_lost = _exit_text(recorder.returncode)
+            for p in helpers:
+                # the markers node exits 0 by itself once the state publisher has gone (the
+                # plant's end); the recorder, at the end of the episode
+                if lost[p.name] is not None or p.poll() is None or (
+                        p.name == "markers" and p.returncode == 0):
+                    continue
+                lost[p.name] = _exit_text(p.returncode)
+                what, goes_on = HELPERS[p.name]
+                said = f"bringup: {what} {lost[p.name]}"
                 if last["step"] is None and not monitor.running:
-                    # before tick 0 (it refused the bag, or failed to start): nothing to save
-                    print(f"bringup: the recorder {recorder_lost} before the run started"
-                          f"{_last_line(child_log, 'recorder: ')}: stopping", file=sys.stderr)
+                    # before tick 0 (it refused the bag, or failed to start): nothing to save,
+                    # and the plant would wait for its subscriptions until its timeout
+                    print(f"{said} before the run started{_last_line(child_log, p.name + ': ')}"
+                          ": stopping", file=sys.stderr)
                     early = True
                     break
-                # RECORDING.md: the run goes on unrecorded; the bag is repaired at the end
-                print(f"bringup: the recorder {recorder_lost} after step "
-                      f"{last['step'] or 0}: the run goes on unrecorded; "
-                      "its bag is repaired at the end", file=sys.stderr, flush=True)
-            if markers is not None and markers_lost is None and markers.poll() not in (None, 0):
-                # (it exits 0 by itself once the state publisher has gone: the plant's end)
-                markers_lost = _exit_text(markers.returncode)
-                if last["step"] is None and not monitor.running:
-                    # before tick 0: the plant would wait for its subscription until timeout
-                    print(f"bringup: the markers node {markers_lost} before the run started"
-                          f"{_last_line(child_log, 'markers: ')}: stopping", file=sys.stderr)
-                    early = True
-                    break
-                print(f"bringup: the markers node {markers_lost} after step {last['step'] or 0}"
-                      f"{_last_line(child_log, 'markers: ')}: the run goes on; the bag has no "
-                      "marker arrays after that", file=sys.stderr, flush=True)
+                # RECORDING.md: the run goes on (unrecorded); the bag is repaired at the end
+                print(f"{said} after step {last['step'] or 0}: {goes_on}", file=sys.stderr,
+                      flush=True)
+            if early:
+                break
             if timeout is not None and now - t_run > timeout:
                 print(f"bringup: no end of the episode after {timeout} s: stopping", file=sys.stderr)
                 early = True
@@ -277,8 +274,11 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             if tail:
                 print("bringup: the nodes' last output:\n  " + "\n  ".join(tail), file=sys.stderr)
         code = rc if rc in (0, 1, 2) else 2
-        if recorder is not None and recorder_lost is None and recorder.returncode != 0:
-            recorder_lost = _exit_text(recorder.returncode)
+        for p in helpers:
+            # a recorder ends by itself (0); a markers node may be stopped by stop_all
+            fine = (0,) if p is recorder else (0, None, -signal.SIGINT, -signal.SIGTERM)
+            if lost[p.name] is None and p.returncode not in fine:
+                lost[p.name] = _exit_text(p.returncode)
         if final is not None:
             print(f"\n{final.status}{': ' + final.reason if final.reason else ''} after "
                   f"{final.steps} steps, {final.sim_time:.3f} s simulated, {final.ticks} ticks in "
@@ -296,14 +296,11 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             csv_rows.close()
             print(f"per-step table written to {csv}", file=out)
         if recorder is not None:
-            ok = _finish_bag(record, recorder_lost, final, gif, out)
+            ok = _finish_bag(record, lost["recorder"], final, gif, out)
             code = code if ok else 2
-        if markers_lost is None and markers is not None and markers.returncode not in (
-                0, None, -signal.SIGINT, -signal.SIGTERM):
-            markers_lost = _exit_text(markers.returncode)
-        if markers_lost is not None:
+        if lost.get("markers") is not None:
             # its marker arrays are part of what --record promises (RECORDING.md)
-            print(f"bringup: the markers node {markers_lost}: the bag's markers are not the "
+            print(f"bringup: the markers node {lost['markers']}: the bag's markers are not the "
                   "whole run", file=sys.stderr)
             code = 2
         return code
@@ -319,6 +316,13 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
         tmp.cleanup()
         if lease is not None:
             lease.release()
+
+
+# the recording's helper nodes: what bringup calls each, what goes on when it dies mid-run
+HELPERS = {"recorder": ("the recorder", "the run goes on unrecorded; its bag is repaired at the "
+                        "end"),
+           "markers": ("the markers node", "the run goes on; the bag has no marker arrays "
+                       "after that")}
 
 
 def _summaries(final) -> int:
