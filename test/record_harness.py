@@ -32,22 +32,17 @@ os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT = REPO / "config" / "default.yaml"
 
-# Fast DDS acknowledges (and resends a lost sample) only on a writer's periodic heartbeat,
-# 3 s by default: every wait for acknowledgements would take up to 3 s. The writers of these
-# tests (test publishers, player, markers) beat every 50 ms. Only our own processes get it:
-# the variable is passed to the nodes we start and set just while our Context initialises.
-HEARTBEAT_XML = Path(tempfile.mkdtemp(prefix="tslip_vp_test_dds_")) / "fast_heartbeat.xml"
-HEARTBEAT_XML.write_text("""<?xml version="1.0" encoding="UTF-8" ?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <data_writer profile_name="tslip_vp_test_fast_heartbeat" is_default_profile="true">
-    <times><heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod></times>
-  </data_writer>
-</profiles>
-""")
+# The node suite's own Fast DDS settings (tslip_vp/ros/fastdds_profile.xml: 2 s participant
+# lease, 100 ms writer heartbeat; Fast DDS's defaults are 20 s and 3 s, and every wait for
+# acknowledgements would take up to 3 s) for every process of these tests: the nodes, and
+# this process's own participants (test publishers), so the recordings are made with the
+# settings the product ships. Only our own processes get it: the variable is passed to the
+# nodes we start and set just while our Context initialises.
+from tslip_vp.ros.common import DDS_PROFILE  # noqa: E402
 
 
 def dds_env() -> dict:
-    return dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=str(HEARTBEAT_XML))
+    return dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=str(DDS_PROFILE))
 
 
 def child_env() -> dict:
@@ -147,7 +142,7 @@ class Publishers:
         from tslip_vp.ros.recorder_node import KNOWN_TYPES, import_type
         self.context = Context()
         old = os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE")
-        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(HEARTBEAT_XML)
+        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(DDS_PROFILE)
         try:   # Fast DDS reads the profiles once per process, at its first participant
             rclpy.init(context=self.context)
             self.node = rclpy.create_node(name, namespace=namespace, context=self.context)
