@@ -43,12 +43,19 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 
 def steps_for(sc, sim_time: float) -> int:
-    """Steps of the scenario that last about sim_time seconds (in-process engine)."""
+    """Steps of the scenario that last about sim_time seconds (in-process engine runs: the
+    first steps are longer than the gait's, so the estimate is refined on the run itself)."""
     from tslip_vp.core.engine import Engine
-    eng = Engine(dataclasses.replace(sc, n_steps=10))
-    eng.run()
-    per_step = eng.summary.sim_time / max(1, eng.summary.steps)
-    return max(1, int(math.ceil(sim_time / per_step)))
+    n = 10
+    for _ in range(4):
+        eng = Engine(dataclasses.replace(sc, n_steps=n))
+        eng.run()
+        done = max(1, eng.summary.steps)
+        m = max(1, int(math.ceil(sim_time * done / max(eng.summary.sim_time, 1e-9))))
+        if m == n or done < n:        # converged, or the run ended (fell) before n steps
+            return m
+        n = m
+    return n
 
 
 BUSY = ("import ctypes\n"
