@@ -4,7 +4,127 @@
 # vp_b --slope consecutive). The default of NO scenario: results/README.md ("The gain
 # schedule") says why, measured. Use: ./tslip-vp robustness --gains <this file>,
 # ./tslip-vp schedule scenario, ./tslip-vp schedule validate.
+# VP_A: deadbeat drop-step offsets solved per drop height and fitted, law gains tuned on a
+# training draw (python -m tslip_vp.gait.schedule_design; provenance tuning.vp_a); between
+# its speeds the offsets are designed again (offsets_between: design).
 format: tslip_vp gain schedule 2
+vp_a:
+  slope_window: 1
+  slope_estimate: mean
+  gains:
+  - speed: 2.0
+    k_y: -0.016571569997659855
+    k_xdot0: 0.022658320251782316
+    k_xdot: -0.367577269138017
+    k_theta: -0.045715309892680064
+    k_theta_bar: 0.11561589533952665
+    k_r: 0.1534383984823482
+    k_theta_vp: 0.11284296010566369
+    r_vp_offset:
+    - 0.13987650415106376
+    - -0.19727650358719895
+    - 0.08742901986657539
+    theta_vp_offset:
+    - 0.05703363518477906
+    - -0.03716589400717871
+    - 0.013715560045071644
+    theta_td_offset:
+    - 0.28367746216229817
+    - -0.339858921370673
+    - 0.14448716625107
+    leg_damping_offset:
+    - 28936.645982729668
+    - -39045.03125621476
+    - 17007.993718691978
+    theta_td_slope_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+  - speed: 3.0
+    k_y: 0.11099995510342114
+    k_xdot0: 0.036636454607016714
+    k_xdot: -0.11187140411997851
+    k_theta: 0.04033039984341975
+    k_theta_bar: 0.009952798689918675
+    k_r: 0.05580847049215069
+    k_theta_vp: 0.09867608658159176
+    r_vp_offset:
+    - -0.0625116290866117
+    - 0.08002004997159645
+    - -0.03397047635275733
+    theta_vp_offset:
+    - 0.049717868553618455
+    - -0.03062578899065284
+    - 0.011101360434306254
+    theta_td_offset:
+    - 0.14877145088109953
+    - -0.2092665317846785
+    - 0.08518105500685919
+    leg_damping_offset:
+    - 18556.550572463053
+    - -24165.449559047353
+    - 10392.57028042368
+    theta_td_slope_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+  - speed: 4.0
+    k_y: 0.05062934133163262
+    k_xdot0: 0.12465193791363266
+    k_xdot: -0.055113532593933375
+    k_theta: -0.007988689350717587
+    k_theta_bar: -0.001542871470753091
+    k_r: 0.012475282892481818
+    k_theta_vp: 0.17169715890745876
+    r_vp_offset:
+    - -0.2131821877007012
+    - 0.2783524786947945
+    - -0.12054663627692164
+    theta_vp_offset:
+    - 0.04332248543705339
+    - -0.025919155001598755
+    - 0.009372266141375662
+    theta_td_offset:
+    - 0.07092519634917356
+    - -0.07004492866877654
+    - 0.024619774411813344
+    leg_damping_offset:
+    - 11608.478692563309
+    - -14360.680386310674
+    - 6064.110770329409
+    theta_td_slope_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+  - speed: 5.0
+    k_y: 0.04644144209803176
+    k_xdot0: 0.01870507048326893
+    k_xdot: -0.1207870728865838
+    k_theta: -0.00387338730769755
+    k_theta_bar: 0.025127862849726314
+    k_r: 0.08977631990285467
+    k_theta_vp: 0.09634098673414374
+    r_vp_offset:
+    - -0.29219867397406757
+    - 0.3751566084189595
+    - -0.1618919430779332
+    theta_vp_offset:
+    - 0.03917334410294006
+    - -0.02288630508814101
+    - 0.008259478910969648
+    theta_td_offset:
+    - -0.009497773292514375
+    - 0.031479604583642476
+    - -0.01810138676558989
+    leg_damping_offset:
+    - 7396.167218997985
+    - -8657.825453772897
+    - 3585.2449320933806
+    theta_td_slope_offset:
+    - 0.0
+    - 0.0
+    - 0.0
+  offsets_between: design
 vp_b:
   slope_window: 5
   slope_estimate: consecutive
@@ -357,3 +477,219 @@ tuning:
     python: 3.11.7
     numpy: 2.4.6
     numba: 0.68.1
+  vp_a:
+    tool: 'tslip_vp.gait.schedule_design (deadbeat step offsets per drop height, fitted; law gains: the
+      best case file''s on the training draw, then CMA-ES (per_speed.tuned) with each member''s own deadbeat
+      offsets)'
+    offsets: per height of the design grid, theta'_td, r'_vp, theta'_vp and c' of the drop step solved
+      (scipy least_squares on the engine) so that the next apex is the level gait's (height above ground,
+      speed, pitch, pitch rate); fitted as a1 u + a2 u|u| + a3 u^3
+    objective: mean over the training terrains, each with its first drop perceived off by [0.0, -0.02,
+      0.02] m, of distribution.score_run (hold 150 steps after the recovery point)
+    distribution:
+      drops:
+      - 0.0
+      - 0.45
+      steps:
+      - 1
+      - 30
+      gaps:
+      - 10
+      - 40
+      downhill:
+      - 0.1
+      - 0.4
+      downhill_steps:
+      - 1
+      - 10
+      counts:
+      - - single
+        - 12
+      - - double
+        - 4
+      - - downhill
+        - 0
+    seed: 1
+    speeds:
+    - 2.0
+    - 3.0
+    - 4.0
+    - 5.0
+    slope_window: 1
+    per_speed:
+    - vp: vp_a
+      speed: 2.0
+      gains_of: sd_vp_a_2ms_20cm, tuned
+      cost: 2.2656818448900005
+      recovered: 47
+      fell: 0
+      n: 48
+      errors:
+      - 0.0
+      - -0.02
+      - 0.02
+      candidates:
+        sd_vp_a_2ms_10cm:
+          cost: 5342.033929323862
+          recovered: 29
+        sd_vp_a_2ms_20cm:
+          cost: 1661.5593537518926
+          recovered: 44
+        sd_vp_a_2ms_30cm:
+          cost: 1661.5887255982752
+          recovered: 44
+        sd_vp_a_2ms_40cm:
+          cost: 2467.8844284019256
+          recovered: 42
+      fit_error:
+        theta_td_offset: 0.007610860447933181
+        r_vp_offset: 0.00539297026967747
+        theta_vp_offset: 0.000491497124941437
+        leg_damping_offset: 936.0706359403305
+      tuned:
+        generations: 12
+        popsize: 8
+        history:
+        - 1245.9578458210192
+        - 8.58549941203325
+        - 424.5596072076193
+        - 34.345530820381185
+        - 2.2895537436290634
+        - 2.2656818448900005
+        - 447.8858283771896
+        - 426.00694061911435
+        - 2.2858478791017087
+        - 27.86974920518638
+        - 6.562090360927172
+        - 2.2677525397767635
+        start_cost: 1661.5593537518926
+      wall_s: 315.1729004383087
+    - vp: vp_a
+      speed: 3.0
+      gains_of: sd_vp_a_3ms_10cm, tuned
+      cost: 0.005487954695730074
+      recovered: 48
+      fell: 0
+      n: 48
+      errors:
+      - 0.0
+      - -0.02
+      - 0.02
+      candidates:
+        sd_vp_a_3ms_10cm:
+          cost: 2900.083540110394
+          recovered: 41
+        sd_vp_a_3ms_20cm:
+          cost: 3310.580967398116
+          recovered: 40
+        sd_vp_a_3ms_30cm:
+          cost: 3313.7583170992643
+          recovered: 40
+        sd_vp_a_3ms_40cm:
+          cost: 5803.496644668286
+          recovered: 32
+      fit_error:
+        theta_td_offset: 0.003829497501956665
+        r_vp_offset: 0.0016724763987667553
+        theta_vp_offset: 0.0003876118464201648
+        leg_damping_offset: 557.5588739903144
+      tuned:
+        generations: 5
+        popsize: 8
+        history:
+        - 0.05376023447289261
+        - 0.054817427990838864
+        - 0.0398546578420448
+        - 0.005487954695730074
+        - 0.005497599013687835
+        start_cost: 2900.083540110394
+      wall_s: 217.6384506225586
+    - vp: vp_a
+      speed: 4.0
+      gains_of: sd_vp_a_4ms_10cm, tuned
+      cost: 0.003953146186435486
+      recovered: 48
+      fell: 0
+      n: 48
+      errors:
+      - 0.0
+      - -0.02
+      - 0.02
+      candidates:
+        sd_vp_a_4ms_10cm:
+          cost: 0.004038761639265386
+          recovered: 48
+        sd_vp_a_4ms_20cm:
+          cost: 0.004090178261506999
+          recovered: 48
+        sd_vp_a_4ms_30cm:
+          cost: 0.008422000668642373
+          recovered: 48
+        sd_vp_a_4ms_40cm:
+          cost: 0.011559299260188673
+          recovered: 48
+      fit_error:
+        theta_td_offset: 0.0005932262922492826
+        r_vp_offset: 0.007053202738469332
+        theta_vp_offset: 0.00033986227109447263
+        leg_damping_offset: 309.139442956023
+      tuned:
+        generations: 5
+        popsize: 8
+        history:
+        - 0.004009022729147611
+        - 0.003989698156327382
+        - 0.003982372790093115
+        - 0.003963065062208663
+        - 0.003953146186435486
+        start_cost: 0.004038761639265386
+      wall_s: 125.25862789154053
+    - vp: vp_a
+      speed: 5.0
+      gains_of: sd_vp_a_5ms_40cm, tuned
+      cost: 0.00499595089174934
+      recovered: 48
+      fell: 0
+      n: 48
+      errors:
+      - 0.0
+      - -0.02
+      - 0.02
+      candidates:
+        sd_vp_a_5ms_10cm:
+          cost: 0.041527998848803344
+          recovered: 48
+        sd_vp_a_5ms_20cm:
+          cost: 4.253701284326701
+          recovered: 46
+        sd_vp_a_5ms_30cm:
+          cost: 0.008242283632325379
+          recovered: 48
+        sd_vp_a_5ms_40cm:
+          cost: 0.007322751444910785
+          recovered: 48
+      fit_error:
+        theta_td_offset: 0.0017454559724368105
+        r_vp_offset: 0.009560346281541385
+        theta_vp_offset: 0.0002991190654147262
+        leg_damping_offset: 170.20666892615725
+      tuned:
+        generations: 5
+        popsize: 8
+        history:
+        - 0.005936138040126892
+        - 0.005597086784737967
+        - 0.005823809244069514
+        - 0.005016587283610696
+        - 0.00499595089174934
+        start_cost: 0.007322751444910785
+      wall_s: 80.3690824508667
+    wall_s: 738.659378528595
+    workers: 2 local process(es) (core.batch.simulate in each)
+    tslip_vp: 0.1.0
+    git_revision: cb780337f3ad2f1296592c9d556f5dfcafcda868-dirty
+    python: 3.11.7
+    numpy: 2.4.6
+    scipy: 1.17.1
+    numba: 0.68.1
+    deadbeat_tables: results/schedule/vp_a_design.json

@@ -9,6 +9,7 @@ import pytest
 
 from tslip_vp.gait import robustness as R
 from tslip_vp.gait.schedule import gait_at, load_schedule
+from tslip_vp.gait import schedule_design as D
 from tslip_vp.gait.design_vp_b import DROPS
 from tslip_vp.gait.schedule_tune import distribution_of
 
@@ -22,6 +23,12 @@ def test_the_shipped_schedule_recovers_off_its_training_points(spec):
     assert spec.speed not in sched.speeds("vp_b")
     assert all(abs(spec.drop - d) > 0.004 for d in DROPS)
     # not one of the design's training terrains (its draw, from the schedule's provenance)
+    recovers_off_training(sched, spec)
+
+
+def recovers_off_training(sched, spec):
+    """spec is none of the design's training terrains (its draw, from the schedule's
+    provenance), and the schedule recovers it."""
     prov = sched.provenance(spec.vp)
     train = distribution_of(prov).sample(prov["seed"], spec.vp, f"train {spec.speed:g}")
     assert not any(t.kind == spec.kind and t.step == spec.step
@@ -50,3 +57,24 @@ def test_the_shipped_schedule_reaches_a_downhill_gait_it_never_ran():
                         sched.slope_window[vp], HOLD_FOR, estimate="consecutive")[0]
     sc = res["scores"][0]
     assert sc.recovered and not sc.fell, sc
+
+
+# VP_A (its section designed by gait/schedule_design.py: deadbeat offsets on a grid of drop
+# heights every 2.5 cm at apex 1, law gains tuned on a training draw at 2, 3, 4, 5 m/s):
+# heights off that grid, other apexes, and 2.5 / 3.5 / 4.5 m/s, speeds it has no gain set
+# for (gains interpolated, gait and offsets solved there: offsets_between 'design'; with
+# interpolated offsets the 2.5 m/s run falls)
+HELD_OUT_VP_A = [R.Spec("vp_a", 2.5, "single", 0.23, 11), R.Spec("vp_a", 3.5, "single", 0.385, 23),
+                 R.Spec("vp_a", 4.5, "double", 0.215, 6, gap=17),
+                 R.Spec("vp_a", 2.0, "single", 0.335, 19)]
+
+
+@pytest.mark.parametrize("spec", HELD_OUT_VP_A,
+                         ids=lambda s: f"{s.kind}-{100 * s.drop:g}cm-{s.speed:g}ms")
+def test_the_vp_a_schedule_recovers_off_its_design_and_training_points(spec):
+    sched = load_schedule()
+    tuning = sched.provenance("vp_a")
+    assert sched.speeds("vp_a") == tuple(tuning["speeds"]) == (2.0, 3.0, 4.0, 5.0)
+    design_heights = D.design_tables(tuning)[2.0]["heights"]
+    assert not any(abs(spec.drop - h) < 0.004 for h in design_heights)
+    recovers_off_training(sched, spec)

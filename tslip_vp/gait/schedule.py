@@ -73,6 +73,10 @@ class Schedule:
     slope_window: Dict[str, int]
     tuning: dict = field(default_factory=dict)           # provenance; never read back as gains
     slope_estimate: Dict[str, str] = field(default_factory=dict)   # default 'mean'
+    # per VP type, the offsets between two tabulated speeds: 'interpolate' (default) or
+    # 'design' (re-solved on that speed's gait with the interpolated law gains,
+    # schedule_design.offsets_at: VP_A's deadbeat offsets are not linear in the speed)
+    offsets_between: Dict[str, str] = field(default_factory=dict)
 
     def provenance(self, vp: str) -> dict:
         """How vp's section was made: tuning.<vp> (each VP type's section is made on its
@@ -104,9 +108,13 @@ class Schedule:
         a, b = sets[j - 1], sets[j]
         w = (speed - a.speed) / (b.speed - a.speed)
         mix = lambda x, y: (1.0 - w) * x + w * y
-        return GainSet(float(speed), {k: mix(a.gains[k], b.gains[k]) for k in LAW_GAINS},
-                       {k: tuple(mix(x, y) for x, y in zip(a.functions[k], b.functions[k]))
-                        for k in FUNCTIONS})
+        g = GainSet(float(speed), {k: mix(a.gains[k], b.gains[k]) for k in LAW_GAINS},
+                    {k: tuple(mix(x, y) for x, y in zip(a.functions[k], b.functions[k]))
+                     for k in FUNCTIONS})
+        if self.offsets_between.get(vp) == "design":
+            from .schedule_design import offsets_at
+            g = offsets_at(vp, g)
+        return g
 
     def gains(self, vp: str, speed: float) -> ControllerParams:
         """The schedule's controller gains at `speed` (targets still the defaults: put them
@@ -150,7 +158,7 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
         raise ScheduleError(f"schedule file {str(path)!r} is not valid YAML: {e}") from None
     if not isinstance(doc, dict) or doc.get("format") not in FORMATS:
         raise ScheduleError(f"{str(path)!r} is not a gain schedule (no 'format: {FORMAT}')")
-    sets, windows, estimates = {}, {}, {}
+    sets, windows, estimates, between = {}, {}, {}, {}
     for vp in ("vp_a", "vp_b"):
         if vp not in doc:
             continue
@@ -160,6 +168,10 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
             cp0 = ControllerParams(slope_window=sec.get("slope_window", 1),
                                    slope_estimate=sec.get("slope_estimate", "mean"))
             windows[vp], estimates[vp] = cp0.slope_window, cp0.slope_estimate
+            between[vp] = sec.get("offsets_between", "interpolate")
+            if between[vp] not in ("interpolate", "design"):
+                raise ScheduleError(f"{where}: offsets_between {between[vp]!r} is not "
+                                    "'interpolate' or 'design'")
             rows = []
             for e in sec["gains"]:
                 unknown = sorted(set(e) - {"speed", *LAW_GAINS, *FUNCTIONS})
@@ -188,7 +200,8 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
         sets[vp] = tuple(rows)
     if not sets:
         raise ScheduleError(f"{str(path)!r} holds no gains (sections vp_a, vp_b)")
-    return Schedule(sets, windows, doc.get("tuning") or {}, estimates)
+    return Schedule(sets, windows, doc.get("tuning") or {}, estimates,
+                    {vp: b for vp, b in between.items() if b != "interpolate"})
 
 
 def save_schedule(s: Schedule, path=SCHEDULE_FILE, header: str = "") -> Path:
@@ -197,6 +210,8 @@ def save_schedule(s: Schedule, path=SCHEDULE_FILE, header: str = "") -> Path:
         doc[vp] = {"slope_window": int(s.slope_window[vp]),
                    "slope_estimate": s.slope_estimate.get(vp, "mean"),
                    "gains": [g.as_dict() for g in s.sets[vp]]}
+        if s.offsets_between.get(vp, "interpolate") != "interpolate":
+            doc[vp]["offsets_between"] = s.offsets_between[vp]
     if s.tuning:
         doc["tuning"] = s.tuning
     path = Path(path)
