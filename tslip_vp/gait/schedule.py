@@ -15,9 +15,10 @@ schedule refuses (ScheduleError): it was tuned for none of it.
 
 `controller(vp, speed)` is the schedule's controller for a run at that speed and
 `scenario(...)` a scenario for any speed and terrain (`./tslip-vp schedule scenario`);
-`./tslip-vp robustness --gains <schedule file>` measures it. The shipped file is a first
-part (VP_B, 3-4 m/s) and is the default of no scenario yet: the case files stay the
-default until a schedule is measured better than they are (results/README.md).
+`./tslip-vp robustness --gains <schedule file>` measures it. The shipped file holds VP_A
+at 2-5 m/s (designed: gait/schedule_design.py) and a first part of VP_B (3-4 m/s), and is
+the default of no scenario yet: the case files stay the default until a schedule is
+measured better than they are (results/README.md).
 """
 from __future__ import annotations
 
