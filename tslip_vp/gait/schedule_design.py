@@ -125,14 +125,14 @@ def deadbeat_table(base: ControllerParams, gait: dict, heights=HEIGHTS) -> Tuple
 
 
 def fit(heights, table) -> Tuple[Dict[str, tuple], Dict[str, float]]:
-    """Least-squares coefficients of a1 u + a2 u|u| + a3 u^3 for each offset."""
+    """Least-squares coefficients of a1 u + a2 u|u| + a3 u^3 for each offset (VP_B's
+    design_vp_b.fit_function) and the largest |fit - table| of each."""
+    from .design_vp_b import basis, fit_function
     u = np.asarray(heights) / OFFSET_DROP_SCALE
-    basis = np.c_[u, u * np.abs(u), u ** 3]
     coef, err = {}, {}
     for k, name in enumerate(UNKNOWNS):
-        a, *_ = np.linalg.lstsq(basis, table[:, k], rcond=None)
-        coef[name] = tuple(float(v) for v in a)
-        err[name] = float(np.abs(basis @ a - table[:, k]).max())
+        coef[name] = fit_function(heights, table[:, k])
+        err[name] = float(np.abs(basis(u) @ np.array(coef[name]) - table[:, k]).max())
     return coef, err
 
 
@@ -204,11 +204,11 @@ def offsets_at(vp: str, g: GainSet) -> GainSet:
 
 
 def candidates(vp: str, speed: float, cases_dir=None) -> List[Tuple[str, ControllerParams]]:
-    """The law gains of the shipped step-down case files at (vp, speed)."""
-    from ..config import load_scenario
-    from .tuner import CASES_DIR
-    files = sorted(Path(cases_dir or CASES_DIR).glob(f"sd_{vp}_{speed:.0f}ms_*cm.yaml"))
-    return [(p.stem, load_scenario(p).controller) for p in files]
+    """The law gains of the shipped step-down case files at (vp, speed) (design_vp_b's
+    candidates, their offsets left out: each gets its own deadbeat ones)."""
+    from .design_vp_b import candidates as case_gains
+    return [(name, ControllerParams(vp_type=vp, **c["laws"]))
+            for name, c in case_gains(vp, speed, cases_dir).items()]
 
 
 def design_speed(vp: str, speed: float, seed: int = SEED, dist: Distribution = DISTRIBUTION,
