@@ -76,39 +76,38 @@ def fit_function(drops: Sequence[float], values: Sequence[float],
 
 
 # -- 1. damping from the downhill gaits -----------------------------------------------------------
+def downhill_change(vp: str, speed: float, field: str,
+                    lib: Optional[dict] = None) -> List[Tuple[float, float]]:
+    """(drop per step, field_downhill - field_level) of the library's periodic downhill gaits
+    (field: "c", the leg damping, or "theta_td")."""
+    lib = load_library() if lib is None else lib
+    level = lib[gait_key(vp, speed)][field]
+    return sorted((-r["drop"], r[field] - level) for r in lib.values()
+                  if isinstance(r, dict) and r.get("vp_type") == vp and r.get("speed") == speed
+                  and r.get("drop", 0.0) < 0.0 and field in r)
+
+
 def downhill_damping(vp: str, speed: float, lib: Optional[dict] = None) -> List[Tuple[float, float]]:
     """(drop per step, c_downhill - c_level) of the library's periodic downhill gaits."""
-    lib = load_library() if lib is None else lib
-    c0 = lib[gait_key(vp, speed)]["c"]
-    return sorted((-r["drop"], r["c"] - c0) for r in lib.values()
-                  if isinstance(r, dict) and r.get("vp_type") == vp and r.get("speed") == speed
-                  and r.get("drop", 0.0) < 0.0 and "c" in r)
+    return downhill_change(vp, speed, "c", lib)
 
 
-def damping_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
-    """leg_damping_offset's coefficients through the downhill gaits' damping."""
-    pts = downhill_damping(vp, speed, lib)
+def _slope_law(vp: str, speed: float, field: str, lib: Optional[dict]) -> Tuple[float, float, float]:
+    pts = downhill_change(vp, speed, field, lib)
     if not pts:
         return (0.0, 0.0, 0.0)
     return fit_function([p[0] for p in pts], [p[1] for p in pts])
 
 
-def downhill_theta_td(vp: str, speed: float, lib: Optional[dict] = None) -> List[Tuple[float, float]]:
-    """(drop per step, theta_td_downhill - theta_td_level) of the library's downhill gaits."""
-    lib = load_library() if lib is None else lib
-    t0 = lib[gait_key(vp, speed)]["theta_td"]
-    return sorted((-r["drop"], r["theta_td"] - t0) for r in lib.values()
-                  if isinstance(r, dict) and r.get("vp_type") == vp and r.get("speed") == speed
-                  and r.get("drop", 0.0) < 0.0 and "theta_td" in r)
+def damping_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
+    """leg_damping_offset's coefficients through the downhill gaits' damping."""
+    return _slope_law(vp, speed, "c", lib)
 
 
 def theta_td_slope_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
     """theta_td_slope_offset's coefficients through the downhill gaits' touch-down angles
     (the angle a periodic downhill gait has; eq. 3's integrator would reach it only slowly)."""
-    pts = downhill_theta_td(vp, speed, lib)
-    if not pts:
-        return (0.0, 0.0, 0.0)
-    return fit_function([p[0] for p in pts], [p[1] for p in pts])
+    return _slope_law(vp, speed, "theta_td", lib)
 
 
 # -- 2. the step offsets, solved per drop ----------------------------------------------------------
