@@ -185,7 +185,8 @@ def main():
     # 3. the tuner
     gens = args.generations
     print(f"\n3. schedule tuning: one CMA-ES generation (popsize {args.popsize}, the tuner's "
-          f"optimiser around the best case-file start) on the default training draw")
+          f"optimiser around the best case-file start) on the default training draw (no "
+          f"'others busy' here: the open pool's workers are this benchmark's own)")
     total, bound = 0.0, 0.0
     for vp, v, n, m3, n_full, l0, l1, n_starts, res in tuning(args.workers, args.popsize):
         fell = sum(r["fell"] for r in res)
@@ -197,8 +198,7 @@ def main():
         print(f"   {vp} {v:g} m/s: {n} runs ({fell} of {n} fell) in {m3.wall:.1f} s = "
               f"{per_eval:.2f} s per gain set; {args.speeds_per_vp} speeds x ({gens} x "
               f"{args.popsize} + {n_starts} starts + 1) evaluations: {est / 60:.1f} min "
-              f"(every run to its end: {full / 60:.1f} min); others kept {m3.others:.2f} cores "
-              f"busy; load {l0} -> {l1}")
+              f"(every run to its end: {full / 60:.1f} min); load {l0} -> {l1}")
     print(f"   the whole schedule (2 VP types): about {total / 60:.1f} min at this generation's "
           f"cost, at most {bound / 60:.1f} min with every run to its end; ratio to the target "
           f"(60 min): {TARGET_TUNE_S / total:.2f} ({TARGET_TUNE_S / bound:.2f} at the bound)")
