@@ -3,7 +3,9 @@
 Wraps tslip_vp.core.engine.Controller. It answers every State k with a
 HipTorqueCommand(tick=k) (the sampled VP law; 0 in flight). At tick 0 it builds
 the controller from that state (the initial apex) and also sends the configured
-touch-down command for step 0; at an apex tick (a state whose step index
+touch-down command for step 0 (sent again while a command reader that matched after them
+may be the plant's, until a State of a later tick arrives: the binding handshake,
+CONTRACT.md); at an apex tick (a state whose step index
 increased) it first applies the apex laws to the APEX ContactEvent of that step
 and sends the TouchdownCommand, then the hip torque with the new VP. State and
 contact topics arrive in any order: states are queued and answered in tick
@@ -67,7 +69,7 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
 from .convert import contact_to_apex, state_to_obs
-from .filters import RUN, U64_MAX, set_filter
+from .filters import RUN, U64_MAX, matched_events, new_matches, set_filter
 from .wire import HipWire, StateWire, TouchdownWire
 
 # transport.* defaults and every description: tslip_vp/parameters.py
@@ -129,6 +131,10 @@ class ControllerNode(Node):
         self.apex: Dict[int, ApexInfo] = {}      # step -> APEX event not yet used
         self.outbox = []                         # answers held until the plant is matched
         self.matched = False
+        # the answers to the first State, sent again while a reader that matched after them
+        # may be the plant's (binding handshake, repeat_first)
+        self._first, self._first_tick = [], -1
+        self._matches = matched_events((self.pub_hip, self.pub_td))
         self.finished = False
         self.final = None
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -194,9 +200,31 @@ class ControllerNode(Node):
             if any(pub.get_subscription_count() < n for pub, n in self.wait_for):
                 return
             self.matched = True
+            new_matches(self._matches)         # from here on a new reader may have missed them
         for pub, msg in self.outbox:
             publish_waiting(pub, msg)
         self.outbox.clear()
+
+    def repeat_first(self):
+        """The binding handshake: send the answers to the first State again whenever a
+        reader matched a command writer after they went out, until a State of a later tick
+        shows the plant has them. A matched count says how many readers, not whose: it may
+        be another node's (a recorder, `ros2 topic echo`), the plant's strangers' reader of
+        transport.dds_filters, or a reader Fast DDS re-created when its first content
+        filter was set; the plant's own may match only after the answers went out
+        (volatile: it never gets them). The plant ignores an exact repeat (CONTRACT.md)."""
+        if not self._first or not self.matched:
+            return
+        if self.last_tick > self._first_tick or self.finished:
+            self._first = []
+        elif new_matches(self._matches):
+            self._send_first_again("a command reader matched after they went out")
+
+    def _send_first_again(self, why: str):
+        self.get_logger().info(f"the answers to the State of tick {self._first_tick} sent "
+                               f"again: {why}")
+        for pub, msg in self._first:
+            publish_waiting(pub, msg)
 
     def _on_state(self, data: bytes, info=None):
         if self.finished:
@@ -265,7 +293,9 @@ class ControllerNode(Node):
                 self.ctrl = Controller(self.cp, self.d_hip, obs, self.c_model)
                 self._plant_gids = self._state_writers()
                 self.last_step = step
-                self._send(self.pub_td, self._touchdown(self.ctrl.command, tick, stamp))
+                self._first, self._first_tick = [(self.pub_td, self._touchdown(
+                    self.ctrl.command, tick, stamp))], tick
+                self._send(*self._first[0])
             elif step > self.last_step:
                 a = self.apex.pop(step, None)
                 if a is None:
@@ -273,8 +303,10 @@ class ControllerNode(Node):
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
                 self._send(self.pub_td, self._touchdown(cmd, tick, stamp))
-            self._send(self.pub_hip, self._hip_wire.encode(tick, stamp,
-                                                           self.ctrl.hip_torque(obs)))
+            hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
+            self._send(self.pub_hip, hip)
+            if tick == self._first_tick and len(self._first) == 1:
+                self._first.append((self.pub_hip, hip))
             q.popleft()
 
     def _touchdown(self, cmd, tick, stamp) -> bytes:
@@ -283,6 +315,11 @@ class ControllerNode(Node):
     def _on_status(self, msg: EpisodeStatus, info=None):
         if msg.run_id != self.run_id or not self.run_id:
             return                               # another run's (a latched one, maybe)
+        if msg.code == EpisodeStatus.WAITING and self._first and self.matched and \
+                msg.ticks == self._first_tick and self.last_tick == self._first_tick:
+            # lost on the way however (e.g. a flood of the run's other controllers
+            # overflowing the plant's reader before it binds): the plant says it still waits
+            self._send_first_again(f"the plant waits: {msg.reason}")
         if msg.final and not self.finished:
             self.finished = True
             self.final = msg
@@ -290,6 +327,12 @@ class ControllerNode(Node):
             self.get_logger().info(f"episode ended: {msg.status}"
                                    f"{': ' + msg.reason if msg.reason else ''} "
                                    f"({msg.steps} steps, {msg.ticks} ticks, {cpu:.2f} s cpu)")
+
+    def destroy_node(self):
+        for ev in self._matches:
+            ev.destroy_when_not_in_use()
+        self._matches = []
+        return super().destroy_node()
 
     # -- a plant missing, silent or gone ------------------------------------------------
     def check_plant(self, now: float):
@@ -351,6 +394,7 @@ def _main(args=None) -> int:
             loop.spin_once(0.05)
             if node.outbox:
                 node.flush_outbox()
+            node.repeat_first()
             node.check_plant(time.monotonic())
         if node.failure:
             node.get_logger().error(node.failure)

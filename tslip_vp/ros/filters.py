@@ -93,6 +93,27 @@ NOT_IDENTITY = "run_id <> %0 OR controller_id NOT BETWEEN %1 AND %2"
 RUN = "run_id BETWEEN %0 AND %1"
 
 
+def matched_events(publishers) -> list:
+    """Handles that count every reader each publisher matches from now on (Fast DDS's
+    publication-matched status, taken without a wait set); [] where the RMW has none."""
+    from rclpy.event_handler import QoSPublisherEventType
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+    out = []
+    try:
+        for pub in publishers:
+            with pub.handle:
+                out.append(_rclpy.EventHandle(pub.handle,
+                                              QoSPublisherEventType.RCL_PUBLISHER_MATCHED))
+    except Exception:                 # UnsupportedEventTypeError or an RMW's own
+        return []
+    return out
+
+
+def new_matches(events) -> int:
+    """Readers matched (counting re-matches and ones gone since) since the last call."""
+    return sum(ev.take_event().total_count_change for ev in events)
+
+
 class HiddenSubscription:
     """A subscription no executor waits on (it is not registered with the node): its
     owner takes from it when it chooses, as raw CDR bytes."""

@@ -319,6 +319,7 @@ class PlantNode(Node):
         self.hip: Dict[int, float] = {}            # tick -> valid torque
         self.td: Dict[int, Command] = {}           # tick -> touch-down command
         self.controller_id = UNBOUND               # the bound controller
+        self._td0 = self._hip0 = None              # its answers to State 0 (repeats ignored)
         self._pending_hip: Dict[int, list] = {}    # before binding: controller_id -> [(tick, tau)]
         self._controller_gids = set()              # its hip_torque writers in the graph
         self._next_peer_check = 0.0
@@ -529,6 +530,10 @@ class PlantNode(Node):
                          info["received_timestamp"] * 1e-9 if info else time.time())
 
     def _accept_hip(self, tick: int, tau: float, wall: Optional[float] = None):
+        if not tick:
+            if tau == self._hip0:
+                return        # a repeat of the answer to State 0 (binding handshake): not counted
+            self._hip0 = tau
         self.n_received += 1
         k = self.plant.k
         if self.mode == "realtime":
@@ -562,8 +567,8 @@ class PlantNode(Node):
                         f"{self.plant.k}")
 
     def _on_touchdown(self, data: bytes, info=None):
-        if self.finished:
-            return
+        if self.finished or data == self._td0:
+            return            # ... or a repeat of the binding command (handshake): not counted
         msg = self._decode(self._td_wire, data, T.TOUCHDOWN)
         if msg is None:
             return
@@ -582,6 +587,7 @@ class PlantNode(Node):
                 self.n_received += 1
                 self._refuse(CommandRefusal.TOUCHDOWN, cause, tick, c.step, why, msg.controller_id)
                 return
+            self._td0 = data
             self._bind(msg.controller_id)
         self.n_received += 1
         c = touchdown_to_command(msg)
