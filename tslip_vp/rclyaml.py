@@ -42,12 +42,28 @@ def _whole(fn, raw: bytes, *args):
     return v
 
 
+# the common spellings, read by Python exactly as strtoll/strtod read them (both round
+# correctly; no leading zero: strtoll's base 0 reads 010 as octal; at most 18 digits and a
+# two-digit exponent, so no range error): the sweeps read files by the hundred
+_PLAIN_INT = re.compile(r"[+-]?(?:0|[1-9][0-9]{0,17})")
+_PLAIN_FLOAT = re.compile(r"[+-]?[0-9]{1,18}\.[0-9]{1,20}(?:[eE][+-]?[0-9]{1,2})?")
+
+
 def rcl_scalar(text: str):
     """A plain (unquoted) YAML scalar as rcl_yaml_param_parser types it."""
     if text in _TRUE:
         return True
     if text in _FALSE:
         return False
+    if _PLAIN_INT.fullmatch(text):
+        return int(text)
+    if _PLAIN_FLOAT.fullmatch(text):
+        return float(text)
+    return _rcl_scalar_c(text)
+
+
+def _rcl_scalar_c(text: str):
+    """rcl_scalar by the C library's strtoll/strtod, as rcl calls them."""
     raw = text.encode()
     if b"\0" in raw:
         return text
@@ -62,8 +78,10 @@ def rcl_scalar(text: str):
     return text
 
 
-class _RclLoader(yaml.SafeLoader):
-    """PyYAML's parser with rcl's typing of scalars; mapping keys stay strings."""
+class _RclLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """libyaml's parser (rcl's own; PyYAML's Python one if PyYAML was built without it,
+    ~7x slower: sweeps load files by the hundred) with rcl's typing of scalars; mapping
+    keys stay strings."""
 
     def construct_mapping(self, node, deep=False):
         for key_node, _ in node.value:
