@@ -130,6 +130,17 @@ def test_reproduce_is_1_when_a_case_file_does_not_recover(tmp_path, monkeypatch,
     assert "1/1 cases recovered" in capsys.readouterr().out
     assert cli.main(["reproduce", good, bad, "--out", str(out), "--no-figures",
                      "--workers", "1"]) == 1
-    assert "1/2 cases recovered" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "1/2 cases recovered" in printed
+    # beside them the schedule, which does not read the case files: both recover
+    assert "2/2 recovered or periodic with the gain schedule" in printed
+    assert "0 still need their own gains" in printed
     table = (out / "reproduction_table.md").read_text()
     assert good in table and bad in table
+
+
+def test_reproduce_refuses_a_schedule_that_is_no_schedule_before_any_run(capsys):
+    assert cli.main(["reproduce", "sd_vp_a_5ms_10cm", "--schedule", str(DEFAULT),
+                     "--no-figures", "--workers", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--schedule" in err[0] and "is not a gain schedule" in err[0]

@@ -6,7 +6,7 @@ import pytest
 
 from tslip_vp.gait.cases import I_SD
 from tslip_vp.gait.comparison import (DETAIL_AFTER, case_details, ends_verdict, range_verdict,
-                                      run_details, start_details)
+                                      run_details)
 from tslip_vp.gait.parallel import Workers
 from tslip_vp.gait.sweep import run_cases, with_steps
 
@@ -83,19 +83,21 @@ def test_details_from_the_sweeps_run_are_the_details_of_a_run_of_their_own(name,
 
 
 def test_run_details_as_reproduce_calls_it_gives_each_cases_own_details(sd_details):
-    """The downhill runs started beside the sweep, the step-downs from the sweep's runs: in
-    the order of the names, each what case_details gives for it alone (a downhill run that
-    differs from the sweep's is refused)."""
+    """reproduce runs a downhill case once, by case_details (run_cases(details=True)), the
+    step-downs in the batch: in the order of the names, each what case_details gives for it
+    alone; the downhill run is the batch's, bit for bit (a step-down's run that differs
+    from the sweep's is refused)."""
     names = ["dh_vp_b_3ms_20cm", "sd_vp_b_5ms_20cm"]
-    runs = {r["case"]: with_steps(r) for r in run_cases(names)}
+    runs = {r["case"]: with_steps(r) for r in run_cases(names, details=True)}
+    assert "details" in runs[names[0]] and "details" not in runs[names[1]]
+    batch = {r["case"]: with_steps(r) for r in run_cases(names)}
+    assert pickle.dumps(runs[names[0]]["steps"]) == pickle.dumps(batch[names[0]]["steps"])
+    assert runs[names[0]]["outcome"] == batch[names[0]]["outcome"]
     with Workers(1) as pool:
-        started = start_details(names, pool)
-        assert list(started) == ["dh_vp_b_3ms_20cm"]
-        got = run_details(names, pool=pool, runs=runs, started=started, progress=lambda m: None)
+        got = run_details(names, pool=pool, runs=runs, progress=lambda m: None)
         assert list(got) == names
         assert pickle.dumps(got["dh_vp_b_3ms_20cm"]) == pickle.dumps(case_details(names[0]))
         assert got["sd_vp_b_5ms_20cm"]["steps"] == sd_details["steps"]
-        runs[names[0]]["steps"][-1]["energy"] += 1e-9
+        runs[names[1]]["steps"][2]["energy"] += 1e-9
         with pytest.raises(RuntimeError, match="differ"):
-            run_details(names, pool=pool, runs=runs, started=start_details(names, pool),
-                        progress=lambda m: None)
+            run_details(names, pool=pool, runs=runs, progress=lambda m: None)

@@ -14,8 +14,8 @@ from tslip_vp.core.engine import Engine
 from tslip_vp.core.metrics import StepResult
 from tslip_vp.core.params import offset_value
 from tslip_vp.gait import sweep
-from tslip_vp.gait.cases import case_by_name
-from tslip_vp.gait.library import load_library, save_library
+from tslip_vp.gait.cases import I_SD, RECOVER_WITHIN, case_by_name
+from tslip_vp.gait.library import gait_key, load_library, save_library
 from tslip_vp.gait.tuner import CASES_DIR
 
 # The paper's ranges, from its text (section IV): level duty factor 40-28 % for VP_A and
@@ -32,6 +32,10 @@ DOWNHILL_GRF_MAX = 5.4
 CASES = ["sd_vp_a_5ms_10cm", "sd_vp_b_5ms_10cm", "dh_vp_b_5ms_10cm", "dh_vp_b_5ms_40cm"]
 
 
+# the schedule's runs of reproduce (the fixture's), by case
+SCHEDULE_RUNS = {}
+
+
 def on_line(pair, speed):
     return pair[0] + (pair[1] - pair[0]) * (speed - 2.0) / 3.0
 
@@ -43,6 +47,7 @@ def reproduced(tmp_path_factory):
     figs = {}
     save = paper_figures._save
     rows, by_case = sweep.reproduce(out, CASES, workers=2, progress=lambda m: None)
+    SCHEDULE_RUNS.update({n: r["schedule"] for n, r in by_case.items()})
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(paper_figures, "_save", lambda fig, path, margins: figs.setdefault(
             path.name, fig) and save(fig, path, margins))
@@ -222,3 +227,47 @@ def test_paper_figures_plot_the_rows_and_the_runs(reproduced):
     assert lines(grf)["paper max 5.4 BW"][1] == [DOWNHILL_GRF_MAX] * 2
     ep = dict(zip(*lines(work)["$-\\Delta E_P$"]))
     assert [ep[10], ep[40]] == pytest.approx([-r["delta_E_P_J"] for r in dh], rel=1e-12)
+
+
+
+def test_schedule_columns_are_the_schedules_runs_judged_by_the_cases_criterion(reproduced,
+                                                                              tmp_path):
+    """reproduce's schedule columns: each case run with the shipped schedule's gains (not
+    its own file's: a run that fell back to them would be the case file's run, bit for
+    bit), judged as cases.score judges a run of the engine and, a step-down, as the
+    robustness benchmark judges the same drop (same verdict, same steps to recover),
+    marked needs_own_gains where only its own file recovers it. The fixture's cases and
+    two whose schedule runs take steps to recover (an off-by-some judging shows)."""
+    from tslip_vp.gait import robustness as R
+    from tslip_vp.gait.cases import schedule_scenario, score, target_record
+    from tslip_vp.gait.schedule import SCHEDULE_FILE, load_schedule
+    out, rows, _, own = reproduced
+    more, by_case = sweep.reproduce(tmp_path, ["sd_vp_b_5ms_40cm", "dh_vp_b_3ms_20cm"],
+                                    workers=1, progress=lambda m: None)
+    runs = dict(SCHEDULE_RUNS, **{n: r["schedule"] for n, r in by_case.items()})
+    own = dict({n: [s.apex_x_dot for s in steps] for n, (_, steps) in own.items()},
+               **{n: [s["apex_x_dot"] for s in r["steps"]] for n, r in by_case.items()})
+    lib, sched = load_library(), load_schedule(SCHEDULE_FILE)
+    for r in rows + more:
+        case = case_by_name(r["case"])
+        sc = schedule_scenario(case, lib, sched)
+        ran = [s for s in Engine(sc).run() if s.valid]
+        got = list(runs[r["case"]]["apex_x_dot"])
+        assert got == [s.apex_x_dot for s in ran[:len(got)]], r["case"]
+        assert got != own[r["case"]][:len(got)]           # not its own gains' run
+        want = score(case, sc, target_record(case, lib), full=True)
+        assert (r["schedule_recovered"], r["schedule_steps_to_recover"]) == (
+            want.recovered, want.steps_to_recover), r["case"]
+        assert r["needs_own_gains"] == (r["recovered"] and not want.recovered)
+        assert (r["schedule_status"] == "recovered") == want.recovered
+        if case.kind == "step_down":
+            spec = R.Spec(case.vp_type, case.speed, "single", case.height, I_SD)
+            bench = R.run_spec(spec, lib[gait_key(case.vp_type, case.speed)],
+                               R.schedule_gains(sched, case.vp_type, case.speed, case.height))
+            assert (bench["recovered"], bench["steps_to_recover"]) == (
+                r["schedule_recovered"], r["schedule_steps_to_recover"]), r["case"]
+    assert any(r["schedule_steps_to_recover"] > 0 for r in rows + more if r["kind"] == "step_down")
+    table = (out / "reproduction_table.md").read_text()
+    for r in rows:
+        line = next(ln for ln in table.splitlines() if ln.startswith(f"| {r['case']} |"))
+        assert ("**yes**" in line) == r["needs_own_gains"]

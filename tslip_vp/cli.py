@@ -101,7 +101,8 @@ def _cmd_tune(args) -> int:
 
 
 def _cmd_reproduce(args) -> int:
-    """Run the 32 step-down and 16 downhill cases from config/cases, table + figures."""
+    """Run the 32 step-down and 16 downhill cases from config/cases and with the gain
+    schedule, table + figures."""
     import time
     from .gait.sweep import reproduce
     t0 = time.time()
@@ -110,6 +111,14 @@ def _cmd_reproduce(args) -> int:
     except KeyError as e:
         print(f"tslip-vp reproduce: {e.args[0]}", file=sys.stderr)
         return 2
+    schedule = None if args.no_schedule else args.schedule
+    if schedule is not None:
+        from .gait.schedule import ScheduleError, shipped
+        try:
+            shipped(schedule)            # a file that is no schedule: one line, before any run
+        except ScheduleError as e:
+            print(f"tslip-vp reproduce: --schedule: {e}", file=sys.stderr)
+            return 2
     from .gait.parallel import Workers, progress_lines
     from .gait.sweep import PAPER
     say = lambda m: print(m, flush=True)
@@ -118,11 +127,9 @@ def _cmd_reproduce(args) -> int:
     # matplotlib) loaded
     compare_all = sorted(names) == sorted(c.name for c in _select_cases(["all"]))
     with Workers(args.workers, args.scheduler, preload=figures) as pool:
-        started = {}
-        if compare_all:           # the comparison's runs that need no sweep run: beside it
-            from .gait.comparison import start_details
-            started = start_details(names, pool)
-        rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool)
+        # with the comparison, a downhill case runs once: its per-tick details are its run
+        rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool, schedule=schedule,
+                               details=compare_all)
         drawn = []
         if figures:
             from .analysis.paper_figures import draw, figure_jobs
@@ -132,7 +139,7 @@ def _cmd_reproduce(args) -> int:
             drawn = [(pool if pool.local else Workers(1)).submit(draw, job) for job in jobs]
         if compare_all:
             from .gait.comparison import compare, run_details, write_comparison
-            details = run_details(names, progress=say, pool=pool, runs=runs, started=started)
+            details = run_details(names, progress=say, pool=pool, runs=runs)
             for p in write_comparison(compare(details), Path(args.out)):
                 print(f"written {p}")
         figure_done = progress_lines(say, len(drawn), "figure")
@@ -140,10 +147,20 @@ def _cmd_reproduce(args) -> int:
             figure_done(f.result())
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
-    print(f"\n{ok}/{len(rows)} cases recovered or periodic; {len(flagged)} rows flagged "
-          f"against the paper's ranges; {time.time() - t0:.0f} s")
+    print(f"\n{ok}/{len(rows)} cases recovered or periodic with their own gains "
+          f"(config/cases); {len(flagged)} rows flagged against the paper's ranges; "
+          f"{time.time() - t0:.1f} s")
     for r in flagged:
         print(f"  {r['case']:24s} {r['flags']}")
+    if schedule is not None:
+        own = [r for r in rows if r.get("needs_own_gains")]
+        print(f"{sum(bool(r.get('schedule_recovered')) for r in rows)}/{len(rows)} recovered or "
+              f"periodic with the gain schedule ({schedule}); {len(own)} still need their own "
+              f"gains (needs_own_gains in the table)")
+        for r in rows:
+            if not r.get("schedule_recovered"):
+                print(f"  {r['case']:24s} schedule: {r.get('schedule_status')}"
+                      + ("; recovered with its own gains" if r.get("needs_own_gains") else ""))
     print(f"table: {Path(args.out) / 'reproduction_table.md'} (and .csv); figures in {args.out}")
     return 0 if ok == len(rows) else 1
 
@@ -423,9 +440,15 @@ def main(argv=None) -> int:
     p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     p.set_defaults(func=_cmd_tune)
 
-    p = sub.add_parser("reproduce", help="run the paper's sweeps from config/cases: table + figures")
+    p = sub.add_parser("reproduce", help="run the paper's sweeps with the case files (config/cases) "
+                       "and with the gain schedule: table + figures")
     p.add_argument("cases", nargs="*", help="case names, or all | step_down | downhill (default all)")
     p.add_argument("--out", default="results", help="output folder (default results/)")
+    p.add_argument("--schedule", default=str(Path(__file__).resolve().parent.parent / "config"
+                                             / "schedule.yaml"),
+                   help="the gain schedule run beside the case files (default config/schedule.yaml)")
+    p.add_argument("--no-schedule", action="store_true",
+                   help="the case files only (the table's schedule columns stay empty)")
     p.add_argument("--workers", type=int, help="local processes (default: one per core)")
     p.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     p.add_argument("--no-figures", action="store_true")

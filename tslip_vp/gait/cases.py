@@ -7,21 +7,27 @@ from step I_SD on the ground drops by h at every apex; the controller commands t
 damping from its estimate of the ground change per step (the mean over the last
 DOWNHILL_SLOPE_WINDOW apexes), so it rises from the level value to the downhill gait's.
 
-Recovered (the issue's criterion): from step I_SD + 50 on, for 500 steps, the
-apex speed is within 1 % and the mean trunk pitch within 1 deg of the initial
-(pre-perturbation) equilibrium; downhill, of the downhill gait.
+Recovered: the project's one criterion, distribution.recovery (the robustness grid and
+the schedule tuner judge by it too), with the last ground change at I_SD and HOLD_FOR
+steps held: from step I_SD + 50 on, for 500 steps, the apex speed is within 1 % and the
+mean trunk pitch within 1 deg of the initial (pre-perturbation) equilibrium; downhill,
+of the downhill gait (the level gait's speed and mean pitch: library.py). What is the
+cases' own is only the cost the case tuner minimises (`outcome`).
+
+A case runs with its own tuned gains (its file in config/cases/, `scenario_for`) or with
+the gain schedule (`schedule_scenario`: the schedule's gains at the case's speed on its
+level gait), on the same terrain, start and criterion.
 """
 from __future__ import annotations
 
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Dict, Iterable, List, Optional
+from typing import Dict, List, Optional
 
 import numpy as np
 
 from ..core.engine import Engine, Scenario
-from ..core.metrics import StepResult
 from ..core.params import (OFFSET_DROP_SCALE, OFFSETS, ApexState, ControllerParams,
                            ModelParams, SimParams)
 from ..core.terrain import Terrain
@@ -138,16 +144,29 @@ def controller_for(case: Case, lib: dict, gains: Dict[str, float]) -> Controller
                    level_record(case, lib), r_vp=target_record(case, lib)["r_vp"])
 
 
+def terrain_of(case: Case) -> Terrain:
+    """The case's ground: a drop of h at apex I_SD, or h per apex from I_SD on."""
+    if case.kind == "step_down":
+        return Terrain(kind="step_down", step_height=-case.height, i_sd=I_SD)
+    return Terrain(kind="downhill", drop_per_step=-case.height, i_start=I_SD)
+
+
 def scenario_for(case: Case, lib: dict, gains: Dict[str, float],
                  sim: SimParams = SimParams(), n_steps: Optional[int] = None) -> Scenario:
+    """The case with its own gains (what its file in config/cases/ holds)."""
     lv = level_record(case, lib)
-    model = ModelParams(c=lv["c"])
-    if case.kind == "step_down":
-        terrain = Terrain(kind="step_down", step_height=-case.height, i_sd=I_SD)
-    else:
-        terrain = Terrain(kind="downhill", drop_per_step=-case.height, i_start=I_SD)
-    return Scenario(model=model, sim=sim, terrain=terrain, initial=ApexState(**lv["initial"]),
+    return Scenario(model=ModelParams(c=lv["c"]), sim=sim, terrain=terrain_of(case),
+                    initial=ApexState(**lv["initial"]),
                     controller=controller_for(case, lib, gains), n_steps=n_steps or case.n_steps)
+
+
+def schedule_scenario(case: Case, lib: dict, schedule) -> Scenario:
+    """The case run by a gain schedule (schedule.Schedule): its gains at the case's speed
+    on the case's level gait, the case's terrain and steps (ScheduleError if it does not
+    cover the case's VP type and speed)."""
+    from .schedule import scenario
+    return scenario(case.vp_type, case.speed, terrain_of(case), case.n_steps, schedule,
+                    gait=level_record(case, lib))
 
 
 @dataclass
@@ -159,15 +178,6 @@ class Outcome:
     steps_run: int
     status: str
     worst_late: float           # largest normalised error from I_SD + 50 on (1 = at the bound)
-
-
-def errors(results: Iterable[StepResult], target: dict, speed: float):
-    """Normalised error per step: 1 = at the 1 % speed or 1 deg pitch bound."""
-    out = []
-    for r in results:
-        out.append(max(abs(r.apex_x_dot - speed) / (SPEED_TOL * speed),
-                       abs(r.mean_theta_step - target["mean_theta_step"]) / PITCH_TOL))
-    return np.array(out)
 
 
 def evaluate(case: Case, lib: dict, gains: Dict[str, float], rho: float = 0.0,
@@ -184,8 +194,9 @@ def evaluate(case: Case, lib: dict, gains: Dict[str, float], rho: float = 0.0,
 def score(case: Case, sc: Scenario, target: dict, rho: float = 0.0, full: bool = False,
           keep=None) -> Outcome:
     """Run a case's scenario (e.g. loaded from its shipped file) and score it."""
+    from .distribution import errors
     eng = Engine(sc)
-    res: List[StepResult] = []
+    x_dot, theta = [], []
     fell = False
     for r in eng.steps():
         if keep is not None:
@@ -193,38 +204,33 @@ def score(case: Case, sc: Scenario, target: dict, rho: float = 0.0, full: bool =
         if not r.valid:
             fell = True
             break
-        res.append(r)
-        i = r.step - I_SD
-        if not full and i == RECOVER_WITHIN + 10:
-            e = errors(res[I_SD + RECOVER_WITHIN:], target, case.speed)
-            if e.max() > 1.0:
+        x_dot.append(r.apex_x_dot)
+        theta.append(r.mean_theta_step)
+        if not full and r.step - I_SD == RECOVER_WITHIN + 10:
+            late = slice(I_SD + RECOVER_WITHIN, None)
+            if errors(x_dot[late], theta[late], case.speed, target["mean_theta_step"]).max() > 1.0:
                 break
-    return outcome(case, res, fell, eng.plant.status, target, rho)
+    return outcome(case, x_dot, theta, fell, eng.plant.status, target, rho)
 
 
-def outcome(case: Case, res: List[StepResult], fell: bool, fall_status: str, target: dict,
+def outcome(case: Case, x_dot, mean_theta, fell: bool, fall_status: str, target: dict,
             rho: float = 0.0) -> Outcome:
-    """Score a run from its valid steps `res`; fell: a fall or the damping limit ended it
-    (with status fall_status)."""
+    """Score a run from the apex speed and mean pitch of its valid steps (from step 0);
+    fell: a fall or the damping limit ended it (with status fall_status). Recovered as
+    distribution.recovery decides (the last change at I_SD, HOLD_FOR steps held); the cost
+    is the case tuner's."""
+    from .distribution import errors, recovery
     n_after = case.n_steps - I_SD
-    post = res[I_SD:]
-    e = errors(post, target, case.speed)
-    track = float(np.mean(np.minimum(e[:RECOVER_WITHIN], 100.0) ** 2)) if len(e) else 1e4
-    late = e[RECOVER_WITHIN:]
-    worst_late = float(late.max()) if len(late) else float("inf")
-    complete = len(res) >= case.n_steps
-    recovered = bool(complete and worst_late <= 1.0)
-    inside = e <= 1.0
-    steps_to = -1
-    if recovered:
-        bad = np.nonzero(~inside)[0]
-        steps_to = int(bad[-1] + 1) if len(bad) else 0
+    e = errors(x_dot, mean_theta, case.speed, target["mean_theta_step"])
+    rec = recovery(e, I_SD, HOLD_FOR, fell)
+    post = e[I_SD:]
+    track = float(np.mean(np.minimum(post[:RECOVER_WITHIN], 100.0) ** 2)) if len(post) else 1e4
     if fell:
         cost = 1e4 + 1e4 * (1.0 - len(post) / n_after)
     else:
-        cost = track / 100.0 + (0.0 if recovered else 100.0 + min(worst_late, 1e3))
-        if recovered:
-            cost += steps_to / RECOVER_WITHIN
+        cost = track / 100.0 + (0.0 if rec.recovered else 100.0 + min(rec.worst_late, 1e3))
+        if rec.recovered:
+            cost += rec.steps_to_recover / RECOVER_WITHIN
     cost += 1e3 * max(0.0, rho - 0.99)
-    status = fall_status if fell else ("completed" if complete else "stopped")
-    return Outcome(cost, recovered, steps_to, len(res), status, worst_late)
+    status = fall_status if fell else ("completed" if len(e) >= case.n_steps else "stopped")
+    return Outcome(cost, rec.recovered, rec.steps_to_recover, len(e), status, rec.worst_late)

@@ -145,19 +145,12 @@ def _library() -> dict:
     return load_library()
 
 
-def start_details(names: Sequence[str], pool) -> Dict[str, object]:
-    """case_details of the cases that take nothing from the sweep (downhill: measured at its
-    last steps, so run in full), started on pool now: they run beside the sweep's runs
-    (run_details(..., started=) collects them)."""
-    return {n: pool.submit(case_details, n) for n in names if case_by_name(n).kind == "downhill"}
-
-
 def run_details(names: Sequence[str], workers=None, scheduler=None, progress=print,
-                pool=None, runs: Optional[Dict[str, dict]] = None,
-                started: Optional[Dict[str, object]] = None) -> Dict[str, dict]:
+                pool=None, runs: Optional[Dict[str, dict]] = None) -> Dict[str, dict]:
     """case_details of every case; runs: the sweep's runs by case (sweep.reproduce), so a
-    step-down is not run in full a second time; started: start_details' runs."""
-    started = started or {}
+    step-down is not run in full a second time, and a downhill run with its details
+    (sweep.run_cases(details=True)) not at all."""
+    ran = {n: runs[n]["details"] for n in names if runs is not None and "details" in runs.get(n, {})}
     done = []
 
     def report(d):
@@ -165,14 +158,12 @@ def run_details(names: Sequence[str], workers=None, scheduler=None, progress=pri
         progress(f"[{len(done)}/{len(names)}] {d['case']} (per-tick details)")
     known = lambda n: None if runs is None or "steps" not in runs.get(n, {}) else {
         "steps": runs[n]["steps"], "status": runs[n]["status"]}
-    todo = [n for n in names if n not in started]
+    todo = [n for n in names if n not in ran]
     out = run_tasks(case_details, [(n, str(CASES_DIR), known(n)) for n in todo], workers=workers,
                     scheduler=scheduler, on_done=report, pool=pool)
     by_case = {d["case"]: d for d in out}
-    for n, f in started.items():
-        by_case[n] = d = f.result()
-        if known(n) is not None:
-            _same_run(case_by_name(n), d["steps"], known(n)["steps"])
+    for n, d in ran.items():
+        by_case[n] = d
         report(d)
     return {n: by_case[n] for n in names}
 
@@ -601,14 +592,8 @@ def write_comparison(rows: Sequence[dict], out: Path) -> List[Path]:
     table = "\n".join(lines[4:]).strip() + "\n"
     (out / "paper_comparison.md").write_text("\n".join(lines[:4]) + "\n" + table)
     paths = [out / "paper_comparison.csv", out / "paper_comparison.md"]
-    readme = out / "README.md"
-    if readme.exists() and BEGIN in readme.read_text():
-        text = readme.read_text()
-        head, rest = text.split(BEGIN, 1)
-        tail = rest.split(END, 1)[1] if END in rest else ""
-        readme.write_text(head + BEGIN + "\n" + table + END + tail)
-        paths.append(readme)
-    return paths
+    from .sweep import write_generated
+    return paths + write_generated(out / "README.md", BEGIN, END, table)
 
 
 # results/README.md holds the generated table between these markers

@@ -6,6 +6,13 @@ to local processes or, given a scheduler address, to a Dask cluster (`Workers`):
 the same function either way, so the table is the same. The table (Markdown +
 CSV) goes to `out`; the figures are drawn from the returned rows by
 analysis/paper_figures.py (gait/ never imports analysis/).
+
+Beside the case files, the same cases run with the gain schedule (config/schedule.yaml,
+its gains at the case's speed for every drop; cases.schedule_scenario): same terrain,
+start and criterion (distribution.recovery, cases.py), the columns schedule_*; a case
+the schedule does not recover and its own file does is marked `needs_own_gains`. The
+table's other columns (the gait, forces, work), the figures and the paper comparison are
+the case files' runs.
 """
 from __future__ import annotations
 
@@ -24,6 +31,7 @@ from ..core.metrics import StepResult, StepResults
 from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
 from .library import GAITS_FILE, load_library
 from .parallel import Workers, progress_lines
+from .schedule import SCHEDULE_FILE
 from .tuner import CASES_DIR
 
 # the paper's stated ranges (section IV-C, V)
@@ -38,19 +46,21 @@ ROUND_TOL = 0.005         # the paper quotes whole percent: 32.4 % is "32 %"
 GRF_TOL = 0.1             # BW
 
 COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_recover",
-           "rho_open", "rho_closed",
+           "schedule_recovered", "schedule_steps_to_recover", "schedule_status",
+           "needs_own_gains", "rho_open", "rho_closed",
            "c", "duty_factor", "stance_start_pct", "stance_end_pct", "peak_grf_y_bw", "peak_brake_bw", "peak_prop_bw",
            "net_leg_work_J", "net_hip_work_J", "delta_E_P_J", "flags"]
 
 
 def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
-              gaits_file: str = str(GAITS_FILE)) -> List[dict]:
+              gaits_file: str = str(GAITS_FILE), details: bool = False) -> List[dict]:
     """Simulate shipped case files (what the nodes load) as one batch; per case its
     outcome and per-step results (`rows`, columns metrics.FIELDS; `with_steps` makes
-    the dicts)."""
+    the dicts). details: a downhill case is run once, by comparison.case_details (the
+    same run, with the paper comparison's tick metrics: `details`), not in the batch."""
     import yaml
     from ..core.batch import simulate
-    from .cases import case_by_name, outcome
+    from .cases import case_by_name
     lib = load_library(gaits_file)
     out, todo = [], []
     for name in case_names:
@@ -73,19 +83,78 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
                "rho_closed": tuning.get("rho_linear", float("nan")), "c_level": sc.model.c,
                "m": sc.model.m, "g": sc.model.g}
         out.append(run)
+        if details and case.kind == "downhill":
+            from .comparison import case_details
+            run["details"] = d = case_details(case.name, cases_dir)
+            run["steps"] = d["steps"]
+            _finish(run, case, sc, target, [StepResult(**r) for r in d["steps"]], d["status"])
+            continue
         todo.append((run, case, sc, target))
     batch = simulate([t[2] for t in todo])
     for j, (run, case, sc, target) in enumerate(todo):
         rows = batch.rows[j, :batch.n_rows[j]]
-        results = [StepResult.from_row(r) for r in rows]
-        fell = bool(results) and not results[-1].valid
-        run["status"] = batch.summaries[j].status
-        run["outcome"] = dataclasses.asdict(outcome(case, results[:-1] if fell else results, fell,
-                                                    run["status"], target))
-        # the damping the controller commanded for the last step (downhill: the gait's)
-        run["c_final"] = results[-1].leg_damping if results else sc.model.c
+        _finish(run, case, sc, target, [StepResult.from_row(r) for r in rows],
+                batch.summaries[j].status)
         run["rows"] = rows
     return out
+
+
+def _finish(run: dict, case: Case, sc, target: dict, results: List[StepResult], status: str):
+    """A case file's run: its outcome and final damping, from its steps."""
+    from .cases import outcome
+    fell = bool(results) and not results[-1].valid
+    run["status"] = status
+    ok = results[:-1] if fell else results
+    run["outcome"] = dataclasses.asdict(outcome(
+        case, [r.apex_x_dot for r in ok], [r.mean_theta_step for r in ok], fell,
+        run["status"], target))
+    # the damping the controller commanded for the last step (downhill: the gait's)
+    run["c_final"] = results[-1].leg_damping if results else sc.model.c
+
+
+def run_schedule(case_names: Sequence[str], schedule: str = str(SCHEDULE_FILE),
+                 gaits_file: str = str(GAITS_FILE)) -> List[dict]:
+    """The cases run with a gain schedule file, as one batch: per case its outcome (judged
+    as the case files' runs are), its run status and per-step apex speed; a run off target
+    past its recovery point is stopped there (it cannot recover: robustness.off_target)."""
+    from ..core.batch import simulate
+    from .cases import case_by_name, outcome, schedule_scenario
+    from .distribution import FELL, _Stop
+    from .robustness import RUN_FIELDS
+    from .schedule import ScheduleError, shipped
+    lib = load_library(gaits_file)
+    sched = shipped(schedule)
+    out, todo = [], []
+    for name in case_names:
+        case = case_by_name(name)
+        run = {"case": case.name, "gains": "schedule"}
+        out.append(run)
+        try:
+            sc, target = schedule_scenario(case, lib, sched), target_record(case, lib)
+        except (ScheduleError, KeyError) as e:
+            run["missing"] = str(e.args[0])
+            continue
+        todo.append((run, case, sc, _Stop([I_SD + RECOVER_WITHIN], case.speed,
+                                          target["mean_theta_step"], margin=0), target))
+    batch = simulate([t[2] for t in todo], fields=RUN_FIELDS, stop=_EachRun([t[3] for t in todo]))
+    for j, (run, case, sc, _, target) in enumerate(todo):
+        rows = batch.rows[j, :batch.n_rows[j]]
+        valid = rows[:, 2] > 0.5
+        run["status"] = batch.summaries[j].status
+        run["apex_x_dot"] = rows[valid, 0]
+        run["outcome"] = dataclasses.asdict(outcome(case, rows[valid, 0], rows[valid, 1],
+                                                    run["status"] in FELL, run["status"], target))
+    return out
+
+
+class _EachRun:
+    """A batch stop rule made of one rule per run (picklable)."""
+
+    def __init__(self, rules):
+        self.rules = list(rules)
+
+    def __call__(self, b: int, rows) -> bool:
+        return self.rules[b](0, rows)
 
 
 def with_steps(run: dict) -> dict:
@@ -116,21 +185,34 @@ def chunks_of(items: Sequence, n: int) -> List[list]:
 
 def run_all(case_names: Sequence[str], workers: Optional[int] = None,
             scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None,
-            **kw) -> List[dict]:
+            schedule: Optional[str] = None, **kw) -> List[dict]:
     """run_cases over every case, in chunks on local processes or a Dask cluster (or on
     `pool`); the runs carry their per-step results as `steps` dicts, in the order of
-    case_names."""
+    case_names. schedule: a gain schedule file: each run also carries the case run with
+    it as `schedule` (run_schedule), its chunks beside the case files'."""
     if pool is None:
         with Workers(workers, scheduler) as w:
-            return run_all(case_names, progress=progress, pool=w, **kw)
+            return run_all(case_names, progress=progress, pool=w, schedule=schedule, **kw)
     names = list(case_names)
     # a few chunks per worker (a worker slowed by a busy machine holds up less); on a
     # cluster of unknown size, chunks of about 4 cases
     n = 2 * pool.workers if pool.local else math.ceil(len(names) / 4)
     chunks = chunks_of(names, n)
-    parts = pool.map(run_cases, chunks, progress_lines(progress, len(chunks), "chunk of cases"),
-                     **kw)
-    return [with_steps(r) for part in parts for r in part]
+    tasks = [(run_cases, c, kw) for c in chunks]
+    if schedule is not None:
+        gk = {"gaits_file": kw["gaits_file"]} if "gaits_file" in kw else {}
+        tasks += [(run_schedule, c, dict(gk, schedule=str(schedule))) for c in chunks]
+    parts = pool.map(_task, tasks, progress_lines(progress, len(tasks), "chunk of cases"))
+    own = [with_steps(r) for part in parts[:len(chunks)] for r in part]
+    by_schedule = [r for part in parts[len(chunks):] for r in part]
+    for r, s in zip(own, by_schedule):
+        r["schedule"] = s
+    return own
+
+
+def _task(task):
+    fn, names, kw = task
+    return fn(names, **kw)
 
 
 def _interp(pair, speed):
@@ -138,10 +220,28 @@ def _interp(pair, speed):
     return a + (b - a) * (speed - 2.0) / 3.0
 
 
+def schedule_columns(run: dict, own_recovered: bool) -> dict:
+    """The schedule's columns of a row (empty without a schedule run)."""
+    s = run.get("schedule")
+    if s is None:
+        return {}
+    if "missing" in s:
+        return {"schedule_recovered": False, "schedule_steps_to_recover": -1,
+                "schedule_status": s["missing"], "needs_own_gains": own_recovered}
+    o = s["outcome"]
+    status = "recovered" if o["recovered"] else {"stopped": "off target"}.get(
+        s["status"], f"{s['status']} at step {o['steps_run']}" if s["status"] != "completed"
+        else "off target")
+    return {"schedule_recovered": bool(o["recovered"]),
+            "schedule_steps_to_recover": o["steps_to_recover"], "schedule_status": status,
+            "needs_own_gains": bool(own_recovered and not o["recovered"])}
+
+
 def row_of(case: Case, run: dict) -> dict:
     if "missing" in run:
         return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
-                "height_cm": case.height * 100, "recovered": False, "flags": run["missing"]}
+                "height_cm": case.height * 100, "recovered": False, "flags": run["missing"],
+                **schedule_columns(run, False)}
     steps = StepResults(run["steps"])
     o = run["outcome"]
     flags = []
@@ -171,7 +271,7 @@ def row_of(case: Case, run: dict) -> dict:
     hip = at.work_hip_pos + at.work_hip_neg
     return {"case": case.name, "kind": case.kind, "vp": case.vp_type, "speed": case.speed,
             "height_cm": round(case.height * 100), "recovered": bool(o["recovered"]),
-            "steps_to_recover": o["steps_to_recover"],
+            "steps_to_recover": o["steps_to_recover"], **schedule_columns(run, o["recovered"]),
             "rho_open": run["rho_open"], "rho_closed": run["rho_closed"],
             "c": run["c_final"] if case.kind == "downhill" else run["c_level"],
             "duty_factor": duty, "stance_start_pct": (ref if case.kind == "step_down" else at).stance_start_pct,
@@ -199,18 +299,68 @@ def write_table(rows: List[dict], out: Path) -> None:
         cells = []
         for k in COLUMNS:
             v = r.get(k, "")
+            if k == "needs_own_gains":          # the mark: only where it holds
+                v = "**yes**" if v is True else ""
             cells.append(fmt[k].format(v) if k in fmt and isinstance(v, (int, float)) else str(v))
         lines.append("| " + " | ".join(cells) + " |")
     (out / "reproduction_table.md").write_text("\n".join(lines) + "\n")
 
 
+def write_generated(readme: Path, begin: str, end: str, text: str) -> List[Path]:
+    """Put text between the markers begin and end of readme (a README with generated
+    sections); [readme] if it has them, else []."""
+    if not readme.exists() or begin not in readme.read_text():
+        return []
+    head, rest = readme.read_text().split(begin, 1)
+    tail = rest.split(end, 1)[1] if end in rest else ""
+    readme.write_text(head + begin + "\n" + text + end + tail)
+    return [readme]
+
+
+# results/README.md holds the schedule's outcome between these markers
+SCHEDULE_BEGIN = "<!-- schedule outcome: generated by ./tslip-vp reproduce, do not edit -->"
+SCHEDULE_END = "<!-- end of the generated schedule outcome -->"
+
+
+def schedule_outcome(rows: Sequence[dict], schedule: str) -> str:
+    """The schedule's outcome on the cases, in words (results/README.md)."""
+    def count(sel):
+        sel = list(sel)
+        return f"{sum(bool(r.get('schedule_recovered')) for r in sel)}/{len(sel)}"
+    sd = [r for r in rows if r["kind"] == "step_down"]
+    dh = [r for r in rows if r["kind"] == "downhill"]
+    own = [r for r in rows if r.get("needs_own_gains")]
+    neither = [r for r in rows if not r.get("schedule_recovered") and not r.get("recovered")]
+    text = (f"**With the gain schedule** (`{schedule}`: its gains at the case's speed, whatever "
+            f"the drop; the same terrain, start and criterion): **{count(rows)}**: the "
+            f"step-downs {count(sd)} (VP_A {count(r for r in sd if r['vp'] == 'vp_a')}, VP_B "
+            f"{count(r for r in sd if r['vp'] == 'vp_b')}), the downhill runs {count(dh)}.")
+    if own:
+        text += (f" {len(own)} still need their own gains (`needs_own_gains` in the table): "
+                 + ", ".join(f"{r['case']} ({r['schedule_status']})" for r in own) + ".")
+    if neither:
+        text += " Recovered by neither: " + ", ".join(r["case"] for r in neither) + "."
+    return text + "\n"
+
+
 def reproduce(out: Path, case_names: Optional[Sequence[str]] = None, workers: Optional[int] = None,
-              scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None):
-    """Run both sweeps and write the table (Markdown, CSV); return (rows, runs by case).
-    The figures are analysis/paper_figures.py's, drawn from these (on `pool` too, if given)."""
+              scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None,
+              schedule: Optional[str] = str(SCHEDULE_FILE), details: bool = False):
+    """Run both sweeps, with the case files and (unless schedule is None) with the gain
+    schedule, and write the table (Markdown, CSV); return (rows, runs by case: the case
+    files' runs, each with its schedule run as `schedule`). The figures are
+    analysis/paper_figures.py's, drawn from these (on `pool` too, if given). details: the
+    downhill cases' runs are comparison.case_details' (run_cases), for the comparison."""
     from .cases import case_by_name
     names = list(case_names or [c.name for c in all_cases()])
-    runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress, pool=pool)
+    runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress, pool=pool,
+                   schedule=schedule, details=details)
     rows = [row_of(case_by_name(r["case"]), r) for r in runs]
     write_table(rows, Path(out))
+    if schedule is not None and sorted(names) == sorted(c.name for c in all_cases()):
+        shown = Path(schedule).resolve()
+        root = Path(SCHEDULE_FILE).resolve().parents[1]
+        shown = shown.relative_to(root) if shown.is_relative_to(root) else shown
+        write_generated(Path(out) / "README.md", SCHEDULE_BEGIN, SCHEDULE_END,
+                        schedule_outcome(rows, str(shown)))
     return rows, {r["case"]: r for r in runs}
