@@ -1,12 +1,14 @@
 # The gain schedule (tslip_vp.gait.schedule): one gain set per VP type and speed
 # serving every ground drop; between the speeds the gains are interpolated.
-# Each VP section's provenance is tuning.<vp> (VP_B: ./tslip-vp schedule design --vp
-# vp_b --slope consecutive). The default of NO scenario: results/README.md ("The gain
-# schedule") says why, measured. Use: ./tslip-vp robustness --gains <this file>,
-# ./tslip-vp schedule scenario, ./tslip-vp schedule validate.
-# VP_A: deadbeat drop-step offsets solved per drop height and fitted, law gains tuned on a
-# training draw (python -m tslip_vp.gait.schedule_design; provenance tuning.vp_a); between
-# its speeds the offsets are designed again (offsets_between: design).
+# Made by ./tslip-vp schedule design --vp vp_a vp_b (gait/schedule_design.py); each
+# VP section's provenance is tuning.<vp>, its solved tables results/schedule/<vp>_design.json.
+# VP_A: deadbeat drop-step offsets (the damping one of them), law gains tuned on a
+# training draw; between its speeds the offsets are designed again (offsets_between:
+# design). VP_B: the damping and touch-down angle from the downhill gaits (slope laws),
+# the drop-step offsets solved over the apexes after the drop.
+# The default of NO scenario: results/README.md ("The gain schedule") says why,
+# measured. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule
+# scenario, ./tslip-vp schedule validate.
 format: tslip_vp gain schedule 2
 vp_a:
   slope_window: 1
@@ -243,8 +245,11 @@ vp_b:
     - 0.05669944558811129
 tuning:
   vp_b:
-    tool: tslip_vp.gait.design_vp_b (offsets solved per drop on the engine, damping from the downhill
-      gaits, laws chosen on the training draw)
+    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe settle: offsets solved per
+      drop height on the engine and fitted as a1 u + a2 u|u| + a3 u^3; law gains: the best case file''s
+      on the training draw)'
+    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp solved (Levenberg-Marquardt on the
+      engine) so that the 14 apexes after the drop have the level gait's speed and mean pitch
     slope: slope_estimate consecutive; leg_damping_offset and theta_td_slope_offset fitted through config/gaits.yaml's
       downhill gaits
     drop_grid_m:
@@ -266,9 +271,8 @@ tuning:
     - 0.4
     - 0.425
     - 0.45
-    solve_steps: 14
-    objective: laws chosen by the mean over the training terrains of distribution.score_run (hold 150
-      steps)
+    objective: mean over the training terrains of distribution.score_run (hold 150 steps after the recovery
+      point)
     distribution:
       drops:
       - 0.0
@@ -293,6 +297,14 @@ tuning:
       - - downhill
         - 4
     seed: 1
+    speeds:
+    - 2.0
+    - 3.0
+    - 4.0
+    - 5.0
+    slope_window: 5
+    generations: 0
+    popsize: 8
     per_speed:
     - speed: 2.0
       laws_from: sd_vp_b_2ms_40cm
@@ -300,190 +312,309 @@ tuning:
       recovered: 17
       fell: 3
       n: 20
+      kinds:
+        single:
+        - 12
+        - 0
+        - 12
+        double:
+        - 4
+        - 0
+        - 4
+        downhill:
+        - 1
+        - 3
+        - 4
+      recovered_by_error:
+        '0.0': 17
       fit_error:
-        theta_td_offset: 0.0019028177390480214
+        theta_td_offset: 0.0019028177390480257
         r_vp_offset: 0.10250323072497781
         theta_vp_offset: 0.005182580593926322
+      tuned: null
       candidates:
         sd_vp_b_2ms_10cm:
-        - 7
-        - 13
-        - 20
+          cost: 12940.098299476009
+          recovered: 7
+          fell: 13
+          n: 20
         sd_vp_b_2ms_20cm:
-        - 8
-        - 3
-        - 20
+          cost: 3021.187204987118
+          recovered: 8
+          fell: 3
+          n: 20
         sd_vp_b_2ms_30cm:
-        - 13
-        - 7
-        - 20
+          cost: 6932.64072197692
+          recovered: 13
+          fell: 7
+          n: 20
         sd_vp_b_2ms_40cm:
-        - 17
-        - 3
-        - 20
+          cost: 2975.3770868587403
+          recovered: 17
+          fell: 3
+          n: 20
         dh_vp_b_2ms_10cm:
-        - 1
-        - 16
-        - 20
+          cost: 15972.81866939441
+          recovered: 1
+          fell: 16
+          n: 20
         dh_vp_b_2ms_20cm:
-        - 1
-        - 9
-        - 20
+          cost: 9030.191636515121
+          recovered: 1
+          fell: 9
+          n: 20
         dh_vp_b_2ms_30cm:
-        - 2
-        - 5
-        - 20
+          cost: 5046.057069389404
+          recovered: 2
+          fell: 5
+          n: 20
         dh_vp_b_2ms_40cm:
-        - 0
-        - 19
-        - 20
-      wall_s: 172.92012548446655
+          cost: 18375.27098175283
+          recovered: 0
+          fell: 19
+          n: 20
+      wall_s: 15.622568368911743
     - speed: 3.0
       laws_from: sd_vp_b_3ms_40cm
       cost: 0.30597356571298173
       recovered: 20
       fell: 0
       n: 20
+      kinds:
+        single:
+        - 12
+        - 0
+        - 12
+        double:
+        - 4
+        - 0
+        - 4
+        downhill:
+        - 4
+        - 0
+        - 4
+      recovered_by_error:
+        '0.0': 20
       fit_error:
-        theta_td_offset: 0.0007794234453496959
-        r_vp_offset: 0.012512396947281311
+        theta_td_offset: 0.0007794234453496942
+        r_vp_offset: 0.0125123969472812
         theta_vp_offset: 0.002277806092465655
+      tuned: null
       candidates:
         sd_vp_b_3ms_10cm:
-        - 15
-        - 5
-        - 20
+          cost: 4945.11981351343
+          recovered: 15
+          fell: 5
+          n: 20
         sd_vp_b_3ms_20cm:
-        - 12
-        - 8
-        - 20
+          cost: 7780.168401440673
+          recovered: 12
+          fell: 8
+          n: 20
         sd_vp_b_3ms_30cm:
-        - 1
-        - 19
-        - 20
+          cost: 18857.53513782773
+          recovered: 1
+          fell: 19
+          n: 20
         sd_vp_b_3ms_40cm:
-        - 20
-        - 0
-        - 20
+          cost: 0.30597356571298173
+          recovered: 20
+          fell: 0
+          n: 20
         dh_vp_b_3ms_10cm:
-        - 10
-        - 10
-        - 20
+          cost: 9872.548056248837
+          recovered: 10
+          fell: 10
+          n: 20
         dh_vp_b_3ms_20cm:
-        - 13
-        - 4
-        - 20
+          cost: 3970.334642523657
+          recovered: 13
+          fell: 4
+          n: 20
         dh_vp_b_3ms_30cm:
-        - 0
-        - 6
-        - 20
+          cost: 5652.251159262454
+          recovered: 0
+          fell: 6
+          n: 20
         dh_vp_b_3ms_40cm:
-        - 2
-        - 17
-        - 20
-      wall_s: 58.49062538146973
+          cost: 15710.240747681743
+          recovered: 2
+          fell: 17
+          n: 20
+      wall_s: 12.780415058135986
     - speed: 4.0
       laws_from: dh_vp_b_4ms_20cm
       cost: 987.6843245351629
       recovered: 19
       fell: 1
       n: 20
+      kinds:
+        single:
+        - 12
+        - 0
+        - 12
+        double:
+        - 4
+        - 0
+        - 4
+        downhill:
+        - 3
+        - 1
+        - 4
+      recovered_by_error:
+        '0.0': 19
       fit_error:
-        theta_td_offset: 0.0003227765653834539
+        theta_td_offset: 0.0003227765653834535
         r_vp_offset: 0.005953426185952397
         theta_vp_offset: 0.0006825488826146503
+      tuned: null
       candidates:
         sd_vp_b_4ms_10cm:
-        - 15
-        - 4
-        - 20
+          cost: 3970.184970040401
+          recovered: 15
+          fell: 4
+          n: 20
         sd_vp_b_4ms_20cm:
-        - 15
-        - 5
-        - 20
+          cost: 4942.53294462913
+          recovered: 15
+          fell: 5
+          n: 20
         sd_vp_b_4ms_30cm:
-        - 15
-        - 5
-        - 20
+          cost: 4940.037233444768
+          recovered: 15
+          fell: 5
+          n: 20
         sd_vp_b_4ms_40cm:
-        - 15
-        - 5
-        - 20
+          cost: 4932.529703743456
+          recovered: 15
+          fell: 5
+          n: 20
         dh_vp_b_4ms_10cm:
-        - 16
-        - 4
-        - 20
+          cost: 3955.043913285533
+          recovered: 16
+          fell: 4
+          n: 20
         dh_vp_b_4ms_20cm:
-        - 19
-        - 1
-        - 20
+          cost: 987.6843245351629
+          recovered: 19
+          fell: 1
+          n: 20
         dh_vp_b_4ms_30cm:
-        - 2
-        - 8
-        - 20
+          cost: 7621.670727229425
+          recovered: 2
+          fell: 8
+          n: 20
         dh_vp_b_4ms_40cm:
-        - 2
-        - 14
-        - 20
-      wall_s: 53.95094609260559
+          cost: 13212.409841687026
+          recovered: 2
+          fell: 14
+          n: 20
+      wall_s: 13.042057514190674
     - speed: 5.0
       laws_from: sd_vp_b_5ms_20cm
       cost: 2987.622539504481
       recovered: 17
       fell: 3
       n: 20
+      kinds:
+        single:
+        - 12
+        - 0
+        - 12
+        double:
+        - 4
+        - 0
+        - 4
+        downhill:
+        - 1
+        - 3
+        - 4
+      recovered_by_error:
+        '0.0': 17
       fit_error:
         theta_td_offset: 0.000707819913311581
-        r_vp_offset: 0.02314600847646947
-        theta_vp_offset: 0.000995239053658348
+        r_vp_offset: 0.023146008476469637
+        theta_vp_offset: 0.0009952390536583497
+      tuned: null
       candidates:
         sd_vp_b_5ms_10cm:
-        - 17
-        - 3
-        - 20
+          cost: 2987.629174801572
+          recovered: 17
+          fell: 3
+          n: 20
         sd_vp_b_5ms_20cm:
-        - 17
-        - 3
-        - 20
+          cost: 2987.622539504481
+          recovered: 17
+          fell: 3
+          n: 20
         sd_vp_b_5ms_30cm:
-        - 17
-        - 3
-        - 20
+          cost: 2987.6257679430246
+          recovered: 17
+          fell: 3
+          n: 20
         sd_vp_b_5ms_40cm:
-        - 17
-        - 3
-        - 20
+          cost: 2987.628231576301
+          recovered: 17
+          fell: 3
+          n: 20
         dh_vp_b_5ms_10cm:
-        - 1
-        - 4
-        - 20
+          cost: 4036.142417349499
+          recovered: 1
+          fell: 4
+          n: 20
         dh_vp_b_5ms_20cm:
-        - 1
-        - 17
-        - 20
+          cost: 15288.903109270084
+          recovered: 1
+          fell: 17
+          n: 20
         dh_vp_b_5ms_30cm:
-        - 0
-        - 18
-        - 20
+          cost: 16796.008775025155
+          recovered: 0
+          fell: 18
+          n: 20
         dh_vp_b_5ms_40cm:
-        - 1
-        - 16
-        - 20
-      wall_s: 44.1479811668396
-    wall_s: 329.50967812538147
-    workers: 2 local processes, nice 19, shared 2-core machine
+          cost: 14413.058799595568
+          recovered: 1
+          fell: 16
+          n: 20
+      wall_s: 9.518154859542847
+    tables: results/schedule/vp_b_design.json
+    wall_s: 50.96319580078125
+    workers: 2 local process(es) for CMA-ES, nice 19, shared 2-core machine
     tslip_vp: 0.1.0
-    git_revision: a5fa4b767050e71e635b062851522328f77e8cc5-dirty
+    git_revision: 88bd59a94348eda2e56853d649f48b188fa0b131-dirty
     python: 3.11.7
     numpy: 2.4.6
+    scipy: 1.17.1
     numba: 0.68.1
   vp_a:
-    tool: 'tslip_vp.gait.schedule_design (deadbeat step offsets per drop height, fitted; law gains: the
-      best case file''s on the training draw, then CMA-ES (per_speed.tuned) with each member''s own deadbeat
-      offsets)'
-    offsets: per height of the design grid, theta'_td, r'_vp, theta'_vp and c' of the drop step solved
-      (scipy least_squares on the engine) so that the next apex is the level gait's (height above ground,
-      speed, pitch, pitch rate); fitted as a1 u + a2 u|u| + a3 u^3
+    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe deadbeat: offsets solved
+      per drop height on the engine and fitted as a1 u + a2 u|u| + a3 u^3; law gains: the best case file''s
+      on the training draw, then CMA-ES with each member''s own designed offsets)'
+    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp and c' of the drop step solved (scipy
+      least_squares on the engine) so that the next apex is the level gait's (height above ground, speed,
+      pitch, pitch rate)
+    slope: no slope law; leg_damping_offset one of the drop step's offsets (slope_window 1)
+    drop_grid_m:
+    - 0.025
+    - 0.05
+    - 0.075
+    - 0.1
+    - 0.125
+    - 0.15
+    - 0.175
+    - 0.2
+    - 0.225
+    - 0.25
+    - 0.275
+    - 0.3
+    - 0.325
+    - 0.35
+    - 0.375
+    - 0.4
+    - 0.425
+    - 0.45
+    - 0.475
     objective: mean over the training terrains, each with its first drop perceived off by [0.0, -0.02,
       0.02] m, of distribution.score_run (hold 150 steps after the recovery point)
     distribution:
@@ -516,31 +647,28 @@ tuning:
     - 4.0
     - 5.0
     slope_window: 1
+    generations: 12
+    popsize: 8
     per_speed:
-    - vp: vp_a
-      speed: 2.0
-      gains_of: sd_vp_a_2ms_20cm, tuned
+    - speed: 2.0
+      laws_from: sd_vp_a_2ms_20cm, tuned
       cost: 2.2656818448900005
       recovered: 47
       fell: 0
       n: 48
-      errors:
-      - 0.0
-      - -0.02
-      - 0.02
-      candidates:
-        sd_vp_a_2ms_10cm:
-          cost: 5342.033929323862
-          recovered: 29
-        sd_vp_a_2ms_20cm:
-          cost: 1661.5593537518926
-          recovered: 44
-        sd_vp_a_2ms_30cm:
-          cost: 1661.5887255982752
-          recovered: 44
-        sd_vp_a_2ms_40cm:
-          cost: 2467.8844284019256
-          recovered: 42
+      kinds:
+        single:
+        - 35
+        - 0
+        - 36
+        double:
+        - 12
+        - 0
+        - 12
+      recovered_by_error:
+        '0.0': 16
+        '-0.02': 15
+        '0.02': 16
       fit_error:
         theta_td_offset: 0.007610860447933181
         r_vp_offset: 0.00539297026967747
@@ -563,31 +691,47 @@ tuning:
         - 6.562090360927172
         - 2.2677525397767635
         start_cost: 1661.5593537518926
-      wall_s: 315.1729004383087
-    - vp: vp_a
-      speed: 3.0
-      gains_of: sd_vp_a_3ms_10cm, tuned
+      candidates:
+        sd_vp_a_2ms_10cm:
+          cost: 5342.033929323862
+          recovered: 29
+          fell: 13
+          n: 48
+        sd_vp_a_2ms_20cm:
+          cost: 1661.5593537518926
+          recovered: 44
+          fell: 4
+          n: 48
+        sd_vp_a_2ms_30cm:
+          cost: 1661.5887255982752
+          recovered: 44
+          fell: 4
+          n: 48
+        sd_vp_a_2ms_40cm:
+          cost: 2467.8844284019256
+          recovered: 42
+          fell: 6
+          n: 48
+      wall_s: 92.18222618103027
+    - speed: 3.0
+      laws_from: sd_vp_a_3ms_10cm, tuned
       cost: 0.005487954695730074
       recovered: 48
       fell: 0
       n: 48
-      errors:
-      - 0.0
-      - -0.02
-      - 0.02
-      candidates:
-        sd_vp_a_3ms_10cm:
-          cost: 2900.083540110394
-          recovered: 41
-        sd_vp_a_3ms_20cm:
-          cost: 3310.580967398116
-          recovered: 40
-        sd_vp_a_3ms_30cm:
-          cost: 3313.7583170992643
-          recovered: 40
-        sd_vp_a_3ms_40cm:
-          cost: 5803.496644668286
-          recovered: 32
+      kinds:
+        single:
+        - 36
+        - 0
+        - 36
+        double:
+        - 12
+        - 0
+        - 12
+      recovered_by_error:
+        '0.0': 16
+        '-0.02': 16
+        '0.02': 16
       fit_error:
         theta_td_offset: 0.003829497501956665
         r_vp_offset: 0.0016724763987667553
@@ -603,31 +747,47 @@ tuning:
         - 0.005487954695730074
         - 0.005497599013687835
         start_cost: 2900.083540110394
-      wall_s: 217.6384506225586
-    - vp: vp_a
-      speed: 4.0
-      gains_of: sd_vp_a_4ms_10cm, tuned
+      candidates:
+        sd_vp_a_3ms_10cm:
+          cost: 2900.083540110394
+          recovered: 41
+          fell: 7
+          n: 48
+        sd_vp_a_3ms_20cm:
+          cost: 3310.580967398116
+          recovered: 40
+          fell: 8
+          n: 48
+        sd_vp_a_3ms_30cm:
+          cost: 3313.7583170992643
+          recovered: 40
+          fell: 8
+          n: 48
+        sd_vp_a_3ms_40cm:
+          cost: 5803.496644668286
+          recovered: 32
+          fell: 14
+          n: 48
+      wall_s: 76.01596879959106
+    - speed: 4.0
+      laws_from: sd_vp_a_4ms_10cm, tuned
       cost: 0.003953146186435486
       recovered: 48
       fell: 0
       n: 48
-      errors:
-      - 0.0
-      - -0.02
-      - 0.02
-      candidates:
-        sd_vp_a_4ms_10cm:
-          cost: 0.004038761639265386
-          recovered: 48
-        sd_vp_a_4ms_20cm:
-          cost: 0.004090178261506999
-          recovered: 48
-        sd_vp_a_4ms_30cm:
-          cost: 0.008422000668642373
-          recovered: 48
-        sd_vp_a_4ms_40cm:
-          cost: 0.011559299260188673
-          recovered: 48
+      kinds:
+        single:
+        - 36
+        - 0
+        - 36
+        double:
+        - 12
+        - 0
+        - 12
+      recovered_by_error:
+        '0.0': 16
+        '-0.02': 16
+        '0.02': 16
       fit_error:
         theta_td_offset: 0.0005932262922492826
         r_vp_offset: 0.007053202738469332
@@ -643,31 +803,47 @@ tuning:
         - 0.003963065062208663
         - 0.003953146186435486
         start_cost: 0.004038761639265386
-      wall_s: 125.25862789154053
-    - vp: vp_a
-      speed: 5.0
-      gains_of: sd_vp_a_5ms_40cm, tuned
+      candidates:
+        sd_vp_a_4ms_10cm:
+          cost: 0.004038761639265386
+          recovered: 48
+          fell: 0
+          n: 48
+        sd_vp_a_4ms_20cm:
+          cost: 0.004090178261506999
+          recovered: 48
+          fell: 0
+          n: 48
+        sd_vp_a_4ms_30cm:
+          cost: 0.008422000668642373
+          recovered: 48
+          fell: 0
+          n: 48
+        sd_vp_a_4ms_40cm:
+          cost: 0.011559299260188673
+          recovered: 48
+          fell: 0
+          n: 48
+      wall_s: 65.84026265144348
+    - speed: 5.0
+      laws_from: sd_vp_a_5ms_40cm, tuned
       cost: 0.00499595089174934
       recovered: 48
       fell: 0
       n: 48
-      errors:
-      - 0.0
-      - -0.02
-      - 0.02
-      candidates:
-        sd_vp_a_5ms_10cm:
-          cost: 0.041527998848803344
-          recovered: 48
-        sd_vp_a_5ms_20cm:
-          cost: 4.253701284326701
-          recovered: 46
-        sd_vp_a_5ms_30cm:
-          cost: 0.008242283632325379
-          recovered: 48
-        sd_vp_a_5ms_40cm:
-          cost: 0.007322751444910785
-          recovered: 48
+      kinds:
+        single:
+        - 36
+        - 0
+        - 36
+        double:
+        - 12
+        - 0
+        - 12
+      recovered_by_error:
+        '0.0': 16
+        '-0.02': 16
+        '0.02': 16
       fit_error:
         theta_td_offset: 0.0017454559724368105
         r_vp_offset: 0.009560346281541385
@@ -683,13 +859,34 @@ tuning:
         - 0.005016587283610696
         - 0.00499595089174934
         start_cost: 0.007322751444910785
-      wall_s: 80.3690824508667
-    wall_s: 738.659378528595
-    workers: 2 local process(es) (core.batch.simulate in each)
+      candidates:
+        sd_vp_a_5ms_10cm:
+          cost: 0.041527998848803344
+          recovered: 48
+          fell: 0
+          n: 48
+        sd_vp_a_5ms_20cm:
+          cost: 4.253701284326701
+          recovered: 46
+          fell: 0
+          n: 48
+        sd_vp_a_5ms_30cm:
+          cost: 0.008242283632325379
+          recovered: 48
+          fell: 0
+          n: 48
+        sd_vp_a_5ms_40cm:
+          cost: 0.007322751444910785
+          recovered: 48
+          fell: 0
+          n: 48
+      wall_s: 53.3036322593689
+    tables: results/schedule/vp_a_design.json
+    wall_s: 287.3420898914337
+    workers: 2 local process(es) for CMA-ES, nice 19, shared 2-core machine
     tslip_vp: 0.1.0
-    git_revision: cb780337f3ad2f1296592c9d556f5dfcafcda868-dirty
+    git_revision: 88bd59a94348eda2e56853d649f48b188fa0b131-dirty
     python: 3.11.7
     numpy: 2.4.6
     scipy: 1.17.1
     numba: 0.68.1
-    deadbeat_tables: results/schedule/vp_a_design.json

@@ -1,13 +1,17 @@
-"""The VP_A schedule's offsets by design (gait/schedule_design.py): the deadbeat step
+"""The schedule by design (gait/schedule_design.py), both recipes: VP_A's deadbeat step
 offsets put the apex after a drop back on the level gait, the shipped section is the fit
-of the table its provenance holds, and that table is what the engine solves again."""
+of the table its provenance holds and that table is what the engine solves again; VP_B's
+slope laws go through the downhill gaits and a settle solve brings the apexes after a
+drop back; designing one VP type's section keeps the other's whole."""
+import json
+
 import numpy as np
 import pytest
 
 from tslip_vp.core.params import offset_value
 from tslip_vp.gait import schedule_design as D
 from tslip_vp.gait.library import gait_key, load_library
-from tslip_vp.gait.schedule import load_schedule
+from tslip_vp.gait.schedule import FUNCTIONS, GainSet, load_schedule
 
 SPEED = 3.0
 
@@ -17,15 +21,15 @@ def shipped():
     s = load_schedule()
     info = next(p for p in s.provenance("vp_a")["per_speed"] if p["speed"] == SPEED)
     gait = load_library()[gait_key("vp_a", SPEED)]
-    info = dict(info, deadbeat=D.design_tables(s.provenance("vp_a"))[SPEED])
-    return s, info, gait, D._base(s.gains("vp_a", SPEED), gait)
+    info = dict(info, table=D.design_tables(s.provenance("vp_a"))[SPEED])
+    return s, info, gait, D._zero_offsets(s.gains("vp_a", SPEED), gait, D.RECIPES["vp_a"].window)
 
 
 def test_the_deadbeat_offsets_put_the_next_apex_on_the_gait(shipped):
     s, info, gait, base = shipped
     h = 0.215                                                   # off the design grid
-    table, worst = D.deadbeat_table(base, gait, heights=(0.1, h))
-    assert worst < 1e-6
+    table, res = D.deadbeat_table(base, gait, heights=(0.1, h))
+    assert max(res) < 1e-6
     rs = D.drop_step(base, gait, h, table[-1])
     height = D.drop_step(base, gait, h, np.zeros(4), n_steps=1)[0].apex_height
     a, r = gait["initial"], rs[2]
@@ -39,25 +43,25 @@ def test_the_deadbeat_offsets_put_the_next_apex_on_the_gait(shipped):
 
 def test_the_shipped_offsets_are_the_fit_of_their_provenance_table(shipped):
     s, info, gait, base = shipped
-    dead = info["deadbeat"]
-    table = np.array([dead[k] for k in D.UNKNOWNS]).T
-    coef, err = D.fit(dead["heights"], table)
+    dead = info["table"]
+    names = D.DEADBEAT_UNKNOWNS
+    table = np.array([dead[k] for k in names]).T
+    coef, err = D.fit_table(dead["heights"], table, names)
     cp = s.gains("vp_a", SPEED)
-    for k in D.UNKNOWNS:
-        np.testing.assert_allclose(getattr(cp, k), coef[k], rtol=1e-4, atol=1e-6 * D.X_SCALE[
-            D.UNKNOWNS.index(k)])
+    for j, k in enumerate(names):
+        np.testing.assert_allclose(getattr(cp, k), coef[k], rtol=1e-4, atol=1e-6 * D.X_SCALE[j])
     # the fit is close to the solved offsets over the grid (each within a small share)
-    for j, k in enumerate(D.UNKNOWNS):
+    for j, k in enumerate(names):
         fitted = [offset_value(getattr(cp, k), -h) for h in dead["heights"]]
         assert np.abs(np.array(fitted) - table[:, j]).max() <= info["fit_error"][k] * 1.001 + 1e-9
 
 
 def test_the_provenance_table_is_what_the_engine_solves(shipped):
     s, info, gait, base = shipped
-    dead = info["deadbeat"]
+    dead = info["table"]
     j = 7
     table, _ = D.deadbeat_table(base, gait, heights=tuple(dead["heights"][:j + 1]))
-    stored = np.array([dead[k][j] for k in D.UNKNOWNS])
+    stored = np.array([dead[k][j] for k in D.DEADBEAT_UNKNOWNS])
     np.testing.assert_allclose(table[-1], stored, rtol=1e-4, atol=1e-7)
 
 
@@ -68,8 +72,8 @@ def test_between_the_tabulated_speeds_the_offsets_are_designed_on_that_gait(ship
     interp = D.dataclasses.replace(s, offsets_between={}).gain_set("vp_a", 2.5)
     assert g.gains == interp.gains and g.functions != interp.functions
     from tslip_vp.gait.schedule import gait_at
-    d = D.design(D.ControllerParams(vp_type="vp_a", **g.gains), gait_at("vp_a", 2.5))
-    assert d.solve_residual < 1e-6 and {k: g.functions[k] for k in D.UNKNOWNS} == d.coefficients
+    d = D.design_offsets("vp_a", g, gait_at("vp_a", 2.5))
+    assert d.solve_residual < 1e-6 and {k: g.functions[k] for k in D.DEADBEAT_UNKNOWNS} == d.coefficients
     # the file says so, and a word it does not know is refused
     from tslip_vp.gait.schedule import SCHEDULE_FILE, ScheduleError
     bad = tmp_path / "s.yaml"
@@ -77,3 +81,78 @@ def test_between_the_tabulated_speeds_the_offsets_are_designed_on_that_gait(ship
                                                      "offsets_between: guess"))
     with pytest.raises(ScheduleError, match="offsets_between 'guess'"):
         load_schedule(bad)
+
+
+def test_the_fit_recovers_a_function_of_the_schedules_form():
+    coef = (0.03, -0.02, 0.011)
+    drops = np.linspace(0.02, 0.45, 12)
+    got = D.fit_function(drops, [offset_value(coef, -d) for d in drops])
+    assert np.allclose(got, coef, atol=1e-12)
+
+
+def test_the_damping_law_goes_through_the_downhill_gaits():
+    lib = load_library()
+    for v in (2.0, 5.0):
+        pts = D.downhill_damping("vp_b", v, lib)
+        assert len(pts) == 4 and all(dc > 0 for _, dc in pts)
+        fc = D.damping_law("vp_b", v, lib)
+        # within 8 % of each downhill gait's extra damping (three coefficients, four gaits)
+        for drop, dc in pts:
+            assert abs(offset_value(fc, -drop) - dc) <= 0.08 * dc, (v, drop)
+
+
+def test_a_solved_drop_brings_the_apexes_back_closer_than_no_offsets():
+    """One settle solve at a drop no case file was tuned at: the solved offsets' residual
+    (speed and pitch errors of the 14 apexes after the drop) is below the residual without
+    offsets."""
+    lib = load_library()
+    gait = lib["vp_b_5.0"]
+    laws = D.candidates("vp_b", 5.0)["sd_vp_b_5ms_20cm"]["laws"]
+    gs = GainSet(5.0, laws, {n: (0.0, 0.0, 0.0) for n in FUNCTIONS})
+    drop = 0.27
+    x, rms, _ = D.solve_drop(gs, "vp_b", gait, drop, np.zeros(3), 5, iterations=4)
+    sc = D._scenario(D._with_values(gs, drop, np.zeros(3)), "vp_b", gait, (0.0, -drop),
+                     D.SOLVE_STEPS, 5)
+    r0 = D.residuals(D.simulate([sc], fields=D.FIELDS), 0, D.SOLVE_STEPS, 5.0,
+                     gait["mean_theta_step"])
+    rms0 = float(np.sqrt(np.mean(r0 ** 2)))
+    assert rms < 0.5 * rms0, (rms, rms0, x)
+
+
+def test_a_recipe_refuses_a_slope_mode_it_does_not_take():
+    with pytest.raises(ValueError, match="vp_a's design takes --slope step"):
+        D.recipe("vp_a", "consecutive")
+    assert D.recipe("vp_b", None)[1] == "consecutive"
+
+
+def test_designing_one_vp_section_keeps_the_others_whole(tmp_path):
+    """design_schedule for VP_B (one speed, read back from its finished-speed record) rewrites
+    only VP_B's section: VP_A's gains, slope window and estimate, offsets_between and
+    provenance stay as they were; a record designed from other inputs is not read back."""
+    from tslip_vp.gait.schedule import SCHEDULE_FILE
+    old = load_schedule()
+    out = tmp_path / "schedule.yaml"
+    out.write_text(SCHEDULE_FILE.read_text())
+    rc, slope = D.recipe("vp_b")
+    new = D.dataclasses.replace(old.gain_set("vp_b", SPEED),
+                                gains=dict(old.gain_set("vp_b", SPEED).gains, k_y=0.0123))
+    rec = {"vp": "vp_b", "speed": SPEED, "set": new.as_dict(), "laws_from": "a test",
+           "cost": 1.0, "recovered": 1, "fell": 0, "n": 1, "kinds": {}, "recovered_by_error": {},
+           "table": {"heights": []}, "fit_error": {}, "tuned": None, "candidates": {},
+           "wall_s": 0.0, "inputs": D._inputs("vp_b", rc, slope, 1, rc.generations, rc.popsize)}
+    runs = tmp_path / "runs"
+    (runs / "vp_b" / slope).mkdir(parents=True)
+    (runs / "vp_b" / slope / f"{SPEED:g}.json").write_text(json.dumps(rec))
+    said = []
+    got = D.design_schedule("vp_b", speeds=(SPEED,), out=out, runs_dir=runs,
+                            design_file=tmp_path / "vp_b_design.json", progress=said.append)
+    assert any("read back" in m for m in said), said
+    back = load_schedule(out)
+    assert back.sets["vp_b"] == (new,) == got.sets["vp_b"]
+    assert back.sets["vp_a"] == old.sets["vp_a"]
+    assert back.offsets_between == old.offsets_between == {"vp_a": "design"}
+    assert back.slope_window == old.slope_window and back.slope_estimate == old.slope_estimate
+    assert back.provenance("vp_a") == old.provenance("vp_a")
+    assert back.provenance("vp_b")["per_speed"][0]["laws_from"] == "a test"
+    # inputs that differ (another seed) are designed again, never read back
+    assert rec["inputs"] != D._inputs("vp_b", rc, slope, 2, rc.generations, rc.popsize)

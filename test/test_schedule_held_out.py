@@ -10,7 +10,6 @@ import pytest
 from tslip_vp.gait import robustness as R
 from tslip_vp.gait.schedule import gait_at, load_schedule
 from tslip_vp.gait import schedule_design as D
-from tslip_vp.gait.design_vp_b import DROPS
 from tslip_vp.gait.schedule_tune import distribution_of
 
 HELD_OUT = [R.Spec("vp_b", 2.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single", 0.28, 17),
@@ -21,7 +20,7 @@ HELD_OUT = [R.Spec("vp_b", 2.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single"
 def test_the_shipped_schedule_recovers_off_its_training_points(spec):
     sched = load_schedule()
     assert spec.speed not in sched.speeds("vp_b")
-    assert all(abs(spec.drop - d) > 0.004 for d in DROPS)
+    assert all(abs(spec.drop - d) > 0.004 for d in D.RECIPES["vp_b"].drops)
     # not one of the design's training terrains (its draw, from the schedule's provenance)
     recovers_off_training(sched, spec)
 
@@ -59,7 +58,7 @@ def test_the_shipped_schedule_reaches_a_downhill_gait_it_never_ran():
     assert sc.recovered and not sc.fell, sc
 
 
-# VP_A (its section designed by gait/schedule_design.py: deadbeat offsets on a grid of drop
+# VP_A (its section designed by gait/schedule_design.py's deadbeat recipe: offsets on a grid of drop
 # heights every 2.5 cm at apex 1, law gains tuned on a training draw at 2, 3, 4, 5 m/s):
 # heights off that grid, other apexes, and 2.5 / 3.5 / 4.5 m/s, speeds it has no gain set
 # for (gains interpolated, gait and offsets solved there: offsets_between 'design'; with

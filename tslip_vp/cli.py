@@ -300,11 +300,19 @@ def _cmd_schedule(args) -> int:
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
         if args.action == "design":
-            from .gait import design_vp_b as SD
+            from .gait import schedule_design as SD
+            for vp in args.vp:
+                try:
+                    SD.recipe(vp, args.slope)
+                except ValueError as e:
+                    print(f"tslip-vp schedule design: {e}", file=sys.stderr)
+                    return 2
             for vp in args.vp:
                 SD.design_schedule(vp, speeds=args.speeds or (2.0, 3.0, 4.0, 5.0), seed=args.seed,
                                    slope=args.slope, out=Path(args.schedule),
-                                   runs_dir=Path(args.runs), workers=args.workers, progress=say)
+                                   runs_dir=Path(args.runs), generations=args.generations,
+                                   popsize=args.popsize, workers=args.workers or 2,
+                                   progress=say)
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
         if args.action == "validate":
@@ -358,9 +366,10 @@ def _add_schedule_command(sub):
     act = p.add_subparsers(dest="action", metavar="ACTION", required=True)
     for name, text in (("tune", "tune config/schedule.yaml (CMA-ES per VP type and speed over "
                         "random drops, double drops, downhill; resumes from runs/schedule/)"),
-                       ("design", "design one VP type's section of config/schedule.yaml from "
-                        "the physics: offsets solved per drop on the engine, damping from the "
-                        "downhill gaits, the laws chosen on the training draw; resumes from "
+                       ("design", "design the VP types' sections of config/schedule.yaml from "
+                        "the physics (gait/schedule_design.py): drop-step offsets solved per drop "
+                        "on the engine, VP_B's damping from the downhill gaits, the laws chosen "
+                        "(VP_A: and CMA-tuned) on the training draw; resumes from "
                         "runs/schedule_design/"),
                        ("validate", "the schedule on its training terrains and on held-out ones "
                         "-> results/schedule/validation.md"),
@@ -385,10 +394,14 @@ def _add_schedule_command(sub):
     q = act.choices["design"]
     q.add_argument("--speeds", type=_numbers(float), help="m/s (default 2,3,4,5)")
     q.add_argument("--seed", type=int, default=1, help="of the training draw (default 1)")
-    q.add_argument("--slope", choices=["consecutive", "mean", "off"], default="consecutive",
-                   help="the slope laws: consecutive (default: damping and touch-down angle of "
-                   "the downhill gaits on the consecutive-change slope estimate), mean (the "
-                   "damping on the mean of the perceived changes), off (level damping)")
+    q.add_argument("--slope", choices=["consecutive", "mean", "off", "step"],
+                   help="the slope laws: consecutive (VP_B's default: damping and touch-down "
+                   "angle of the downhill gaits on the consecutive-change slope estimate), mean "
+                   "(the damping on the mean of the perceived changes), off (level damping); "
+                   "step (VP_A's only mode: the damping an offset of the drop step)")
+    q.add_argument("--generations", type=int, help="CMA-ES generations over the law gains per "
+                   "speed after the best case file's (default: VP_A 12, VP_B 0)")
+    q.add_argument("--popsize", type=int, help="CMA-ES population (default 8)")
     q.add_argument("--runs", default=str(root / "runs" / "schedule_design"),
                    help="finished speeds (default runs/schedule_design; delete to start over)")
     act.choices["validate"].add_argument("--out", default="results/schedule",

@@ -16,7 +16,7 @@ schedule refuses (ScheduleError): it was tuned for none of it.
 `controller(vp, speed)` is the schedule's controller for a run at that speed and
 `scenario(...)` a scenario for any speed and terrain (`./tslip-vp schedule scenario`);
 `./tslip-vp robustness --gains <schedule file>` measures it. The shipped file holds VP_A
-(gait/schedule_design.py) and VP_B (gait/design_vp_b.py) at 2-5 m/s, and is the default
+and VP_B at 2-5 m/s (gait/schedule_design.py, `./tslip-vp schedule design`), and is the default
 of no scenario yet: the case files stay the default until a schedule is
 measured better than they are (results/README.md).
 """

@@ -1,101 +1,199 @@
-"""VP_A's gain schedule by design (issue 13): the step offsets from the physics first,
-then the apex-law gains chosen on a training draw with the offsets held.
+"""The gain schedule by design (issue 13): one module for both VP types
+(`./tslip-vp schedule design --vp vp_a vp_b`).
 
-Why not a blind search: the offsets of a drop step have one job the physics states
-exactly. A drop of h perceived at apex i brings m g h of energy and a longer flight;
-the step's four free commands (the touch-down angle, the VP radius and angle, the leg
-damping: theta'_td, r'_vp, theta'_vp, c') meet the four numbers that say the gait is
-back (apex height above the new ground, apex speed, pitch, pitch rate at apex i+1).
-So for each drop height on a fine grid a 4x4 root finding on the engine (one drop step
-per evaluation, a few ms) gives the deadbeat offsets; they are smooth in the drop and
-fitted by the schedule's form a1 u + a2 u|u| + a3 u^3 (u = h / 0.4 m) in least squares.
-The damping law has `slope_window: 1`: the drop's own stance gets c + c'(h), the next
-step the level damping (VP_A runs no downhill; the paper finds VP_A downhill unstable).
+A drop of h perceived at apex i brings m g h of energy and a longer flight; a downhill of
+dy per step brings m g |dy| at every step. The parts of a gain set that answer this follow
+from the physics, not from a blind search over terrains; what is left (the apex laws'
+seven gains) is chosen on a training draw. Per VP type a `Recipe` says how:
 
-What is left to the apex laws is the fit's residual, the tick phase of a drop at
-another apex and, between the tabulated speeds, the interpolation. Their gains are
-chosen per speed among the shipped case files' (each with its own deadbeat offsets:
-the offsets depend on the gains only through eq. 3's k_y term at the drop apex) by the
-mean score over the tuner's training draw (distribution.py, the tuner's hold); the
-held-out draw, heights, apexes and the speeds between are for judging only.
+1. **Slope laws** (`slope` mode, VP_B): the leg damping and touch-down angle of the
+   library's periodic downhill gaits (config/gaits.yaml, 10-40 cm per step) minus the
+   level gait's, fitted as functions of the slope estimate s (`leg_damping_offset`,
+   `theta_td_slope_offset`; CONVENTIONS.md "Leg damping"). With `slope: mean` a single
+   drop of dy is a slope of dy / W for W = slope_window steps: the damper is raised for W
+   steps by about m g |dy| in all. VP_A has none (`slope: step`; the paper finds VP_A
+   downhill unstable): its damping is one of the drop step's unknowns, slope_window 1.
+2. **Drop-step offsets**, per drop height on a grid (by continuation in the drop: each
+   height starts from the last one's solution, one smooth branch), then fitted by the
+   schedule's form a1 u + a2 u|u| + a3 u^3 (u = h / 0.4 m) in least squares:
+   - `deadbeat` (VP_A): the four commands of the drop step (theta'_td, r'_vp, theta'_vp,
+     c') meet the four numbers that say the gait is back at apex i+1 (apex height above
+     the new ground, speed, pitch, pitch rate): a 4x4 root finding on the engine.
+   - `settle` (VP_B): theta'_td, r'_vp, theta'_vp (the damping is the slope laws') that
+     bring the speed and mean pitch of the SOLVE_STEPS apexes after the drop back to the
+     level gait's: Levenberg-Marquardt on the engine.
+3. **The law gains**: each shipped step-down case file's (and, for VP_B with the
+   consecutive slope estimate, each downhill case file's) at that speed, with its own
+   designed offsets, scored on the training draw (distribution.py, the tuner's hold; the
+   recipe's `errors` misperceive the first drop by that much); the best one and, with
+   `generations` > 0, CMA-ES over its law gains (each member with its own designed
+   offsets). The held-out draw, heights, apexes and the speeds between are for judging.
 
-    ./tslip-vp exec python -m tslip_vp.gait.schedule_design --vp vp_a --speeds 2,3,4,5
+Between the tabulated speeds the schedule interpolates the gains; with `offsets_between:
+design` (VP_A's recipe) the offsets are designed again on the gait at that speed
+(`offsets_at`: VP_A's deadbeat offsets are not linear in the speed).
 
-writes the vp_a section of config/schedule.yaml (the other sections as they are) and
-its provenance under `tuning: vp_a:`.
+Finished speeds are kept as JSON (runs/schedule_design/<vp>/<slope>/<speed>.json: data
+only) with the design's inputs, and read back only when those match, so a killed run
+resumes there. The solved tables go to results/schedule/<vp>_design.json, the provenance
+to the schedule file's tuning.<vp>; the other VP type's section is kept whole.
+Deterministic: no random numbers but the seeded draw and CMA-ES; the runs are
+batch.simulate's (bit for bit Engine runs).
 """
 from __future__ import annotations
 
-import argparse
 import dataclasses
+import json
 import math
 import platform
 import time
+from functools import partial
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..core.params import OFFSET_DROP_SCALE, ApexState, ControllerParams, ModelParams, SimParams
+from ..core.batch import simulate
+from ..core.engine import Engine, Scenario
+from ..core.params import (OFFSET_DROP_SCALE, ApexState, ControllerParams, ModelParams,
+                           SimParams, offset_value)
+from ..core.terrain import Terrain
+from .cases import PITCH_TOL, SPEED_TOL, on_gait
 from .distribution import TRAIN_HOLD, Distribution
+from .library import gait_key, load_library
 from .schedule import (FUNCTIONS, LAW_GAINS, SCHEDULE_FILE, GainSet, Schedule, ScheduleError,
                        load_schedule, save_schedule)
 
-# the order of the unknowns of one drop step and their scale (one unit of the solver)
-UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset", "leg_damping_offset")
-X_SCALE = np.array([0.05, 0.05, 0.05, 1000.0])
-# the design grid of drop heights [m] (0-47.5 cm: the fit covers the 45 cm reported alone)
-HEIGHTS = tuple(round(0.025 * k, 4) for k in range(1, 20))
-SLOPE_WINDOW = 1
+ROOT = Path(__file__).resolve().parents[2]
+RESULTS = ROOT / "results" / "schedule"
+RUNS_DIR = ROOT / "runs" / "schedule_design"
+SEED = 1
+HEADER = ("# The gain schedule (tslip_vp.gait.schedule): one gain set per VP type and speed\n"
+          "# serving every ground drop; between the speeds the gains are interpolated.\n"
+          "# Made by ./tslip-vp schedule design --vp vp_a vp_b (gait/schedule_design.py); each\n"
+          "# VP section's provenance is tuning.<vp>, its solved tables results/schedule/<vp>_design.json.\n"
+          "# VP_A: deadbeat drop-step offsets (the damping one of them), law gains tuned on a\n"
+          "# training draw; between its speeds the offsets are designed again (offsets_between:\n"
+          "# design). VP_B: the damping and touch-down angle from the downhill gaits (slope laws),\n"
+          "# the drop-step offsets solved over the apexes after the drop.\n"
+          "# The default of NO scenario: results/README.md (\"The gain schedule\") says why,\n"
+          "# measured. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule\n"
+          "# scenario, ./tslip-vp schedule validate.\n")
+
+
+# -- the offset functions' form ----------------------------------------------------------------
+def basis(u) -> np.ndarray:
+    u = np.asarray(u, dtype=float)
+    return np.c_[u, u * np.abs(u), u ** 3]
+
+
+def fit_function(drops: Sequence[float], values: Sequence[float],
+                 weights: Optional[Sequence[float]] = None) -> Tuple[float, float, float]:
+    """Least-squares a1, a2, a3 of a1 u + a2 u|u| + a3 u^3 (u = drop / 0.4 m) through
+    (drop, value) points."""
+    u = np.asarray(drops, dtype=float) / OFFSET_DROP_SCALE
+    w = np.ones(len(u)) if weights is None else np.asarray(weights, dtype=float)
+    a, *_ = np.linalg.lstsq(basis(u) * w[:, None], np.asarray(values) * w, rcond=None)
+    return tuple(float(x) for x in a)
+
+
+def fit_table(drops: Sequence[float], table: np.ndarray, names: Sequence[str],
+              weights: Optional[Sequence[float]] = None
+              ) -> Tuple[Dict[str, Tuple[float, float, float]], Dict[str, float]]:
+    """The functions through a solved table (rows: drops, columns: `names`) and the largest
+    |fit - solution| of each over the table."""
+    u = np.asarray(drops, dtype=float) / OFFSET_DROP_SCALE
+    coef, err = {}, {}
+    for k, name in enumerate(names):
+        coef[name] = fit_function(drops, table[:, k], weights)
+        err[name] = float(np.abs(basis(u) @ np.array(coef[name]) - table[:, k]).max())
+    return coef, err
+
+
+# -- 1. the slope laws: damping and touch-down angle from the downhill gaits (downhill4) -------
+def downhill_change(vp: str, speed: float, field: str,
+                    lib: Optional[dict] = None) -> List[Tuple[float, float]]:
+    """(drop per step, field_downhill - field_level) of the library's periodic downhill gaits
+    (field: "c", the leg damping, or "theta_td")."""
+    lib = load_library() if lib is None else lib
+    level = lib[gait_key(vp, speed)][field]
+    return sorted((-r["drop"], r[field] - level) for r in lib.values()
+                  if isinstance(r, dict) and r.get("vp_type") == vp and r.get("speed") == speed
+                  and r.get("drop", 0.0) < 0.0 and field in r)
+
+
+def downhill_damping(vp: str, speed: float, lib: Optional[dict] = None) -> List[Tuple[float, float]]:
+    """(drop per step, c_downhill - c_level) of the library's periodic downhill gaits."""
+    return downhill_change(vp, speed, "c", lib)
+
+
+def _slope_law(vp: str, speed: float, field: str, lib: Optional[dict]) -> Tuple[float, float, float]:
+    pts = downhill_change(vp, speed, field, lib)
+    if not pts:
+        return (0.0, 0.0, 0.0)
+    return fit_function([p[0] for p in pts], [p[1] for p in pts])
+
+
+def damping_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
+    """leg_damping_offset's coefficients through the downhill gaits' damping."""
+    return _slope_law(vp, speed, "c", lib)
+
+
+def theta_td_slope_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tuple[float, float, float]:
+    """theta_td_slope_offset's coefficients through the downhill gaits' touch-down angles
+    (the angle a periodic downhill gait has; eq. 3's integrator would reach it only slowly)."""
+    return _slope_law(vp, speed, "theta_td", lib)
+
+
+# the slope modes: 'consecutive' (damping and touch-down angle of the downhill gaits on the
+# consecutive-change slope estimate: a single drop gets neither), 'mean' (the damping on the
+# mean of the perceived changes: a single drop gets it for slope_window steps), 'off' (the
+# level damping, no slope law), 'step' (no slope law; the damping an offset of the drop step)
+SLOPES = ("consecutive", "mean", "off", "step")
+
+
+def estimator(slope: str) -> str:
+    """The controller's slope_estimate for a design's slope mode."""
+    if slope not in SLOPES:
+        raise ValueError(f"slope {slope!r} is not one of {', '.join(SLOPES)}")
+    return "consecutive" if slope == "consecutive" else "mean"
+
+
+def slope_laws(vp: str, speed: float, slope: str, lib: Optional[dict] = None) -> Dict[str, tuple]:
+    """The functions a slope mode fixes before the drop-step design."""
+    fc = damping_law(vp, speed, lib) if slope in ("consecutive", "mean") else (0.0, 0.0, 0.0)
+    ftd = theta_td_slope_law(vp, speed, lib) if slope == "consecutive" else (0.0, 0.0, 0.0)
+    return {"leg_damping_offset": fc, "theta_td_slope_offset": ftd}
+
+
+# -- 2a. drop-step offsets, deadbeat on the next apex (VP_A) -----------------------------------------
+DEADBEAT_UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset", "leg_damping_offset")
+X_SCALE = np.array([0.05, 0.05, 0.05, 1000.0])        # one solver unit of each unknown
 # the residual: apex i+1 back on the gait, each term 1 at a tolerance-sized error
 TOL_HEIGHT, TOL_SPEED, TOL_PITCH, TOL_RATE = 0.01, 0.01, math.radians(1.0), 0.1
-SEED = 1
-# the deadbeat tables of the last design (its provenance's data; the schedule file keeps a
-# summary and points here)
-DESIGN_FILE = Path(__file__).resolve().parents[2] / "results" / "schedule" / "vp_a_design.json"
-# the training draw is run with the first drop perceived exactly and off by these [m]
-# (perceived minus true height): an offset a little off, as the fit's residual, another
-# apex's tick phase or the interpolation between speeds make it, must still recover
-ERRORS = (0.0, -0.02, 0.02)
-DISTRIBUTION = Distribution(counts=(("single", 12), ("double", 4), ("downhill", 0)))
 
 
-@dataclasses.dataclass(frozen=True)
-class Design:
-    """One speed's design: the gains, the deadbeat table and its fit."""
-    gains: ControllerParams             # law gains (targets on the gait)
-    heights: Tuple[float, ...]
-    table: np.ndarray                   # [len(heights), 4] offset values, UNKNOWNS order
-    coefficients: Dict[str, Tuple[float, float, float]]
-    fit_error: Dict[str, float]         # largest |fit - table| over the grid
-    solve_residual: float               # largest residual norm of a solved height
-    wall_s: float
-
-
-def _base(cp: ControllerParams, gait: dict) -> ControllerParams:
-    from .cases import on_gait
+def _zero_offsets(cp: ControllerParams, gait: dict, window: int) -> ControllerParams:
     zero = (0.0, 0.0, 0.0)
     return on_gait(dataclasses.replace(cp, vp_type=gait["vp_type"], r_vp_offset=zero,
                                        theta_vp_offset=zero, theta_td_offset=zero,
-                                       leg_damping_offset=zero, slope_window=SLOPE_WINDOW),
-                   gait)
+                                       leg_damping_offset=zero, slope_window=window), gait)
 
 
 def drop_step(base: ControllerParams, gait: dict, h: float, values: Sequence[float],
               n_steps: int = 3):
     """The run from the gait's apex with a drop of h at apex 1 whose step gets the offset
-    `values` (UNKNOWNS order): proportional functions through their value at h."""
-    from ..core.engine import Engine, Scenario
-    from ..core.terrain import Terrain
+    `values` (DEADBEAT_UNKNOWNS order): proportional functions through their value at h."""
     u = h / OFFSET_DROP_SCALE
-    cp = dataclasses.replace(base, **{k: (float(x) / u, 0.0, 0.0) for k, x in zip(UNKNOWNS, values)})
+    cp = dataclasses.replace(base, **{k: (float(x) / u, 0.0, 0.0)
+                                      for k, x in zip(DEADBEAT_UNKNOWNS, values)})
     sc = Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
                   terrain=Terrain(kind="sequence", heights=(0.0, -h)),
                   initial=ApexState(**gait["initial"]), controller=cp, n_steps=n_steps)
     return Engine(sc).run()
 
 
-def residual(values, base, gait, h, height) -> np.ndarray:
+def deadbeat_residual(values, base, gait, h, height) -> np.ndarray:
     """Apex 2 (after the drop step) minus the gait's apex, in tolerances; a fall or an
     invalid step is a large residual the solver steps back from."""
     rs = drop_step(base, gait, h, np.asarray(values) * X_SCALE)
@@ -109,61 +207,259 @@ def residual(values, base, gait, h, height) -> np.ndarray:
                      (r.apex_theta_dot - a["theta_dot"]) / TOL_RATE])
 
 
-def deadbeat_table(base: ControllerParams, gait: dict, heights=HEIGHTS) -> Tuple[np.ndarray, float]:
+def deadbeat_table(base: ControllerParams, gait: dict, heights: Sequence[float]
+                   ) -> Tuple[np.ndarray, List[float]]:
     """The offsets that put apex i+1 back on the gait, per height (continuation from the
-    smaller drop); the largest residual norm."""
+    smaller drop); each height's residual norm."""
     from scipy.optimize import least_squares
     height = drop_step(base, gait, 0.1, np.zeros(4), n_steps=1)[0].apex_height
-    x, out, worst = np.zeros(4), [], 0.0
+    x, out, res = np.zeros(4), [], []
     for h in heights:
-        sol = least_squares(residual, x, args=(base, gait, h, height), diff_step=1e-4,
+        sol = least_squares(deadbeat_residual, x, args=(base, gait, h, height), diff_step=1e-4,
                             xtol=1e-12, ftol=1e-12)
         x = sol.x
-        worst = max(worst, float(np.linalg.norm(sol.fun)))
+        res.append(float(np.linalg.norm(sol.fun)))
         out.append(x * X_SCALE)
-    return np.array(out), worst
+    return np.array(out), res
 
 
-def fit(heights, table) -> Tuple[Dict[str, tuple], Dict[str, float]]:
-    """Least-squares coefficients of a1 u + a2 u|u| + a3 u^3 for each offset (VP_B's
-    design_vp_b.fit_function) and the largest |fit - table| of each."""
-    from .design_vp_b import basis, fit_function
-    u = np.asarray(heights) / OFFSET_DROP_SCALE
-    coef, err = {}, {}
-    for k, name in enumerate(UNKNOWNS):
-        coef[name] = fit_function(heights, table[:, k])
-        err[name] = float(np.abs(basis(u) @ np.array(coef[name]) - table[:, k]).max())
-    return coef, err
+# -- 2b. drop-step offsets settling the apexes after the drop, slope laws on (VP_B) ---------------
+SETTLE_UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset")
+SOLVE_STEPS = 14              # apexes run after the drop's (the residual's window)
+FD_STEP = (2e-4, 2e-4, 2e-4)  # finite-difference steps of the three offsets [rad, m, rad]
+FIELDS = ["apex_x_dot", "mean_theta_step", "apex_height", "valid"]
+MISSING = 30.0                # residual of a step the run did not reach (it fell)
 
 
-def design(cp: ControllerParams, gait: dict, heights=HEIGHTS) -> Design:
+def _controller(gs: GainSet, vp: str, gait: dict, window: int,
+                estimate: str = "consecutive") -> ControllerParams:
+    return on_gait(ControllerParams(vp_type=vp, **gs.gains, **gs.functions, slope_window=window,
+                                    slope_estimate=estimate), gait)
+
+
+def _with_values(gs: GainSet, drop: float, values: Sequence[float]) -> GainSet:
+    """gs with the step offsets set so that they are `values` at this drop (a1 only)."""
+    u = drop / OFFSET_DROP_SCALE
+    f = dict(gs.functions)
+    for name, v in zip(SETTLE_UNKNOWNS, values):
+        f[name] = (float(v) / u, 0.0, 0.0)
+    return dataclasses.replace(gs, functions=f)
+
+
+def _scenario(gs: GainSet, vp: str, gait: dict, heights: Sequence[float], n_steps: int,
+              window: int, estimate: str = "consecutive") -> Scenario:
+    return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
+                    terrain=Terrain(kind="sequence", heights=tuple(heights)),
+                    initial=ApexState(**gait["initial"]),
+                    controller=_controller(gs, vp, gait, window, estimate), n_steps=n_steps)
+
+
+def residuals(batch, b: int, n_steps: int, speed: float, theta: float) -> np.ndarray:
+    """Speed and mean-pitch errors (1 = the recovery bound) of apexes 2 .. n_steps of run b;
+    a step the run did not complete counts MISSING in both."""
+    n = int(batch.n_rows[b])
+    xd = batch.column("apex_x_dot")[b, :n]
+    th = batch.column("mean_theta_step")[b, :n]
+    ok = batch.column("valid")[b, :n] > 0.5
+    out = np.full((n_steps - 1, 2), MISSING)
+    for i in range(1, n_steps):
+        if i < n and ok[i]:
+            out[i - 1] = ((xd[i] - speed) / (SPEED_TOL * speed), (th[i] - theta) / PITCH_TOL)
+    return out.ravel()
+
+
+def solve_drop(gs: GainSet, vp: str, gait: dict, drop: float, x0: Sequence[float],
+               window: int, n_steps: int = SOLVE_STEPS, iterations: int = 12,
+               estimate: str = "consecutive") -> Tuple[np.ndarray, float, int]:
+    """The three offset values at `drop` (theta'_td [rad], r'_vp [m], theta'_vp [rad]) that
+    minimise the speed and pitch errors of the apexes after the drop: Levenberg-Marquardt with
+    a forward-difference Jacobian, each iteration's 4 runs one batch. Returns the values, the
+    residual's RMS and the runs used."""
+    heights = (0.0, -drop)
+    speed, theta = gait["speed"], gait["mean_theta_step"]
+    h = np.asarray(FD_STEP)
+
+    def runs(points):
+        scs = [_scenario(_with_values(gs, drop, p), vp, gait, heights, n_steps, window, estimate)
+               for p in points]
+        out = simulate(scs, fields=FIELDS)
+        return [residuals(out, b, n_steps, speed, theta) for b in range(len(points))]
+    x = np.asarray(x0, dtype=float)
+    lam, used = 1e-2, 0
+    r = runs([x])[0]
+    used += 1
+    cost = float(r @ r)
+    for _ in range(iterations):
+        pts = [x + h[j] * np.eye(3)[j] for j in range(3)]
+        rs = runs(pts)
+        used += 3
+        Jm = np.stack([(rj - r) / h[j] for j, rj in enumerate(rs)], axis=1)
+        # scale-free steps: columns normalised, the step trust-region damped (LM)
+        g = Jm.T @ r
+        A = Jm.T @ Jm
+        improved = False
+        for _try in range(4):
+            step = -np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-12), g)
+            cand = [x + step, x + 0.5 * step]
+            rc = runs(cand)
+            used += 2
+            cc = [float(v @ v) for v in rc]
+            k = int(np.argmin(cc))
+            if cc[k] < cost:
+                x, r, cost = cand[k], rc[k], cc[k]
+                lam = max(lam / 3.0, 1e-6)
+                improved = True
+                break
+            lam *= 10.0
+        if not improved or float(np.linalg.norm(step)) < 1e-7:
+            break
+    return x, math.sqrt(cost / len(r)), used
+
+
+def solve_grid(gs: GainSet, vp: str, gait: dict, window: int, drops: Sequence[float],
+               log=None, starts=None, estimate: str = "consecutive") -> List[dict]:
+    """solve_drop over the drops by continuation: each drop starts from the best (on its
+    residual) of the previous drop's solution, no offsets, and `starts(drop)` (e.g. the
+    offsets a case file tuned, at this drop)."""
+    x = np.zeros(3)
+    rows = []
+    speed, theta = gait["speed"], gait["mean_theta_step"]
+    for d in drops:
+        t0 = time.time()
+        pts = [x, np.zeros(3)] + ([np.asarray(starts(d), dtype=float)] if starts else [])
+        scs = [_scenario(_with_values(gs, d, p), vp, gait, (0.0, -d), SOLVE_STEPS, window,
+                         estimate) for p in pts]
+        ev = simulate(scs, fields=FIELDS)
+        cost = [float(np.sum(residuals(ev, b, SOLVE_STEPS, speed, theta) ** 2))
+                for b in range(len(pts))]
+        x, rms, used = solve_drop(gs, vp, gait, d, pts[int(np.argmin(cost))], window,
+                                  estimate=estimate)
+        used += len(pts)
+        rows.append({"drop": d, "values": [float(v) for v in x], "rms": rms, "runs": used,
+                     "wall_s": time.time() - t0})
+        if log:
+            log(f"  {100 * d:4.1f} cm: theta_td' {x[0]:+.4f} rad, r_vp' {x[1]:+.4f} m, "
+                f"theta_vp' {x[2]:+.4f} rad; rms error {rms:.2f} ({used} runs, "
+                f"{time.time() - t0:.1f} s)")
+    return rows
+
+
+# -- the recipes ----------------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Recipe:
+    """How one VP type's section is designed (module docstring)."""
+    offsets: str                      # 'deadbeat' | 'settle'
+    slope: str                        # the default slope mode (SLOPES)
+    slopes: Tuple[str, ...]           # the slope modes it takes
+    window: int                       # slope_window of the damping law
+    drops: Tuple[float, ...]          # the design grid of drop heights [m]
+    distribution: Distribution        # the training draw
+    errors: Tuple[float, ...]         # the training draw's first drop perceived off by [m]
+    between: str                      # offsets_between: 'interpolate' | 'design'
+    generations: int                  # CMA-ES generations over the law gains (0: none)
+    popsize: int
+
+    @property
+    def unknowns(self) -> Tuple[str, ...]:
+        return DEADBEAT_UNKNOWNS if self.offsets == "deadbeat" else SETTLE_UNKNOWNS
+
+
+RECIPES = {
+    # the fit covers the 45 cm reported alone; the training draw misperceives the first
+    # drop by +-2 cm (an offset a little off, as the fit's residual, another apex's tick
+    # phase or the interpolation between speeds make it, must still recover); no downhill
+    "vp_a": Recipe("deadbeat", "step", ("step",), 1, tuple(round(0.025 * k, 4) for k in range(1, 20)),
+                   Distribution(counts=(("single", 12), ("double", 4), ("downhill", 0))),
+                   (0.0, -0.02, 0.02), "design", 12, 8),
+    "vp_b": Recipe("settle", "consecutive", ("consecutive", "mean", "off"), 5,
+                   tuple(round(0.025 * k, 3) for k in range(1, 19)), Distribution(),
+                   (0.0,), "interpolate", 0, 8),
+}
+
+
+def recipe(vp: str, slope: Optional[str] = None) -> Tuple[Recipe, str]:
+    """vp's recipe and the slope mode (default the recipe's); a clear error for a mode the
+    VP type does not take."""
+    if vp not in RECIPES:
+        raise ValueError(f"no design recipe for {vp!r} (one of {', '.join(RECIPES)})")
+    r = RECIPES[vp]
+    slope = r.slope if slope is None else slope
+    if slope not in r.slopes:
+        raise ValueError(f"{vp}'s design takes --slope {' or '.join(r.slopes)}, not {slope!r}")
+    return r, slope
+
+
+@dataclasses.dataclass(frozen=True)
+class Design:
+    """One gain set's designed offsets: the set, its solved table and the fit."""
+    gain_set: GainSet
+    unknowns: Tuple[str, ...]           # the table's columns
+    heights: Tuple[float, ...]
+    table: np.ndarray                   # [len(heights), len(unknowns)]
+    residual: Tuple[float, ...]         # per height: deadbeat norm / settle RMS
+    fit_error: Dict[str, float]         # largest |fit - table| over the grid
+    wall_s: float
+
+    @property
+    def solve_residual(self) -> float:
+        return max(self.residual)
+
+    @property
+    def coefficients(self) -> Dict[str, Tuple[float, float, float]]:
+        return {k: self.gain_set.functions[k] for k in self.unknowns}
+
+    def record(self) -> dict:
+        """The solved table as data (full precision: the fit is recomputed from it)."""
+        return {"heights": list(self.heights),
+                **{k: [float(v) for v in self.table[:, j]] for j, k in enumerate(self.unknowns)},
+                "residual": [float(v) for v in self.residual],
+                "largest_residual": self.solve_residual}
+
+
+def design_offsets(vp: str, gs: GainSet, gait: dict, slope: Optional[str] = None,
+                   lib: Optional[dict] = None, drops: Optional[Sequence[float]] = None,
+                   log=None) -> Design:
+    """gs's law gains with the recipe's slope laws and drop-step offsets designed on `gait`
+    (gs's own offsets are a start of the settle solves)."""
     t0 = time.time()
-    base = _base(cp, gait)
-    table, worst = deadbeat_table(base, gait, heights)
-    coef, err = fit(heights, table)
-    return Design(base, tuple(heights), table, coef, err, worst, time.time() - t0)
+    rc, slope = recipe(vp, slope)
+    drops = rc.drops if drops is None else tuple(drops)
+    zero = {n: (0.0, 0.0, 0.0) for n in FUNCTIONS}
+    if rc.offsets == "deadbeat":
+        cp = ControllerParams(vp_type=vp, **gs.gains)
+        table, res = deadbeat_table(_zero_offsets(cp, gait, rc.window), gait, drops)
+        weights = None
+    else:
+        base = dataclasses.replace(gs, functions={**zero, **slope_laws(vp, gait["speed"], slope, lib)})
+        own = {n: gs.functions[n] for n in SETTLE_UNKNOWNS}
+        rows = solve_grid(base, vp, gait, rc.window, drops, log=log,
+                          starts=lambda d: [offset_value(own[n], -d) for n in SETTLE_UNKNOWNS],
+                          estimate=estimator(slope))
+        table = np.array([r["values"] for r in rows])
+        res = [r["rms"] for r in rows]
+        # a solve that could not bring the gait back counts less
+        weights = [1.0 / (1.0 + r) for r in res]
+        zero = base.functions
+    coef, err = fit_table(drops, table, rc.unknowns, weights)
+    out = GainSet(float(gs.speed), {k: float(gs.gains[k]) for k in LAW_GAINS}, {**zero, **coef})
+    return Design(out, rc.unknowns, drops, table, tuple(res), err, time.time() - t0)
 
 
-def gain_set(d: Design, speed: float) -> GainSet:
-    return GainSet(float(speed), {k: float(getattr(d.gains, k)) for k in LAW_GAINS},
-                   {**{k: (0.0, 0.0, 0.0) for k in FUNCTIONS}, **d.coefficients})
-
-
+# -- scoring on the training draw ---------------------------------------------------------------------
 def _misperceiving(steps, shifts, b, sc, obs):
     from .robustness import MisperceivingController
     return MisperceivingController(sc.controller, sc.model.d_hip, obs, sc.model.c,
                                    steps[b], shifts[b])
 
 
-def evaluate(gs: GainSet, vp: str, gait: dict, samples, errors=ERRORS,
-             hold: int = TRAIN_HOLD) -> dict:
+def evaluate(gs: GainSet, vp: str, gait: dict, samples, window: int, estimate: str,
+             errors: Sequence[float] = (0.0,), hold: int = TRAIN_HOLD) -> dict:
     """A gain set on every training terrain, its first drop perceived off by each error
-    (core.batch.simulate, in this process): the mean cost, recovered and fallen counts."""
-    from functools import partial
-    from ..core.batch import simulate
+    (core.batch.simulate, in this process): the mean cost, recovered and fallen counts
+    (by error and by terrain kind)."""
     from .distribution import score_run, stop_rule
     from .schedule_tune import scenarios_for
-    scs = scenarios_for([gs], vp, gait, samples, SLOPE_WINDOW, hold)
+    scs = scenarios_for([gs], vp, gait, samples, window, hold, estimate)
     runs = [(e, smp, sc) for e in errors for smp, sc in zip(samples, scs)]
     out = simulate([sc for _, _, sc in runs], fields=["apex_x_dot", "mean_theta_step", "valid"],
                    stop=stop_rule(samples, gait["speed"], gait["mean_theta_step"]),
@@ -174,27 +470,153 @@ def evaluate(gs: GainSet, vp: str, gait: dict, samples, errors=ERRORS,
         rows = out.rows[b, :out.n_rows[b]]
         scores.append(score_run(smp, hold, gait["speed"], gait["mean_theta_step"], rows[:, 0],
                                 rows[:, 1], rows[:, 2] > 0.5, out.summaries[b].status))
-    by = {float(e): sum(s.recovered for (ee, _, _), s in zip(runs, scores) if ee == e)
-          for e in errors}
+    by_error = {float(e): sum(s.recovered for (ee, _, _), s in zip(runs, scores) if ee == e)
+                for e in errors}
+    kinds: Dict[str, List[int]] = {}
+    for (_, smp, _), s in zip(runs, scores):
+        k = kinds.setdefault(smp.kind, [0, 0, 0])
+        k[0] += int(s.recovered)
+        k[1] += int(s.fell)
+        k[2] += 1
     return {"cost": float(np.mean([s.cost for s in scores])),
             "recovered": sum(s.recovered for s in scores), "fell": sum(s.fell for s in scores),
-            "n": len(scores), "recovered_by_error": by}
+            "n": len(scores), "recovered_by_error": by_error, "kinds": kinds}
 
 
+# -- the law gains --------------------------------------------------------------------------------------
+def candidates(vp: str, speed: float, cases_dir=None, downhill: bool = False
+               ) -> Dict[str, Dict[str, dict]]:
+    """The apex laws' gains to design from: each shipped step-down case file's at this speed,
+    with its own offsets (a start of the settle solves), and with `downhill` the downhill
+    case files' (no offsets)."""
+    from ..config import load_scenario
+    from .tuner import CASES_DIR
+    out = {}
+    kinds = ("sd", "dh") if downhill else ("sd",)
+    files = [p for k in kinds
+             for p in sorted(Path(cases_dir or CASES_DIR).glob(f"{k}_{vp}_{speed:.0f}ms_*cm.yaml"))]
+    for p in files:
+        sc = load_scenario(p)
+        out[p.stem] = {"laws": {k: float(getattr(sc.controller, k)) for k in LAW_GAINS},
+                       "functions": {**{n: (0.0, 0.0, 0.0) for n in FUNCTIONS},
+                                     **{n: tuple(getattr(sc.controller, n)) for n in SETTLE_UNKNOWNS}}}
+    return out
+
+
+def member_cost(u, vp: str, slope: str, gait: dict, samples, start: GainSet):
+    """One CMA-ES member: its law gains (search units), its own designed offsets, its
+    training score (cost, recovered, fell, error)."""
+    from .tuner import SCALE
+    gains = dict(start.gains, **{k: float(x) * SCALE[k] for k, x in zip(LAW_GAINS, u)})
+    gains["k_r"] = abs(gains["k_r"])                                   # eq. 4a: k_r >= 0
+    rc, slope = recipe(vp, slope)
+    try:
+        d = design_offsets(vp, dataclasses.replace(start, gains=gains), gait, slope)
+    except Exception as e:                                             # a gain set with no design
+        return (2e4, 0, 0, f"{type(e).__name__}: {e}")
+    r = evaluate(d.gain_set, vp, gait, samples, rc.window, estimator(slope), rc.errors)
+    return (r["cost"], r["recovered"], r["fell"], "")
+
+
+def tune_gains(vp: str, slope: str, start: GainSet, gait: dict, samples, seed: int,
+               generations: int, popsize: int, checkpoint: Optional[Path], workers: int = 2,
+               log=print) -> Tuple[GainSet, float, list, int]:
+    """CMA-ES over eq. 3's five gains, k_r and k_theta_vp (each member with its own designed
+    offsets) on the training draw with the recipe's misperceived drops; JSON checkpoints
+    (resume). Returns the best law gains (start's functions), its cost, history, generations."""
+    from .parallel import Workers, run_tasks
+    from .tuner import SCALE, cma_search
+    rc, slope = recipe(vp, slope)
+    header = {"search": f"schedule_design {vp} {start.speed:g}", "names": list(LAW_GAINS),
+              "samples": [s.label() for s in samples], "errors": list(rc.errors)}
+    x0 = np.array([start.gains[k] / SCALE[k] for k in LAW_GAINS])
+    with Workers(workers) as pool:
+        def costs(pop):
+            return [r[0] for r in run_tasks(member_cost, [(u, vp, slope, gait, samples, start)
+                                                          for u in pop], pool=pool)]
+        best, history, gens = cma_search(costs, x0, seed, popsize, generations, header,
+                                         checkpoint, log=log, label=f"{vp} {start.speed:g} m/s")
+    gains = {k: float(x) * SCALE[k] for k, x in zip(LAW_GAINS, best[1])}
+    gains["k_r"] = abs(gains["k_r"])
+    return dataclasses.replace(start, gains=gains), best[0], history, gens
+
+
+# -- one speed --------------------------------------------------------------------------------------------
+def design_speed(vp: str, speed: float, samples, slope: Optional[str] = None,
+                 lib: Optional[dict] = None, generations: Optional[int] = None,
+                 popsize: Optional[int] = None, seed: int = SEED, workers: int = 2,
+                 runs_dir: Optional[Path] = None, log=print) -> dict:
+    """Every candidate's laws with designed offsets, scored on the training draw `samples`;
+    the best one, then (generations > 0) its law gains tuned by CMA-ES. Returns the chosen
+    set (`set`), its record and the candidates'."""
+    rc, slope = recipe(vp, slope)
+    generations = rc.generations if generations is None else generations
+    popsize = rc.popsize if popsize is None else popsize
+    lib = load_library() if lib is None else lib
+    gait = lib[gait_key(vp, speed)]
+    window, estimate = rc.window, estimator(slope)
+    t0 = time.time()
+    rows = []
+    for name, c in candidates(vp, speed, downhill=slope == "consecutive").items():
+        d = design_offsets(vp, GainSet(float(speed), dict(c["laws"]), c["functions"]), gait,
+                           slope, lib)
+        ev = evaluate(d.gain_set, vp, gait, samples, window, estimate, rc.errors)
+        rows.append((ev["cost"], name, d, ev))
+        log(f"{vp} {speed:g} m/s, laws of {name}: training {ev['recovered']}/{ev['n']} "
+            f"recovered, {ev['fell']} fell ({', '.join(f'{k} {v[0]}/{v[2]}' for k, v in ev['kinds'].items())}"
+            f"{', by error ' + str(ev['recovered_by_error']) if len(rc.errors) > 1 else ''}), "
+            f"cost {ev['cost']:.2f}; design residual at the drops "
+            f"{' '.join(f'{r:.1g}' for r in d.residual)}; fit error "
+            f"{', '.join(f'{k} {v:.3g}' for k, v in d.fit_error.items())} "
+            f"({d.wall_s:.1f} s design, {time.time() - t0:.0f} s)")
+    cost, name, d, ev = min(rows, key=lambda t: t[0])
+    tuned = None
+    if generations > 0:
+        from .schedule_tune import _search_seed
+        runs = Path(runs_dir or RUNS_DIR)
+        runs.mkdir(parents=True, exist_ok=True)
+        start_cost = cost
+        gs, tcost, history, gens = tune_gains(vp, slope, d.gain_set, gait, samples,
+                                              _search_seed(seed, vp, speed), generations,
+                                              popsize, runs / f"cma_{vp}_{speed:g}.json",
+                                              workers, log)
+        if tcost < cost:
+            d = design_offsets(vp, gs, gait, slope, lib)
+            ev = evaluate(d.gain_set, vp, gait, samples, window, estimate, rc.errors)
+            cost, name = ev["cost"], f"{name}, tuned"
+        tuned = {"generations": gens, "popsize": popsize, "history": history,
+                 "start_cost": start_cost}
+        log(f"{vp} {speed:g} m/s: tuned, training {ev['recovered']}/{ev['n']} recovered, "
+            f"{ev['fell']} fell, cost {ev['cost']:.2f} ({time.time() - t0:.0f} s)")
+    return {"vp": vp, "speed": float(speed), "set": d.gain_set.as_dict(), "laws_from": name,
+            "cost": cost, "recovered": ev["recovered"], "fell": ev["fell"], "n": ev["n"],
+            "kinds": ev["kinds"], "recovered_by_error": {str(k): v for k, v in ev["recovered_by_error"].items()},
+            "table": d.record(), "fit_error": d.fit_error, "tuned": tuned,
+            "candidates": {n: {"cost": c, "recovered": e["recovered"], "fell": e["fell"],
+                               "n": e["n"]} for c, n, _, e in rows},
+            "wall_s": time.time() - t0}
+
+
+def _set_of(doc: dict) -> GainSet:
+    return GainSet(float(doc["speed"]), {k: float(doc[k]) for k in LAW_GAINS},
+                   {f: tuple(float(v) for v in doc.get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS})
+
+
+# -- between the tabulated speeds ---------------------------------------------------------------------
 _BETWEEN: Dict[tuple, Dict[str, tuple]] = {}
 
 
-def offsets_at(vp: str, g: GainSet) -> GainSet:
+def offsets_at(vp: str, g: GainSet, slope: Optional[str] = None) -> GainSet:
     """The gain set `g` (law gains interpolated to a speed between two tabulated ones) with
     its offsets designed on the gait at that speed (schedule.gait_at: the library's or
     solved) instead of interpolated; kept per process. If the design does not solve (a
-    residual above 1e-3 tolerances), the interpolated offsets stay, with a warning."""
+    deadbeat residual above 1e-3 tolerances), the interpolated offsets stay, with a warning."""
     import warnings
     from .schedule import gait_at
-    key = (vp, round(g.speed, 9), tuple(sorted(g.gains.items())))
+    key = (vp, slope, round(g.speed, 9), tuple(sorted(g.gains.items())))
     if key not in _BETWEEN:
-        d = design(ControllerParams(vp_type=vp, **g.gains), gait_at(vp, g.speed))
-        if d.solve_residual > 1e-3:
+        d = design_offsets(vp, g, gait_at(vp, g.speed), slope)
+        if RECIPES[vp].offsets == "deadbeat" and d.solve_residual > 1e-3:
             warnings.warn(f"schedule: the {vp} offsets at {g.speed:g} m/s did not solve "
                           f"(residual {d.solve_residual:.1e}); interpolated offsets used")
             _BETWEEN[key] = {}
@@ -203,203 +625,142 @@ def offsets_at(vp: str, g: GainSet) -> GainSet:
     return GainSet(g.speed, g.gains, dict(g.functions, **_BETWEEN[key]))
 
 
-def candidates(vp: str, speed: float, cases_dir=None) -> List[Tuple[str, ControllerParams]]:
-    """The law gains of the shipped step-down case files at (vp, speed) (design_vp_b's
-    candidates, their offsets left out: each gets its own deadbeat ones)."""
-    from .design_vp_b import candidates as case_gains
-    return [(name, ControllerParams(vp_type=vp, **c["laws"]))
-            for name, c in case_gains(vp, speed, cases_dir).items()]
+# -- the schedule section --------------------------------------------------------------------------
+def _inputs(vp: str, rc: Recipe, slope: str, seed: int, generations: int, popsize: int) -> dict:
+    """What a finished speed was designed from (a cached speed is read back only if these match)."""
+    return {"vp": vp, "slope": slope, "seed": seed, "recipe": json.loads(json.dumps(
+        dataclasses.asdict(rc))), "generations": generations, "popsize": popsize}
 
 
-def design_speed(vp: str, speed: float, seed: int = SEED, dist: Distribution = DISTRIBUTION,
-                 generations: int = 0, popsize: int = 8, workers: int = 2,
-                 runs_dir=None, log=print) -> Tuple[GainSet, dict]:
-    """Every case file's gains with their own deadbeat offsets, scored on the training
-    draw (the tuner's hold); the best one, then (generations > 0) its law gains tuned by
-    CMA-ES, each member with its own deadbeat offsets."""
-    from .schedule_tune import RUNS_DIR
-    runs_dir = RUNS_DIR if runs_dir is None else runs_dir
-    from .library import gait_key, load_library
-    gait = load_library()[gait_key(vp, speed)]
-    t0 = time.time()
-    samples = dist.sample(seed, vp, f"train {speed:g}")
-    rows = []
-    for name, cp in candidates(vp, speed):
-        d = design(cp, gait)
-        gs = gain_set(d, speed)
-        r = evaluate(gs, vp, gait, samples)
-        rows.append((r["cost"], name, gs, d, r))
-        log(f"{vp} {speed:g} m/s, gains of {name}: deadbeat residual {d.solve_residual:.1e}, "
-            f"fit error td {d.fit_error['theta_td_offset']:.4f} rad, r {d.fit_error['r_vp_offset']:.4f} m, "
-            f"vp {d.fit_error['theta_vp_offset']:.4f} rad, c {d.fit_error['leg_damping_offset']:.0f}; "
-            f"training {r['recovered']}/{r['n']} recovered (by error {r['recovered_by_error']}), {r['fell']} fell, cost {r['cost']:.2f} "
-            f"({d.wall_s:.1f} s design, {time.time() - t0:.0f} s)")
-    cost, name, gs, d, r = min(rows, key=lambda t: t[0])
-    tuned = None
-    if generations > 0:
-        from .schedule_tune import _search_seed
-        runs = Path(runs_dir)
-        runs.mkdir(parents=True, exist_ok=True)
-        cp, tcost, history, gens = tune_gains(vp, speed, d.gains, gait, samples,
-                                              _search_seed(seed, vp, speed), generations, popsize,
-                                              runs / f"design_{vp}_{speed:g}.json", workers, log)
-        if tcost < cost:
-            d = design(cp, gait)
-            gs = gain_set(d, speed)
-            r = evaluate(gs, vp, gait, samples)
-            cost, name = r["cost"], f"{name}, tuned"
-        tuned = {"generations": gens, "popsize": popsize, "history": history,
-                 "start_cost": min(t[0] for t in rows)}
-        log(f"{vp} {speed:g} m/s: tuned, training {r['recovered']}/{r['n']} recovered, "
-            f"{r['fell']} fell, cost {r['cost']:.2f} ({time.time() - t0:.0f} s)")
-    info = {"vp": vp, "speed": speed, "gains_of": name, "cost": cost, "recovered": r["recovered"],
-            "fell": r["fell"], "n": r["n"], "errors": list(ERRORS),
-            "candidates": {n: {"cost": c, "recovered": rr["recovered"]} for c, n, _, _, rr in rows},
-            "deadbeat": {"heights": list(d.heights),
-                         **{k: [float(f"{v:.6g}") for v in d.table[:, j]]
-                            for j, k in enumerate(UNKNOWNS)},
-                         "largest_residual": d.solve_residual},
-            "fit_error": d.fit_error, "tuned": tuned, "wall_s": time.time() - t0}
-    return gs, info
+def design_schedule(vp: str, speeds=(2.0, 3.0, 4.0, 5.0), seed: int = SEED,
+                    slope: Optional[str] = None, out=None, runs_dir=None,
+                    design_file=None, generations: Optional[int] = None,
+                    popsize: Optional[int] = None, workers: int = 2, progress=print) -> Schedule:
+    """Design vp's section of the schedule file (`out`, default the shipped one): per speed
+    design_speed on the training draw (seed, label 'train <speed>': the draw schedule_tune
+    trains on). The file's other VP section is kept whole. Finished speeds are kept as JSON
+    (runs_dir/<vp>/<slope>/<speed>.json, data only) and read back if their inputs match, so a
+    killed run resumes there. The solved tables go to design_file (default
+    results/schedule/<vp>_design.json), the provenance to tuning.<vp>."""
+    rc, slope = recipe(vp, slope)
+    generations = rc.generations if generations is None else generations
+    popsize = rc.popsize if popsize is None else popsize
+    out = Path(out or SCHEDULE_FILE)
+    runs = Path(runs_dir or RUNS_DIR) / vp / slope
+    runs.mkdir(parents=True, exist_ok=True)
+    inputs = _inputs(vp, rc, slope, seed, generations, popsize)
+    lib = load_library()
+    results = []
+    for v in speeds:
+        done = runs / f"{v:g}.json"
+        r = json.loads(done.read_text()) if done.exists() else None
+        if r is not None and r.get("inputs") == inputs:
+            progress(f"{vp} {v:g} m/s: read back from {done}")
+        else:
+            if r is not None:
+                progress(f"{vp} {v:g} m/s: {done} was designed from other inputs; designing again")
+            samples = rc.distribution.sample(seed, vp, f"train {v:g}")
+            r = dict(design_speed(vp, v, samples, slope, lib, generations, popsize, seed,
+                                  workers, runs, progress), inputs=inputs)
+            tmp = done.with_name(done.name + ".tmp")
+            tmp.write_text(json.dumps(r) + "\n")
+            tmp.replace(done)
+        progress(f"{vp} {v:g} m/s: laws of {r['laws_from']}, training {r['recovered']}/{r['n']} "
+                 f"recovered, {r['fell']} fell ({r['wall_s']:.0f} s)")
+        results.append(r)
+    design_file = Path(design_file or RESULTS / f"{vp}_design.json")
+    design_file.parent.mkdir(parents=True, exist_ok=True)
+    design_file.write_text(json.dumps({"vp": vp, "slope": slope, "per_speed": [
+        {"speed": r["speed"], "laws_from": r["laws_from"], "table": r["table"],
+         "fit_error": r["fit_error"]} for r in results]}, indent=1) + "\n")
+    tuning = provenance(vp, rc, slope, results, seed, generations, popsize, workers, design_file)
+    return write_section(vp, [_set_of(r["set"]) for r in results], tuning, rc.window,
+                         estimator(slope), rc.between, out)
 
 
-# -- the law gains, tuned with the offsets designed for each candidate ---------------------
-def law_vector(cp: ControllerParams) -> np.ndarray:
-    from .tuner import SCALE
-    return np.array([getattr(cp, k) / SCALE[k] for k in LAW_GAINS])
-
-
-def member_cost(u, vp: str, speed: float, gait: dict, samples, start: ControllerParams):
-    """One CMA-ES member: its law gains (search units), its own deadbeat offsets, its
-    training score (cost, recovered, fell)."""
-    from .tuner import SCALE
-    cp = dataclasses.replace(start, **{k: float(x) * SCALE[k] for k, x in zip(LAW_GAINS, u)})
-    cp = dataclasses.replace(cp, k_r=abs(cp.k_r))                   # eq. 4a: k_r >= 0
-    try:
-        d = design(cp, gait)
-    except Exception as e:                                             # a gain set with no design
-        return (2e4, 0, 0, f"{type(e).__name__}: {e}")
-    r = evaluate(gain_set(d, speed), vp, gait, samples)
-    return (r["cost"], r["recovered"], r["fell"], "")
-
-
-def tune_gains(vp: str, speed: float, start: ControllerParams, gait: dict, samples, seed: int,
-               generations: int, popsize: int, checkpoint: Optional[Path], workers: int = 2,
-               log=print):
-    """CMA-ES over eq. 3's five gains, k_r and k_theta_vp (each member with its own deadbeat
-    offsets) on the training draw with its misperceived drops; JSON checkpoints (resume)."""
-    from .parallel import Workers, run_tasks
-    from .tuner import cma_search
-    header = {"search": f"schedule_design {vp} {speed:g}", "names": list(LAW_GAINS),
-              "samples": [s.label() for s in samples], "errors": list(ERRORS)}
-    with Workers(workers) as pool:
-        def costs(pop):
-            return [r[0] for r in run_tasks(member_cost, [(u, vp, speed, gait, samples, start)
-                                                          for u in pop], pool=pool)]
-        best, history, gens = cma_search(costs, law_vector(start), seed, popsize, generations,
-                                         header, checkpoint, log=log, label=f"{vp} {speed:g} m/s")
-    from .tuner import SCALE
-    cp = dataclasses.replace(start, **{k: float(x) * SCALE[k] for k, x in zip(LAW_GAINS, best[1])})
-    return dataclasses.replace(cp, k_r=abs(cp.k_r)), best[0], history, gens
-
-
-def provenance(infos, speeds, seed, dist, wall, workers=1) -> dict:
+def provenance(vp, rc: Recipe, slope, results, seed, generations, popsize, workers,
+               design_file) -> dict:
     import numba
     import scipy
     from .. import __version__
     from ..provenance import git_revision
-    return {"tool": "tslip_vp.gait.schedule_design (deadbeat step offsets per drop height, "
-                    "fitted; law gains: the best case file's on the training draw, then CMA-ES "
-                    "(per_speed.tuned) with each member's own deadbeat offsets)",
-            "offsets": "per height of the design grid, theta'_td, r'_vp, theta'_vp and c' of "
-                       "the drop step solved (scipy least_squares on the engine) so that the "
-                       "next apex is the level gait's (height above ground, speed, pitch, "
-                       "pitch rate); fitted as a1 u + a2 u|u| + a3 u^3",
-            "objective": "mean over the training terrains, each with its first drop perceived "
-                         f"off by {list(ERRORS)} m, of distribution.score_run "
-                         f"(hold {TRAIN_HOLD} steps after the recovery point)",
-            "distribution": dataclasses.asdict(dist), "seed": seed, "speeds": list(speeds),
-            "slope_window": SLOPE_WINDOW, "per_speed": infos, "wall_s": wall,
-            "workers": f"{workers} local process(es) (core.batch.simulate in each)", "tslip_vp": __version__,
-            "git_revision": git_revision(), "python": platform.python_version(),
-            "numpy": np.__version__, "scipy": scipy.__version__, "numba": numba.__version__}
+    how = {"deadbeat": "per drop height of the grid, theta'_td, r'_vp, theta'_vp and c' of the "
+                       "drop step solved (scipy least_squares on the engine) so that the next "
+                       "apex is the level gait's (height above ground, speed, pitch, pitch rate)",
+           "settle": f"per drop height of the grid, theta'_td, r'_vp, theta'_vp solved "
+                     f"(Levenberg-Marquardt on the engine) so that the {SOLVE_STEPS} apexes after "
+                     "the drop have the level gait's speed and mean pitch"}[rc.offsets]
+    slopes = {"consecutive": "slope_estimate consecutive; leg_damping_offset and "
+                             "theta_td_slope_offset fitted through config/gaits.yaml's downhill gaits",
+              "mean": "slope_estimate mean; leg_damping_offset fitted through config/gaits.yaml's "
+                      "downhill gaits",
+              "off": "no slope law (the level damping on every step)",
+              "step": "no slope law; leg_damping_offset one of the drop step's offsets "
+                      "(slope_window 1)"}
+    return {
+        "tool": "tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe "
+                f"{rc.offsets}: offsets solved per drop height on the engine and fitted as "
+                "a1 u + a2 u|u| + a3 u^3; law gains: the best case file's on the training draw"
+                + (", then CMA-ES with each member's own designed offsets" if generations else "")
+                + ")",
+        "offsets": how, "slope": slopes[slope], "drop_grid_m": list(rc.drops),
+        "objective": "mean over the training terrains"
+                     + (f", each with its first drop perceived off by {list(rc.errors)} m,"
+                        if len(rc.errors) > 1 else "")
+                     + f" of distribution.score_run (hold {TRAIN_HOLD} steps after the recovery point)",
+        "distribution": dataclasses.asdict(rc.distribution), "seed": seed,
+        "speeds": [r["speed"] for r in results], "slope_window": rc.window,
+        "generations": generations, "popsize": popsize,
+        "per_speed": [{k: r[k] for k in ("speed", "laws_from", "cost", "recovered", "fell", "n",
+                                         "kinds", "recovered_by_error", "fit_error", "tuned",
+                                         "candidates", "wall_s")} for r in results],
+        "tables": _shown(design_file),
+        # the design's own time (speeds read back keep the time they took)
+        "wall_s": float(sum(r["wall_s"] for r in results)),
+        "workers": f"{workers} local process(es) for CMA-ES, nice 19, shared 2-core machine",
+        "tslip_vp": __version__, "git_revision": git_revision(),
+        "python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
+        "numba": numba.__version__}
 
 
-def write(vp: str, sets: Sequence[GainSet], tuning: dict, path=SCHEDULE_FILE,
-          design_file=DESIGN_FILE) -> Path:
-    """The schedule file with `vp`'s section replaced (the others and their provenance
-    kept); this VP type's provenance under tuning[vp], its deadbeat tables in design_file."""
-    import json
-    design_file = Path(design_file)
-    design_file.parent.mkdir(parents=True, exist_ok=True)
-    design_file.write_text(json.dumps({"vp": vp, "per_speed": [
-        {"speed": p["speed"], "gains_of": p["gains_of"], "deadbeat": p["deadbeat"],
-         "fit_error": p["fit_error"]} for p in tuning["per_speed"]]}, indent=1) + "\n")
-    tuning = dict(tuning, deadbeat_tables=_shown(design_file),
-                  per_speed=[{k: v for k, v in p.items() if k != "deadbeat"}
-                             for p in tuning["per_speed"]])
+def write_section(vp: str, sets: Sequence[GainSet], tuning: dict, window: int, estimate: str,
+                  between: str, path=SCHEDULE_FILE, header: str = HEADER) -> Schedule:
+    """The schedule file with vp's section (sets, slope window and estimate, offsets_between,
+    provenance) replaced; the other VP types' sections and provenance kept as they are."""
     path = Path(path)
     try:
         old = load_schedule(path)
-        header = "".join(l for l in path.read_text().splitlines(True) if l.startswith("#"))
     except ScheduleError:
-        old, header = Schedule({}, {}, {}), ""
-    out = dict(old.sets)
-    out[vp] = tuple(sorted(sets, key=lambda s: s.speed))
-    windows = dict(old.slope_window)
-    windows[vp] = SLOPE_WINDOW
-    t = dict(old.tuning)
-    t[vp] = tuning
-    between = dict(old.offsets_between, **{vp: "design"})
-    return save_schedule(dataclasses.replace(old, sets=out, slope_window=windows, tuning=t,
-                                             offsets_between=between), path, header=header)
+        if path.exists():
+            raise
+        old = Schedule({}, {}, {}, {}, {})
+    own = {o: old.provenance(o) for o in old.sets if o != vp}
+    # a file tuned in one run (schedule_tune) has one tuning for all: keep it for the
+    # others only if that run tuned them
+    own = {o: p for o, p in own.items()
+           if p is not old.tuning or any(r.get("vp") == o for r in p.get("per_speed", ()))}
+    t = {}
+    for o in [k for k in old.tuning if k in own or k == vp] + [vp] + list(own):
+        t[o] = tuning if o == vp else own[o]
+    sets_ = dict(old.sets, **{vp: tuple(sorted(sets, key=lambda s: s.speed))})
+    between_ = {o: b for o, b in old.offsets_between.items() if o != vp}
+    if between != "interpolate":
+        between_[vp] = between
+    sched = Schedule(sets_, dict(old.slope_window, **{vp: window}), t,
+                     dict(old.slope_estimate, **{vp: estimate}), between_)
+    save_schedule(sched, path, header=header)
+    return sched
 
 
 def _shown(path: Path) -> str:
-    root = Path(__file__).resolve().parents[2]
     try:
-        return str(Path(path).resolve().relative_to(root))
+        return str(Path(path).resolve().relative_to(ROOT))
     except ValueError:
         return str(path)
 
 
 def design_tables(tuning: dict, root=None) -> dict:
-    """The deadbeat tables of a schedule's vp_a provenance, by speed."""
-    import json
-    root = Path(root) if root else Path(__file__).resolve().parents[2]
-    doc = json.loads((root / tuning["deadbeat_tables"]).read_text())
-    return {p["speed"]: p["deadbeat"] for p in doc["per_speed"]}
-
-
-def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tslip_vp.gait.schedule_design",
-                                 description=__doc__.split("\n\n")[0])
-    ap.add_argument("--vp", default="vp_a", choices=("vp_a", "vp_b"))
-    ap.add_argument("--speeds", default="2,3,4,5")
-    ap.add_argument("--seed", type=int, default=SEED)
-    ap.add_argument("--out", default=str(SCHEDULE_FILE))
-    ap.add_argument("--design-out", default=str(DESIGN_FILE),
-                    help="the deadbeat tables (JSON; default results/schedule/vp_a_design.json)")
-    ap.add_argument("--generations", type=int, default=0,
-                    help="CMA-ES generations over the law gains per speed (0: the best case "
-                         "file's gains)")
-    ap.add_argument("--popsize", type=int, default=8)
-    ap.add_argument("--workers", type=int, default=2)
-    a = ap.parse_args(argv)
-    speeds = [float(s) for s in a.speeds.split(",")]
-    t0 = time.time()
-    sets, infos = [], []
-    for v in speeds:
-        gs, info = design_speed(a.vp, v, a.seed, DISTRIBUTION, a.generations, a.popsize, a.workers)
-        sets.append(gs)
-        infos.append(info)
-        print(f"{a.vp} {v:g} m/s: gains of {info['gains_of']}, training {info['recovered']}/"
-              f"{info['n']} recovered ({info['wall_s']:.0f} s)", flush=True)
-    path = write(a.vp, sets, provenance(infos, speeds, a.seed, DISTRIBUTION,
-                                        time.time() - t0, a.workers), a.out, a.design_out)
-    print(f"wrote {path} ({time.time() - t0:.0f} s)")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    """The solved tables of a VP section's provenance, by speed."""
+    root = Path(root) if root else ROOT
+    doc = json.loads((root / tuning["tables"]).read_text())
+    return {p["speed"]: p["table"] for p in doc["per_speed"]}

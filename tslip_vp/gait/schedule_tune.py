@@ -43,7 +43,7 @@ SLOPE_WINDOW = {"vp_a": 5, "vp_b": 5}
 # search scale of the offset coefficients (a1, a2) [their units], one CMA-ES unit
 COEF_SCALE = {"r_vp_offset": 0.05, "theta_vp_offset": 0.03, "theta_td_offset": 0.02,
               "leg_damping_offset": 2000.0}
-# the functions CMA-ES searches (the slope's touch-down angle stays zero: design_vp_b)
+# the functions CMA-ES searches (the slope's touch-down angle stays zero: schedule_design)
 TUNED = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset")
 NAMES = LAW_GAINS + tuple(f"{f}.a{j}" for f in TUNED for j in (1, 2))
 
