@@ -11,7 +11,8 @@
    rosgraph_msgs/Clock and a State; the "controller" side (use_sim_time, so it
    subscribes /clock too) answers every State with a HipTorqueCommand and every
    APEX with a TouchdownCommand; the next tick starts when the answers are in.
-   Same types, sizes, counts and QoS; no physics, no conversions.
+   Same types, sizes, counts, QoS and Fast DDS profile (ros/fastdds_profile.xml, as
+   the nodes load it); no physics, no conversions.
    object ping-pong: message objects, received by rclpy's --executor (what a
    plain rclpy node does);
    bytes ping-pong: the plant side publishes the same messages as CDR bytes
@@ -124,6 +125,8 @@ def role_ping(args):
         hip_tick = cdr.codec(HipTorqueCommand).index("tick")
         td_tick = cdr.codec(TouchdownCommand).index("tick")
         unpack_hip, unpack_td = cdr.codec(HipTorqueCommand).unpack, cdr.codec(TouchdownCommand).unpack
+    from tslip_vp.ros.common import use_dds_profile
+    use_dds_profile()       # the nodes' Fast DDS profile (as init_rclpy): a fair comparison
     rclpy.init()
     node = Node("plant")
     ex = Spinner(node, args)
@@ -188,6 +191,8 @@ def role_pong(args):
     from rclpy.parameter import Parameter
     from tslip_vp_msgs.msg import ContactEvent, HipTorqueCommand, State, TouchdownCommand
     from tslip_vp.ros import topics as T
+    from tslip_vp.ros.common import use_dds_profile
+    use_dds_profile()       # the nodes' Fast DDS profile (as init_rclpy): a fair comparison
     rclpy.init()
     node = Node("controller", parameter_overrides=[Parameter("use_sim_time", value=True)])
     ex = Spinner(node, args)
