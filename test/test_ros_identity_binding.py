@@ -150,3 +150,45 @@ def test_the_answers_to_state_0_reach_a_plant_reader_that_matched_after_they_wen
             ctrl.wait()
         err.close()
         fake.close()
+
+
+def test_a_controller_waits_for_its_plant_while_the_plant_warms_up(tmp_path):
+    """A plant announces itself before its warm-up (loading or compiling the kernel: minutes
+    with a cold numba cache); its controller does not count that against
+    transport.discovery_timeout while the plant is in the graph, and counts again from the
+    plant's next status."""
+    from tslip_vp.ros import topics as T
+    from tslip_vp.ros.launch import executable, params_file_for, ros_args
+    from tslip_vp.ros.topics import new_id
+    from tslip_vp_msgs.msg import EpisodeStatus
+    path = scenario(tmp_path, "warming", n_steps=3, terrain=LEVEL)
+    ns, run_id, timeout = unique_ns("warming"), new_id(), 1.0
+    pf = params_file_for(path, tmp_path, ns, controller={"transport.run_id": run_id,
+                                                         "transport.discovery_timeout": timeout})
+    fake = _FakePlant(ns)
+    fake.status.publish(EpisodeStatus(run_id=run_id, status="starting", reason=T.WARMING_UP,
+                                      code=EpisodeStatus.STARTING))
+    err = open(tmp_path / "controller.err", "w")
+    ctrl = subprocess.Popen(executable("controller") + ros_args(pf, ns, clock_remap=True),
+                            env=env(), stdout=subprocess.DEVNULL, stderr=err)
+
+    def log():
+        return (tmp_path / "controller.err").read_text()
+    try:
+        assert fake.wait(lambda: fake.state.get_subscription_count() >= 1
+                         or ctrl.poll() is not None, 300), log()
+        # three discovery timeouts of warm-up: the controller waits
+        assert not fake.wait(lambda: ctrl.poll() is not None, 3 * timeout), log()
+        t0 = time.monotonic()
+        fake.status.publish(EpisodeStatus(run_id=run_id, status="starting",
+                                          reason="waiting for the controller",
+                                          code=EpisodeStatus.STARTING))
+        assert fake.wait(lambda: ctrl.poll() is not None, 60), log()
+        assert ctrl.returncode == 2 and "no plant" in log(), log()
+        assert time.monotonic() - t0 >= timeout      # counted from that status
+    finally:
+        if ctrl.poll() is None:
+            ctrl.kill()
+            ctrl.wait()
+        err.close()
+        fake.close()

@@ -459,6 +459,9 @@ def test_namespaced_start_with_the_installed_parameter_file(tmp_path):
     # 1: a reader may miss some of the 11, not all of them over a run of seconds)
     running = [m.steps for m in mon.statuses if m.status == "running" and not m.final]
     assert any(0 < n < 12 for n in running) and running == sorted(running), running
+    # the first status is out before the plant's warm-up (its controller then waits for it)
+    from tslip_vp.ros.topics import WARMING_UP
+    assert (mon.statuses[0].status, mon.statuses[0].reason) == ("starting", WARMING_UP)
 
 
 # -- package metadata ---------------------------------------------------------------------------

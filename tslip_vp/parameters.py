@@ -165,7 +165,9 @@ ROLE_DESCRIPTIONS = {
     ("plant", "transport.discovery_timeout"):
         "give up if the controller is not discovered within this [s], > 0; fixed at start",
     ("controller", "transport.discovery_timeout"):
-        "give up (exit 2) if no State of its run arrives within this [s], > 0; fixed at start",
+        "give up (exit 2) if no State of its run arrives within this [s], > 0, counted from "
+        "its plant's latest starting status, if any, and not while that plant warms up "
+        "(loads or compiles its kernel) and is in the graph; fixed at start",
     ("controller", "transport.dds_filters"):
         "true: other runs' states and contact events are also kept off their readers inside "
         "DDS (content filters), at a CPU cost per sample (false: dropped by the controller's "

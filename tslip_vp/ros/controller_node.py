@@ -30,7 +30,9 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
                                the first answer ("name" or "name:count")
   transport.run_id             the plant run to answer; 0 (default): the first run whose
                                State of tick 0 arrives
-  transport.discovery_timeout  [s] give up (exit 2) if no State of its run arrives (default 30)
+  transport.discovery_timeout  [s] give up (exit 2) if no State of its run arrives (default 30;
+                               counted from the plant's latest starting status, if any, and
+                               not while that says it warms up and the plant is in the graph)
   transport.plant_timeout      [s] give up (exit 2) when its plant has been silent this long
                                (default 10); a plant that leaves the graph (killed: its
                                participant lease, 2 s) ends the controller sooner
@@ -124,6 +126,7 @@ class ControllerNode(Node):
         self._plant_gids = set()                 # the plant's state writers in the graph
         self.t_created = time.monotonic()
         self._heard, self._heard_tick = self.t_created, -1
+        self._plant_warming = False              # its plant said it loads its kernel
         self._next_peer_check = 0.0
         self.failure = ""                        # why it gave up (exit 2)
         self.last_step = -1
@@ -313,6 +316,12 @@ class ControllerNode(Node):
         return self._td_wire.encode(cmd, tick, stamp)
 
     def _on_status(self, msg: EpisodeStatus, info=None):
+        if msg.code == EpisodeStatus.STARTING and self.ctrl is None and \
+                (msg.run_id == self.run_id or not self.run_id):
+            # a plant (of its run, or any while it has none) exists: the discovery timeout
+            # counts from its latest status, and not while it loads or compiles its kernel
+            self._heard = time.monotonic()
+            self._plant_warming = msg.reason == T.WARMING_UP
         if msg.run_id != self.run_id or not self.run_id:
             return                               # another run's (a latched one, maybe)
         if msg.code == EpisodeStatus.WAITING and self._first and self.matched and \
@@ -341,6 +350,10 @@ class ControllerNode(Node):
             return              # the final status is in: the plant may leave, as it does
         if self.last_tick != self._heard_tick:
             self._heard, self._heard_tick = now, self.last_tick
+            return
+        if self.ctrl is None and self._plant_warming and \
+                self.count_publishers(self.sub_status.topic_name):
+            self._heard = now                    # ... while it is in the graph
             return
         silent = now - self._heard
         if self.ctrl is None:

@@ -250,6 +250,7 @@ class PlantNode(Node):
         self._own_pubs = {T.STATE: self.pub_state, T.CONTACT: self.pub_contact,
                           T.STEP_SUMMARY: self.pub_summary, T.EPISODE_STATUS: self.pub_status,
                           T.COMMAND_REFUSALS: self.pub_refusal, T.CLOCK: self.pub_clock}
+        self._announce()
         self._warm_up()
         self._new_episode()
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -301,6 +302,13 @@ class PlantNode(Node):
         return SetParametersResult(successful=True)
 
     # -- episode ------------------------------------------------------------------
+    def _announce(self):
+        """The first status, before the warm-up and any episode exist (T.WARMING_UP)."""
+        m = EpisodeStatus(contract_version=EpisodeStatus.CONTRACT_VERSION, run_id=self.run_id,
+                          start_time=self.start_time, code=EpisodeStatus.STARTING,
+                          status="starting", reason=T.WARMING_UP, mode=self.mode)
+        self.pub_status.publish(m)
+
     def _warm_up(self):
         """Load the compiled kernel now (a throwaway plant, one tick), not at the first tick."""
         from ..core.engine import Controller

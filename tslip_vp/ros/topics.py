@@ -64,6 +64,12 @@ STATUS_CODES = {v: k for k, v in STATUS_NAMES.items()}
 EXIT_CODES = {"completed": 0, "fall": 1, "damping_limit": 1, "error": 2}
 
 
+# EpisodeStatus.reason of the plant's first STARTING status, published before it loads (or,
+# with a cold numba cache, compiles for minutes) its kernel: its controller does not count
+# that against transport.discovery_timeout (CONTRACT.md, "Peers that die")
+WARMING_UP = "warming up: loading (or compiling) the simulation kernel"
+
+
 def new_id() -> int:
     """A random non-zero 63-bit identity: run_id, controller_id (fits a ROS integer parameter)."""
     return int.from_bytes(os.urandom(8), "little") >> 1 or 1
