@@ -399,10 +399,13 @@ def _start_pair(tmp_path, ns, plant_args, controller_args):
         return NodeProcess(n, [str(_lib() / n)] + a, env=env(),
                            stdout=open(tmp_path / f"{n}.log", "w"), stderr=subprocess.STDOUT)
     # the plant waits for its controller, not for this monitor: the controller starts once
-    # the monitor has discovered the plant, so no tick (and no final status) can come before
-    # (a 12-step run could otherwise end and its plant exit before discovery completed)
+    # the plant's status writer has matched this monitor's reader, so no tick (and no final
+    # status) can come before (a 12-step run could otherwise end and its plant exit before
+    # discovery completed). Matching is one-sided: the monitor's readers seeing the plant's
+    # writers (plant_matched) does not say the writers have matched the readers; the plant's
+    # latched first status arriving does (a writer sends only to readers it has matched)
     procs = [start("plant", plant_args)]
-    if not mon.wait_for(mon.plant_matched, 60.0):
+    if not mon.wait_for(lambda: mon.plant_matched() and mon.status is not None, 60.0):
         from tslip_vp.ros.launch import stop_all
         stop_all(procs)
         spin.close()

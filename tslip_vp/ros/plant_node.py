@@ -880,9 +880,14 @@ class PlantNode(Node):
         a sample lost in transport is repaired that fast), so a living reader acknowledges
         well within the bound; a dead reader (a killed viewer whose participant has not
         timed out yet) never does, and only costs the bound: the plant exits within about
-        `timeout` of the end of its episode whoever has died."""
-        wait_all_acked((self.pub_status, self.pub_summary, self.pub_state, self.pub_contact,
-                        self.pub_clock), timeout)
+        `timeout` of the end of its episode whoever has died. (A reader the plant's writers
+        have not matched yet is not waited for: nothing says it exists.)"""
+        if not wait_all_acked((self.pub_status, self.pub_summary, self.pub_state,
+                               self.pub_contact, self.pub_clock), timeout):
+            self.get_logger().warning(
+                f"not every reader acknowledged the last messages within {timeout} s (a dead, "
+                f"stuck or slow one may miss them; the final status had "
+                f"{self.pub_status.get_subscription_count()} matched readers)")
 
 
 def precise_sleep():
