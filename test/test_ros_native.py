@@ -422,7 +422,9 @@ def _finish(tmp_path, spin, mon, procs, timeout=300):
         for p in procs:
             assert p.wait(timeout) is not None, f"{p.name} did not exit\n{logs()}"
         assert [p.returncode for p in procs] == [0, 0], logs()
-        assert mon.wait_for(lambda: mon.final is not None, 30.0), logs()
+        assert mon.wait_for(lambda: mon.final is not None, 30.0), \
+            (f"{logs()}\nmonitor: {len(mon.statuses)} statuses, the last {mon.status}; its "
+             f"receiving stopped: {spin.error or 'no'}")
         return mon.final
     finally:
         stop_all(procs)
