@@ -52,20 +52,46 @@ def test_the_plant_ignores_exact_repeats_of_the_answers_to_state_0(ros):  # noqa
 
 
 class _FakePlant:
-    """A plant's side of tick 0 in this process: a state writer, readers on the command
-    topics created when the test says, an executor spun only while waiting."""
+    """A plant's side of tick 0 in this process (a state and a status writer, readers on the
+    command topics created when the test says, an executor spun only while waiting), and a
+    real controller process of its run started when the test says."""
 
-    def __init__(self, ns: str):
+    def __init__(self, tmp_path, name: str, **controller):
+        from tslip_vp.config import load_scenario
         from tslip_vp.ros import topics as T
+        from tslip_vp.ros.launch import params_file_for
         from tslip_vp_msgs.msg import EpisodeStatus, State
+        path = scenario(tmp_path, name, n_steps=3, terrain=LEVEL)
+        self.sc = load_scenario(path)
+        self.ns, self.run_id = unique_ns(name), T.new_id()
+        self.params = params_file_for(path, tmp_path, self.ns, controller=dict(
+            {"transport.run_id": self.run_id}, **controller))
         self.ctx = Context()
         rclpy.init(context=self.ctx, domain_id=DOMAIN_ID)
-        self.node = rclpy.create_node("fake_plant", namespace=ns, context=self.ctx)
+        self.node = rclpy.create_node("fake_plant", namespace=self.ns, context=self.ctx)
         self.ex = SingleThreadedExecutor(context=self.ctx)
         self.ex.add_node(self.node)
         self.state = self.node.create_publisher(State, T.STATE, T.STREAM_QOS)
         self.status = self.node.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
         self.readers = []
+        self.ctrl = None
+        self._log = tmp_path / "controller.err"
+
+    def start_controller(self):
+        from tslip_vp.ros.launch import executable, ros_args
+        with open(self._log, "w") as err:
+            self.ctrl = subprocess.Popen(executable("controller")
+                                         + ros_args(self.params, self.ns, clock_remap=True),
+                                         env=env(), stdout=subprocess.DEVNULL, stderr=err)
+
+    def log(self) -> str:
+        return self._log.read_text()
+
+    def publish_status(self, code: int, reason: str = "", final: bool = False):
+        from tslip_vp.ros import topics as T
+        from tslip_vp_msgs.msg import EpisodeStatus
+        self.status.publish(EpisodeStatus(run_id=self.run_id, code=code, reason=reason,
+                                          status=T.STATUS_NAMES[code], final=final))
 
     def readers_on_commands(self):
         """A reader on hip_torque and one on touchdown; what they receive, as bytes."""
@@ -86,7 +112,13 @@ class _FakePlant:
             self.ex.spin_once(timeout_sec=0.02)
         return True
 
-    def close(self):
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.ctrl is not None and self.ctrl.poll() is None:
+            self.ctrl.kill()
+            self.ctrl.wait()
         self.ex.shutdown()
         self.node.destroy_node()
         rclpy.shutdown(context=self.ctx)
@@ -99,57 +131,36 @@ def test_the_answers_to_state_0_reach_a_plant_reader_that_matched_after_they_wen
     sent once); with it the controller sends them again, byte for byte (and when the plant
     says it still waits at tick 0), and stops once a State of a later tick shows that the
     plant has them."""
-    from tslip_vp.config import load_scenario
     from tslip_vp.core.engine import Plant
-    from tslip_vp.ros.launch import executable, params_file_for, ros_args
-    from tslip_vp.ros.topics import new_id
     from tslip_vp.ros.wire import HipWire, StateWire
-    from tslip_vp_msgs.msg import EpisodeStatus
-    path = scenario(tmp_path, "late_reader", n_steps=3, terrain=LEVEL)
-    sc = load_scenario(path)
-    ns, run_id = unique_ns("late_reader"), new_id()
-    pf = params_file_for(path, tmp_path, ns, controller={"transport.run_id": run_id,
-                                                         "transport.discovery_timeout": 300.0})
-    fake = _FakePlant(ns)
-    err = open(tmp_path / "controller.err", "w")
-    ctrl = subprocess.Popen(executable("controller") + ros_args(pf, ns, clock_remap=True),
-                            env=env(), stdout=subprocess.DEVNULL, stderr=err)
-
-    def log():
-        return (tmp_path / "controller.err").read_text()
-    try:
+    from tslip_vp_msgs.msg import EpisodeStatus as S
+    with _FakePlant(tmp_path, "late_reader", **{"transport.discovery_timeout": 300.0}) as fake:
         decoy = fake.readers_on_commands()        # not the plant's, matched first
+        fake.start_controller()
         assert fake.wait(lambda: fake.state.get_subscription_count() >= 1
-                         and all(r.get_publisher_count() >= 1 for r in fake.readers), 300), log()
-        wire = StateWire(run_id, sc.sim.control_rate)
-        obs = Plant.from_scenario(sc).observation()
+                         and all(r.get_publisher_count() >= 1 for r in fake.readers), 300), \
+            fake.log()
+        wire = StateWire(fake.run_id, fake.sc.sim.control_rate)
+        obs = Plant.from_scenario(fake.sc).observation()
         fake.state.publish(wire.encode(obs, 0))
-        assert fake.wait(lambda: decoy["td"] and decoy["hip"], 60), log()
+        assert fake.wait(lambda: decoy["td"] and decoy["hip"], 60), fake.log()
         own = fake.readers_on_commands()          # the plant's readers, matched after
         assert fake.wait(lambda: own["td"] and own["hip"], 30), \
-            "the plant's readers never got the answers to State 0\n" + log()
+            "the plant's readers never got the answers to State 0\n" + fake.log()
         assert own["td"][0] == decoy["td"][0] and own["hip"][0] == decoy["hip"][0]
         hip = HipWire()
         assert [hip.decode(m).tick for m in own["hip"]] == [0] * len(own["hip"])
         # lost on the way however: the plant's status says it waits at tick 0
         n = len(own["td"])
-        fake.status.publish(EpisodeStatus(run_id=run_id, status="waiting",
-                                          code=EpisodeStatus.WAITING, reason="for tick 0"))
-        assert fake.wait(lambda: len(own["td"]) > n, 30), log()
+        fake.publish_status(S.WAITING, "for tick 0")
+        assert fake.wait(lambda: len(own["td"]) > n, 30), fake.log()
         assert own["td"][n] == own["td"][0]
-        assert "sent again: the plant waits: for tick 0" in log()
+        assert "sent again: the plant waits: for tick 0" in fake.log()
         fake.state.publish(wire.encode(obs, 1))   # the plant has them: tick 1
-        assert fake.wait(lambda: any(hip.decode(m).tick == 1 for m in own["hip"]), 30), log()
-        final = EpisodeStatus(run_id=run_id, final=True, status="completed",
-                              code=EpisodeStatus.COMPLETED)
-        fake.status.publish(final)
-        assert ctrl.wait(30) == 0, log()
-    finally:
-        if ctrl.poll() is None:
-            ctrl.kill()
-            ctrl.wait()
-        err.close()
-        fake.close()
+        assert fake.wait(lambda: any(hip.decode(m).tick == 1 for m in own["hip"]), 30), \
+            fake.log()
+        fake.publish_status(S.COMPLETED, final=True)
+        assert fake.ctrl.wait(30) == 0, fake.log()
 
 
 def test_a_controller_waits_for_its_plant_while_the_plant_warms_up(tmp_path):
@@ -157,38 +168,18 @@ def test_a_controller_waits_for_its_plant_while_the_plant_warms_up(tmp_path):
     with a cold numba cache); its controller does not count that against
     transport.discovery_timeout while the plant is in the graph, and counts again from the
     plant's next status."""
-    from tslip_vp.ros import topics as T
-    from tslip_vp.ros.launch import executable, params_file_for, ros_args
-    from tslip_vp.ros.topics import new_id
-    from tslip_vp_msgs.msg import EpisodeStatus
-    path = scenario(tmp_path, "warming", n_steps=3, terrain=LEVEL)
-    ns, run_id, timeout = unique_ns("warming"), new_id(), 1.0
-    pf = params_file_for(path, tmp_path, ns, controller={"transport.run_id": run_id,
-                                                         "transport.discovery_timeout": timeout})
-    fake = _FakePlant(ns)
-    fake.status.publish(EpisodeStatus(run_id=run_id, status="starting", reason=T.WARMING_UP,
-                                      code=EpisodeStatus.STARTING))
-    err = open(tmp_path / "controller.err", "w")
-    ctrl = subprocess.Popen(executable("controller") + ros_args(pf, ns, clock_remap=True),
-                            env=env(), stdout=subprocess.DEVNULL, stderr=err)
-
-    def log():
-        return (tmp_path / "controller.err").read_text()
-    try:
+    from tslip_vp.ros.topics import WARMING_UP
+    from tslip_vp_msgs.msg import EpisodeStatus as S
+    timeout = 1.0
+    with _FakePlant(tmp_path, "warming", **{"transport.discovery_timeout": timeout}) as fake:
+        fake.publish_status(S.STARTING, WARMING_UP)
+        fake.start_controller()
         assert fake.wait(lambda: fake.state.get_subscription_count() >= 1
-                         or ctrl.poll() is not None, 300), log()
+                         or fake.ctrl.poll() is not None, 300), fake.log()
         # three discovery timeouts of warm-up: the controller waits
-        assert not fake.wait(lambda: ctrl.poll() is not None, 3 * timeout), log()
+        assert not fake.wait(lambda: fake.ctrl.poll() is not None, 3 * timeout), fake.log()
         t0 = time.monotonic()
-        fake.status.publish(EpisodeStatus(run_id=run_id, status="starting",
-                                          reason="waiting for the controller",
-                                          code=EpisodeStatus.STARTING))
-        assert fake.wait(lambda: ctrl.poll() is not None, 60), log()
-        assert ctrl.returncode == 2 and "no plant" in log(), log()
+        fake.publish_status(S.STARTING, "waiting for the controller")
+        assert fake.wait(lambda: fake.ctrl.poll() is not None, 60), fake.log()
+        assert fake.ctrl.returncode == 2 and "no plant" in fake.log(), fake.log()
         assert time.monotonic() - t0 >= timeout      # counted from that status
-    finally:
-        if ctrl.poll() is None:
-            ctrl.kill()
-            ctrl.wait()
-        err.close()
-        fake.close()
