@@ -144,3 +144,10 @@ def test_reproduce_refuses_a_schedule_that_is_no_schedule_before_any_run(capsys)
                      "--no-figures", "--workers", "1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--schedule" in err[0] and "is not a gain schedule" in err[0]
+
+
+def test_schedule_slope_refuses_vp_a_before_any_work(tmp_path, capsys):
+    # the paper runs downhill with VP_B only: VP_A's section has no slope laws to tune
+    assert cli.main(["schedule", "slope", "--vp", "vp_a", "--out", str(tmp_path / "o")]) == 2
+    assert "vp_a has no slope laws" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

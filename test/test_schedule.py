@@ -12,7 +12,8 @@ from tslip_vp.gait.library import load_library
 def _set(speed, k):
     """A gain set whose every value is a known function of k."""
     return S.GainSet(speed, {g: 0.01 * (j + 1) * k for j, g in enumerate(S.LAW_GAINS)},
-                     {f: (0.1 * k * (j + 1), -0.02 * k, 0.003 * k) for j, f in enumerate(S.FUNCTIONS)})
+                     {f: (0.1 * k * (j + 1), -0.02 * k, 0.003 * k) for j, f in enumerate(S.FUNCTIONS)},
+                     tuple(-0.005 * (j + 1) * k for j in range(len(S.LAW_GAINS))))
 
 
 def _schedule():
@@ -30,6 +31,8 @@ def test_tabulated_speeds_give_their_set_and_between_them_the_linear_mix():
     assert mid.gains == pytest.approx(want.gains, rel=1e-12)
     for f in S.FUNCTIONS:
         assert mid.functions[f] == pytest.approx(want.functions[f], rel=1e-12)
+    assert mid.slope_gains == pytest.approx(want.slope_gains, rel=1e-12)
+    assert s.gains("vp_b", 2.5).slope_gains == pytest.approx(want.slope_gains, rel=1e-12)
     assert s.gain_set("vp_b", 4.0).gains == pytest.approx(_set(4.0, 3.5).gains, rel=1e-12)
     cp = s.gains("vp_a", 2.0)
     assert cp.vp_type == "vp_a" and cp.slope_window == 3 and cp.k_y == _set(2.0, 2.0).gains["k_y"]
@@ -55,6 +58,7 @@ def test_file_round_trip_is_exact(tmp_path):
     (lambda d: d["vp_b"]["gains"][0].update(k_ky=1.0), "unknown gain 'k_ky'"),
     (lambda d: d["vp_b"]["gains"][1].update(k_xdot=float("nan")), "k_xdot"),
     (lambda d: d["vp_b"]["gains"][1].update(r_vp_offset=[1.0, 2.0]), "r_vp_offset"),
+    (lambda d: d["vp_b"]["gains"][1].update(slope_gains=[1.0, 2.0, 3.0]), "slope_gains"),
     (lambda d: d["vp_b"]["gains"][2].update(speed=2.5), "must be one or more, increasing"),
     (lambda d: d["vp_b"].update(slope_window=0), "slope_window"),
     (lambda d: (d.pop("vp_a"), d.pop("vp_b")), "holds no gains"),
@@ -153,8 +157,10 @@ def test_a_format_1_file_is_read_with_the_slope_laws_off(tmp_path):
         doc[vp].pop("slope_estimate")
         for g in doc[vp]["gains"]:
             g.pop("theta_td_slope_offset")
+            g.pop("slope_gains")            # the test sets have slope gains
     path.write_text(yaml.safe_dump(doc))
     back = S.load_schedule(path)
+    assert back.gain_set("vp_b", 3.0).slope_gains == (0.0,) * len(S.LAW_GAINS)
     assert back.gains("vp_b", 2.0).slope_estimate == "mean"
     assert back.gain_set("vp_b", 3.0).functions["theta_td_slope_offset"] == (0.0, 0.0, 0.0)
     assert back.gain_set("vp_b", 3.0).gains == _set(3.0, 3.0).gains

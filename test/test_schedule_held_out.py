@@ -77,3 +77,17 @@ def test_the_vp_a_schedule_recovers_off_its_design_and_training_points(spec):
     design_heights = D.design_tables(tuning)[2.0]["heights"]
     assert not any(abs(spec.drop - h) < 0.004 for h in design_heights)
     recovers_off_training(sched, spec)
+
+
+@pytest.mark.parametrize("speed, drop, start", [(2.25, 0.33, 2), (4.75, 0.39, 10)])
+def test_the_shipped_schedule_runs_downhill_off_its_training_runs(speed, drop, start):
+    """Downhills the slope-law search never ran (gait/slope_design.py: 15/25/35/42.5 cm per
+    step from apex 3 at 2, 3, 4, 5 m/s), at speeds with no gain set of their own, judged as
+    the paper's downhill cases are: 500 steps at the level gait's speed and mean pitch (the
+    periodic downhill gaits keep both). The schedule before the slope laws fell in both."""
+    from tslip_vp.gait import slope_design as SL
+    sched = load_schedule()
+    assert speed not in sched.speeds("vp_b") and start != SL.TRAIN_START
+    assert all(abs(drop - h) > 0.01 for h in SL.TRAIN_GRADES)
+    row = SL.runs_judged(sched, "held-out", [(speed, drop, start)])[0]
+    assert row["recovered"] and not row["fell"], row

@@ -65,3 +65,53 @@ def test_a_slope_that_changes_keeps_only_the_repeated_part():
 def test_an_unknown_estimate_is_refused_by_name():
     with pytest.raises(ParameterError, match="slope_estimate"):
         ControllerParams(slope_estimate="median")
+
+
+def _speed_laws(slope_gains, n=2, k_r=0.0):
+    # only k_xdot0 acts (the apexes run 0.1 m/s slow): theta_td rises by k_xdot0 * 0.1 per apex
+    cp = ControllerParams(theta_td=1.17, r_vp=-0.3, xdot_des=5.0, theta_des=1.43, k_xdot0=0.2,
+                          k_r=k_r, slope_gains=slope_gains, slope_window=n,
+                          slope_estimate="consecutive")
+    return ApexLaws(cp, _apex(0), C0)
+
+
+def _slow(i, ground):
+    return ApexInfo(i, 1.05 + ground, 4.9, 1.43, 0.42, ground, 1.43, 1.43, 0.42)
+
+
+def test_the_slope_gains_act_on_a_slope_only():
+    gains = (0.0, 0.3, 0.0, 0.0, 0.0, 0.0, 0.0)           # k_xdot0 + 0.3 u(s)
+    for ground in ([0.0, 0.0, -0.3, -0.3, -0.3, -0.3], [0.0, 0.0, 0.05, 0.05, 0.05]):
+        # a single drop or step-up: s = 0, the commands are those without slope gains
+        a, b = _speed_laws(gains), _speed_laws((0.0,) * 7)
+        for i, g in enumerate(ground[1:], start=1):
+            assert a.on_apex(_slow(i, g)) == b.on_apex(_slow(i, g))
+    n, dy = 2, -0.2
+    laws = _speed_laws(gains, n)
+    td = [laws.command.theta_td]
+    for i in range(1, 8):
+        td.append(laws.on_apex(_slow(i, dy * i)).theta_td)
+    s = [0.0] + [dy * min(k, n) / n for k in range(0, 7)]  # slope estimate at apex 1..7
+    u = [-v / 0.4 for v in s[1:]]
+    assert list(np_diff(td)) == pytest.approx([0.1 * (0.2 + 0.3 * x) for x in u], abs=1e-14)
+    # uphill the gains stay: u = 0 (no slope law was designed for it)
+    laws = _speed_laws(gains, 1)
+    up = [laws.on_apex(_slow(i, 0.1 * i)).theta_td for i in range(1, 5)]
+    assert list(np_diff(up)) == pytest.approx([0.02] * 3, abs=1e-14)
+
+
+def test_the_slope_gains_keep_k_r_non_negative_and_are_checked_by_name():
+    # k_r + slope gain < 0 on the slope: eq. 4a's radius law sees k_r = 0, so |r_vp| relaxes
+    # to |r_vp^DES| whatever the take-off pitch rate (here 0.1 rad/s off apex 0's)
+    laws = _speed_laws((0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0), 1, k_r=0.05)
+    for i in range(1, 30):
+        c = laws.on_apex(ApexInfo(i, 1.05 - 0.4 * i, 4.9, 1.43, 0.42, -0.4 * i, 1.43, 1.43, 0.52))
+    assert c.r_vp == pytest.approx(-0.3, abs=1e-6)
+    with pytest.raises(ParameterError, match="slope_gains.*7 numbers"):
+        ControllerParams(slope_gains=(0.0, 0.0, 0.0))
+    with pytest.raises(ParameterError, match=r"slope_gains\[2\]"):
+        ControllerParams(slope_gains=(0.0, 0.0, float("nan"), 0.0, 0.0, 0.0, 0.0))
+
+
+def np_diff(x):
+    return [b - a for a, b in zip(x, x[1:])]

@@ -270,6 +270,16 @@ def _add_robustness_command(sub):
     p.set_defaults(func=_cmd_robustness)
 
 
+def _write_report(out, name: str, rows, meta: dict, md: str, say, t0: float):
+    """<out>/<name>.json (meta and rows) and <name>.md, the table printed."""
+    import json
+    import time
+    (out / f"{name}.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
+    (out / f"{name}.md").write_text(md)
+    print(md)
+    say(f"written {out / (name + '.md')} (and .json); {time.time() - t0:.0f} s")
+
+
 def _cmd_schedule(args) -> int:
     """The gain schedule (tslip_vp/gait/schedule.py): tune, validate, write a scenario."""
     import time
@@ -315,8 +325,33 @@ def _cmd_schedule(args) -> int:
                                    progress=say)
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
+        if args.action == "slope":
+            from .gait import slope_design as SL
+            from .gait.robustness import _shown
+            for vp in args.vp:
+                if vp != "vp_b":
+                    print(f"tslip-vp schedule slope: {vp} has no slope laws (the paper runs "
+                          "downhill with VP_B only)", file=sys.stderr)
+                    return 2
+            if not args.judge_only:
+                SL.design_slope_laws(args.schedule, "vp_b", generations=args.generations,
+                                     workers=args.workers or 1, scheduler=args.scheduler,
+                                     seed=args.seed, runs_dir=Path(args.runs), progress=say)
+                say(f"written {args.schedule}; {time.time() - t0:.0f} s")
+            t1 = time.time()
+            rows = SL.judge(S.load_schedule(args.schedule), workers=args.workers or 1,
+                            scheduler=args.scheduler)
+            out = Path(args.out)
+            out.mkdir(parents=True, exist_ok=True)
+            meta = {"schedule": _shown(args.schedule), "wall_s": time.time() - t1,
+                    "workers": args.scheduler or f"{args.workers or 1} local processes",
+                    "what": "Recovered: the criteria of `reproduce` (from 50 steps after the "
+                            "downhill's first apex, 500 steps within 1 % of the speed and 1 deg "
+                            "of the mean pitch of the periodic downhill gait, which keeps the "
+                            "level gait's)."}
+            _write_report(out, "downhill", rows, meta, SL.judgement_markdown(rows, meta), say, t0)
+            return 0
         if args.action == "validate":
-            import json
             from .gait import schedule_tune as T
             from .gait.cases import HOLD_FOR, RECOVER_WITHIN
             rows = T.validate(args.schedule, vps=tuple(args.vp), workers=args.workers,
@@ -327,12 +362,7 @@ def _cmd_schedule(args) -> int:
             meta = {"schedule": _shown(args.schedule), "wall_s": time.time() - t0,
                     "workers": args.scheduler or f"{args.workers or __import__('os').cpu_count()}"
                     " local processes", "hold": HOLD_FOR, "recover_within": RECOVER_WITHIN}
-            (out / "validation.json").write_text(json.dumps({"meta": meta, "rows": rows},
-                                                            indent=1) + "\n")
-            md = T.validation_markdown(rows, meta)
-            (out / "validation.md").write_text(md)
-            print(md)
-            say(f"written {out / 'validation.md'} (and .json); {time.time() - t0:.0f} s")
+            _write_report(out, "validation", rows, meta, T.validation_markdown(rows, meta), say, t0)
             return 0
         # scenario
         from .config import write_scenario
@@ -371,6 +401,10 @@ def _add_schedule_command(sub):
                         "on the engine, VP_B's damping from the downhill gaits, the laws chosen "
                         "(VP_A: and CMA-tuned) on the training draw; resumes from "
                         "runs/schedule_design/"),
+                       ("slope", "tune VP_B's slope laws in config/schedule.yaml (slope gains, "
+                        "damping and touch-down-angle scales; CMA-ES on training downhill runs, "
+                        "the rest of the sets kept) and judge them on the paper's downhill cases "
+                        "-> results/schedule/downhill/"),
                        ("validate", "the schedule on its training terrains and on held-out ones "
                         "-> results/schedule/validation.md"),
                        ("scenario", "write a scenario at any speed in the schedule's range")):
@@ -404,6 +438,15 @@ def _add_schedule_command(sub):
     q.add_argument("--popsize", type=int, help="CMA-ES population (default 8)")
     q.add_argument("--runs", default=str(root / "runs" / "schedule_design"),
                    help="finished speeds (default runs/schedule_design; delete to start over)")
+    q = act.choices["slope"]
+    q.set_defaults(vp=["vp_b"])
+    q.add_argument("--generations", type=int, default=30)
+    q.add_argument("--seed", type=int, default=1, help="of the CMA-ES search (default 1)")
+    q.add_argument("--judge-only", action="store_true", help="only judge the file's slope laws")
+    q.add_argument("--runs", default=str(root / "runs" / "slope_design"),
+                   help="finished speeds (default runs/slope_design; delete to start over)")
+    q.add_argument("--out", default="results/schedule/downhill",
+                   help="output folder (default results/schedule/downhill)")
     act.choices["validate"].add_argument("--out", default="results/schedule",
                                          help="output folder (default results/schedule)")
     q = act.choices["scenario"]

@@ -12,7 +12,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Optional
 
-from .params import ControllerParams, offset_value
+from .params import LAW_GAINS, ControllerParams, offset_value, slope_fraction
 
 
 @dataclass(frozen=True)
@@ -93,6 +93,14 @@ class ApexLaws:
         self._last_change = dy
         return step
 
+    def _gains(self) -> dict:
+        """The apex laws' gains at the slope estimate: each plus its slope gain times u(s)
+        (k_r kept >= 0); on level ground, after a single drop, the gains themselves."""
+        cp, u = self.cp, slope_fraction(self.slope)
+        k = {n: getattr(cp, n) + g * u for n, g in zip(LAW_GAINS, cp.slope_gains)}
+        k["k_r"] = max(0.0, k["k_r"])
+        return k
+
     def _damping(self) -> float:
         return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope))
 
@@ -116,12 +124,13 @@ class ApexLaws:
         cp, c = self.cp, self.command
         dy = self._split(self.perceived_drop(a))     # the change the step offsets answer
         mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
+        k = self._gains()
         self._theta_td = (self._theta_td
-                          + cp.k_y * self._height_change(a)
-                          + cp.k_xdot0 * (cp.xdot_des - a.x_dot)
-                          + cp.k_xdot * (a.x_dot - self._prev.x_dot)
-                          + cp.k_theta * abs(cp.theta_des - a.theta)
-                          + cp.k_theta_bar * (cp.theta_des - mean_bar))
+                          + k["k_y"] * self._height_change(a)
+                          + k["k_xdot0"] * (cp.xdot_des - a.x_dot)
+                          + k["k_xdot"] * (a.x_dot - self._prev.x_dot)
+                          + k["k_theta"] * abs(cp.theta_des - a.theta)
+                          + k["k_theta_bar"] * (cp.theta_des - mean_bar))
         theta_td = (self._theta_td + offset_value(cp.theta_td_offset, dy)
                     + offset_value(cp.theta_td_slope_offset, self.slope))
 
@@ -130,14 +139,14 @@ class ApexLaws:
         if cp.r_vp_law == "magnitude":
             # max(0, .) acts on the radius magnitude; the side (above/below) is kept; an
             # offset larger than the magnitude moves the VP across the CoM, as 4a's sum would
-            mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - cp.k_r * d_rate))
+            mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - k["k_r"] * d_rate))
             r_vp = math.copysign(1.0, cp.r_vp) * (mag + offset_value(cp.r_vp_offset, dy))
         else:
-            r_vp = (0.5 * (c.r_vp + max(0.0, cp.r_vp - cp.k_r * d_rate))
+            r_vp = (0.5 * (c.r_vp + max(0.0, cp.r_vp - k["k_r"] * d_rate))
                     + offset_value(cp.r_vp_offset, dy))
 
         mean_vp = a.mean_theta_stance if cp.theta_vp_window == "stance" else a.mean_theta_step
-        theta_vp = (cp.theta_vp + cp.k_theta_vp * (cp.theta_des - mean_vp)
+        theta_vp = (cp.theta_vp + k["k_theta_vp"] * (cp.theta_des - mean_vp)
                     + offset_value(cp.theta_vp_offset, dy))
 
         self._ground_before_prev = self._prev.ground

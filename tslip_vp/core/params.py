@@ -115,16 +115,25 @@ class ApexState:
 # the drop at which the offset functions' variable u is 1: the paper's largest step
 OFFSET_DROP_SCALE = 0.4     # [m]
 OFFSETS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset")
+# the apex laws' gains (eqs. 3, 4a, 4b), in the order of ControllerParams.slope_gains
+LAW_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp")
 
 
-def _coefficients(name, value) -> Tuple[float, float, float]:
-    """Three finite coefficients of an offset function, as a tuple of floats."""
-    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 3:
-        raise ParameterError(f"parameter '{name}' = {value!r} must be a list of three "
-                             "coefficients [a1, a2, a3]")
+def _coefficients(name, value, n: int = 3) -> Tuple[float, ...]:
+    """n finite coefficients (an offset function's three by default), as a tuple of floats."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != n:
+        what = "three coefficients [a1, a2, a3]" if n == 3 else \
+            f"{n} numbers (one per {', '.join(LAW_GAINS)})"
+        raise ParameterError(f"parameter '{name}' = {value!r} must be a list of {what}")
     for j, v in enumerate(value):
         _check(f"{name}[{j}]", v)
     return tuple(float(v) for v in value)
+
+
+def slope_fraction(s: float) -> float:
+    """u of a slope estimate s (ground change per step, < 0 downhill) for the slope gains:
+    -s / OFFSET_DROP_SCALE downhill (1 at 40 cm per step), 0 level or uphill."""
+    return max(0.0, -s / OFFSET_DROP_SCALE)
 
 
 def offset_value(coefficients, dy: float) -> float:
@@ -177,6 +186,9 @@ class ControllerParams:
     slope_estimate: str = "mean"
     # the touch-down angle a slope needs, a function of s of the offsets' form [rad]
     theta_td_slope_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    # the apex laws' gains on a slope: each of LAW_GAINS plus its entry times u(s) (u = 1 at
+    # 40 cm per step, the offsets' u), k_r clipped at 0 (CONVENTIONS.md, "Leg damping")
+    slope_gains: Tuple[float, ...] = (0.0,) * 7
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
     ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world' | 'signed'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
@@ -196,6 +208,8 @@ class ControllerParams:
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
         for n in OFFSETS + ("leg_damping_offset", "theta_td_slope_offset"):
             object.__setattr__(self, n, _coefficients(n, getattr(self, n)))
+        object.__setattr__(self, "slope_gains", _coefficients("slope_gains", self.slope_gains,
+                                                              len(LAW_GAINS)))
         _check("slope_window", self.slope_window, integer=True, lo=1)
         object.__setattr__(self, "slope_window", int(self.slope_window))
         _check("slope_estimate", self.slope_estimate, choices={"mean", "consecutive"})

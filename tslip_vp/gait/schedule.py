@@ -33,17 +33,18 @@ import numpy as np
 import yaml
 
 from ..core.engine import Scenario
-from ..core.params import ApexState, ControllerParams, ModelParams, ParameterError, SimParams
+from ..core.params import (LAW_GAINS, ApexState, ControllerParams, ModelParams, ParameterError,
+                           SimParams)
 from ..core.terrain import Terrain
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library
 
 ROOT = Path(__file__).resolve().parents[2]
 SCHEDULE_FILE = ROOT / "config" / "schedule.yaml"
-# format 2 adds a section's slope_estimate and the function theta_td_slope_offset (format 1
-# files are read with their defaults: 'mean', zero)
-FORMAT = "tslip_vp gain schedule 2"
-FORMATS = ("tslip_vp gain schedule 1", FORMAT)
-LAW_GAINS = ("k_y", "k_xdot0", "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp")
+# format 2 adds a section's slope_estimate and the function theta_td_slope_offset, format 3
+# a set's slope_gains (older files, and sets without, are read with their defaults: 'mean',
+# zero)
+FORMAT = "tslip_vp gain schedule 3"
+FORMATS = ("tslip_vp gain schedule 1", "tslip_vp gain schedule 2", FORMAT)
 FUNCTIONS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset",
              "theta_td_slope_offset")
 # functions a file may leave out (zero)
@@ -61,10 +62,23 @@ class GainSet:
     speed: float
     gains: Dict[str, float]                              # LAW_GAINS
     functions: Dict[str, Tuple[float, float, float]]     # FUNCTIONS' coefficients
+    # the law gains' change at 40 cm per step of slope estimate (ControllerParams.slope_gains)
+    slope_gains: Tuple[float, ...] = (0.0,) * len(LAW_GAINS)
 
     def as_dict(self) -> dict:
-        return {"speed": self.speed, **{k: float(self.gains[k]) for k in LAW_GAINS},
-                **{k: [float(v) for v in self.functions[k]] for k in FUNCTIONS}}
+        """The set as the file holds it (slope_gains left out when zero: a set without)."""
+        d = {"speed": self.speed, **{k: float(self.gains[k]) for k in LAW_GAINS},
+             **{k: [float(v) for v in self.functions[k]] for k in FUNCTIONS}}
+        if any(self.slope_gains):
+            d["slope_gains"] = [float(v) for v in self.slope_gains]
+        return d
+
+    def params(self, vp: str, slope_window: int, slope_estimate: str) -> ControllerParams:
+        """The controller these gains make (targets still the defaults: put them on a gait
+        with cases.on_gait)."""
+        return ControllerParams(vp_type=vp, **self.gains, **self.functions,
+                                slope_gains=self.slope_gains, slope_window=slope_window,
+                                slope_estimate=slope_estimate)
 
 
 @dataclass(frozen=True)
@@ -111,7 +125,8 @@ class Schedule:
         mix = lambda x, y: (1.0 - w) * x + w * y
         g = GainSet(float(speed), {k: mix(a.gains[k], b.gains[k]) for k in LAW_GAINS},
                     {k: tuple(mix(x, y) for x, y in zip(a.functions[k], b.functions[k]))
-                     for k in FUNCTIONS})
+                     for k in FUNCTIONS},
+                    tuple(mix(x, y) for x, y in zip(a.slope_gains, b.slope_gains)))
         if self.offsets_between.get(vp) == "design":
             from .schedule_design import offsets_at
             g = offsets_at(vp, g)
@@ -120,10 +135,8 @@ class Schedule:
     def gains(self, vp: str, speed: float) -> ControllerParams:
         """The schedule's controller gains at `speed` (targets still the defaults: put them
         on the run's gait with cases.on_gait, or use `controller`)."""
-        g = self.gain_set(vp, speed)
-        return ControllerParams(vp_type=vp, **g.gains, **g.functions,
-                                slope_window=self.slope_window[vp],
-                                slope_estimate=self.slope_estimate.get(vp, "mean"))
+        return self.gain_set(vp, speed).params(vp, self.slope_window[vp],
+                                               self.slope_estimate.get(vp, "mean"))
 
     def controller(self, vp: str, speed: float, gait: Optional[dict] = None) -> ControllerParams:
         """The controller for a run at `speed` on `gait` (a library record; default: the
@@ -143,7 +156,8 @@ class Schedule:
 def gain_set_of(cp: ControllerParams, speed: float) -> GainSet:
     """The gain set a controller carries (its targets are not part of it)."""
     return GainSet(float(speed), {k: float(getattr(cp, k)) for k in LAW_GAINS},
-                   {k: tuple(float(v) for v in getattr(cp, k)) for k in FUNCTIONS})
+                   {k: tuple(float(v) for v in getattr(cp, k)) for k in FUNCTIONS},
+                   tuple(float(v) for v in cp.slope_gains))
 
 
 # -- file -------------------------------------------------------------------------------
@@ -175,7 +189,7 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
                                     "'interpolate' or 'design'")
             rows = []
             for e in sec["gains"]:
-                unknown = sorted(set(e) - {"speed", *LAW_GAINS, *FUNCTIONS})
+                unknown = sorted(set(e) - {"speed", *LAW_GAINS, *FUNCTIONS, "slope_gains"})
                 if unknown:
                     raise ScheduleError(f"{where}: unknown gain {', '.join(map(repr, unknown))}")
                 missing = [k for k in ("speed", *LAW_GAINS, *FUNCTIONS)
@@ -184,8 +198,8 @@ def load_schedule(path=SCHEDULE_FILE) -> Schedule:
                     raise ScheduleError(f"{where} at {e.get('speed')!r} m/s: missing "
                                         f"{', '.join(missing)}")
                 # ControllerParams checks every value (finite, three coefficients, k_r ...)
-                cp = ControllerParams(vp_type=vp, **{k: e[k] for k in (*LAW_GAINS, *FUNCTIONS)
-                                                     if k in e})
+                cp = ControllerParams(vp_type=vp, **{k: e[k] for k in (*LAW_GAINS, *FUNCTIONS,
+                                                                       "slope_gains") if k in e})
                 speed = e["speed"]
                 if isinstance(speed, bool) or not isinstance(speed, (int, float)) \
                         or not math.isfinite(speed) or speed <= 0:

@@ -73,11 +73,9 @@ def scenarios_for(sets: Sequence[GainSet], vp: str, gait: dict, samples: Sequenc
     from ..core.engine import Scenario
     from ..core.terrain import Terrain
     from .cases import on_gait
-    from ..core.params import ControllerParams
     out = []
     for s in sets:
-        cp = on_gait(ControllerParams(vp_type=vp, **s.gains, **s.functions, slope_window=window,
-                                      slope_estimate=estimate), gait)
+        cp = on_gait(s.params(vp, window, estimate), gait)
         for smp in samples:
             out.append(Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
                                 terrain=smp.terrain(hold), initial=ApexState(**gait["initial"]),
