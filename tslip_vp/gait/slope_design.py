@@ -226,27 +226,24 @@ def paper_cases(schedule: Schedule) -> List[dict]:
     """The paper's 16 VP_B downhill cases with the schedule, judged as `reproduce` judges
     them (cases.outcome against the case's downhill gait)."""
     from ..core.batch import simulate
-    from ..core.metrics import StepResult
-    from ..core.terrain import Terrain
-    from .cases import I_SD, downhill_cases, outcome, target_record
-    from .schedule import scenario
+    from .cases import I_SD, downhill_cases, outcome, schedule_scenario, target_record
+    from .distribution import FELL
     lib = load_library()
     cases = downhill_cases()
-    b = simulate([scenario("vp_b", c.speed, Terrain(kind="downhill", drop_per_step=-c.height,
-                                                    i_start=I_SD), c.n_steps, schedule)
-                  for c in cases])
+    fields = ["apex_x_dot", "mean_theta_step", "valid", "leg_damping", "duty_factor",
+              "peak_grf_y_bw"]
+    b = simulate([schedule_scenario(c, lib, schedule) for c in cases], fields=fields)
     rows = []
     for j, c in enumerate(cases):
-        res = [StepResult.from_row(r) for r in b.rows[j, :b.n_rows[j]]]
-        fell = bool(res) and not res[-1].valid
-        o = outcome(c, res[:-1] if fell else res, fell, b.summaries[j].status,
-                    target_record(c, lib))
-        last = res[-2] if fell and len(res) > 1 else res[-1]
+        r = b.rows[j, :b.n_rows[j]]
+        ok = r[r[:, 2] > 0.5]
+        status = b.summaries[j].status
+        o = outcome(c, ok[:, 0], ok[:, 1], status in FELL, status, target_record(c, lib))
         rows.append({"set": "paper", "case": c.name, "speed": c.speed, "drop": c.height,
                      "start": I_SD, "recovered": o.recovered, "status": o.status,
                      "steps_run": o.steps_run, "worst_late": o.worst_late,
-                     "c_end": last.leg_damping, "duty_end": last.duty_factor,
-                     "peak_grf_end": last.peak_grf_y_bw})
+                     "c_end": float(ok[-1, 3]), "duty_end": float(ok[-1, 4]),
+                     "peak_grf_end": float(ok[-1, 5])})
     return rows
 
 
