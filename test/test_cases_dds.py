@@ -1,7 +1,8 @@
-"""A shipped step-down case and a shipped downhill case over DDS, recorded to a bag:
-the bag's per-step numbers equal the in-process engine's, every float. Downhill, the
+"""A shipped step-down case and a downhill with the shipped gain schedule over DDS, recorded
+to a bag: the bag's per-step numbers equal the in-process engine's, every float. Downhill, the
 leg damping is the controller's command (the plant's scenario holds no damping schedule):
-each step ran with the damping its TouchdownCommand carried."""
+each step ran with the damping its TouchdownCommand carried; the schedule's slope laws
+(slope_gains among them) reach the controller node as its parameters."""
 import dataclasses
 import subprocess
 import sys
@@ -17,9 +18,20 @@ from tslip_vp.core.engine import Engine
 from tslip_vp.gait.tuner import CASES_DIR
 
 
-@pytest.mark.parametrize("case, n_steps", [("sd_vp_b_5ms_20cm", 10), ("dh_vp_b_5ms_20cm", 12)])
+def _scenario(case, n_steps):
+    if case.startswith("schedule_dh"):      # the schedule at 4 m/s, 30 cm per step from apex 3
+        from tslip_vp.core.terrain import Terrain
+        from tslip_vp.gait.schedule import scenario
+        sc = scenario("vp_b", 4.0, Terrain(kind="downhill", drop_per_step=-0.3, i_start=3),
+                      n_steps)
+        assert any(sc.controller.slope_gains)
+        return sc
+    return dataclasses.replace(load_scenario(CASES_DIR / f"{case}.yaml"), n_steps=n_steps)
+
+
+@pytest.mark.parametrize("case, n_steps", [("sd_vp_b_5ms_20cm", 10), ("schedule_dh_4ms_30cm", 12)])
 def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_path):
-    sc = dataclasses.replace(load_scenario(CASES_DIR / f"{case}.yaml"), n_steps=n_steps)
+    sc = _scenario(case, n_steps)
     path = write_scenario(sc, tmp_path / f"{case}.yaml")
     bag = tmp_path / "bag"
     p = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", str(path), "--record",
@@ -37,6 +49,6 @@ def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_pat
     b = open_bag(bag)
     commanded = {m.step: m.leg_damping for _, m in decoded(b, topic_of(b, TOUCHDOWN, required=True))}
     assert [r["leg_damping"] for r in over_dds] == [commanded[r["step"]] for r in over_dds]
-    if case.startswith("dh_"):          # downhill: commanded up from the level value
+    if "dh_" in case:                   # downhill: commanded up from the level value
         c = [r["leg_damping"] for r in over_dds]
         assert c[0] == sc.model.c and c[-1] > 5 * sc.model.c
