@@ -323,6 +323,11 @@ def _cmd_schedule(args) -> int:
                                    runs_dir=Path(args.runs), generations=args.generations,
                                    popsize=args.popsize, workers=args.workers or 2,
                                    progress=say)
+                if vp == "vp_b" and SD.recipe(vp, args.slope)[1] == "consecutive":
+                    # the slope laws act on the designed sets' drop laws: tuned after them
+                    from .gait import slope_design as SL
+                    SL.design_slope_laws(args.schedule, vp, workers=args.workers or 2,
+                                         progress=say)
             say(f"written {args.schedule}; {time.time() - t0:.0f} s")
             return 0
         if args.action == "slope":

@@ -233,8 +233,7 @@ MISSING = 30.0                # residual of a step the run did not reach (it fel
 
 def _controller(gs: GainSet, vp: str, gait: dict, window: int,
                 estimate: str = "consecutive") -> ControllerParams:
-    return on_gait(ControllerParams(vp_type=vp, **gs.gains, **gs.functions, slope_window=window,
-                                    slope_estimate=estimate), gait)
+    return on_gait(gs.params(vp, window, estimate), gait)
 
 
 def _with_values(gs: GainSet, drop: float, values: Sequence[float]) -> GainSet:
@@ -371,7 +370,9 @@ RECIPES = {
     "vp_a": Recipe("deadbeat", "step", ("step",), 1, tuple(round(0.025 * k, 4) for k in range(1, 20)),
                    Distribution(counts=(("single", 12), ("double", 4), ("downhill", 0))),
                    (0.0, -0.02, 0.02), "design", 12, 8),
-    "vp_b": Recipe("settle", "consecutive", ("consecutive", "mean", "off"), 5,
+    # window 3: what the slope laws were chosen with (gait/slope_design.py); a single or
+    # double drop never sees the slope estimate under 'consecutive', whatever the window
+    "vp_b": Recipe("settle", "consecutive", ("consecutive", "mean", "off"), 3,
                    tuple(round(0.025 * k, 3) for k in range(1, 19)), Distribution(),
                    (0.0,), "interpolate", 0, 8),
 }
@@ -599,7 +600,8 @@ def design_speed(vp: str, speed: float, samples, slope: Optional[str] = None,
 
 def _set_of(doc: dict) -> GainSet:
     return GainSet(float(doc["speed"]), {k: float(doc[k]) for k in LAW_GAINS},
-                   {f: tuple(float(v) for v in doc.get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS})
+                   {f: tuple(float(v) for v in doc.get(f, (0.0, 0.0, 0.0))) for f in FUNCTIONS},
+                   tuple(float(v) for v in doc.get("slope_gains", (0.0,) * len(LAW_GAINS))))
 
 
 # -- between the tabulated speeds ---------------------------------------------------------------------

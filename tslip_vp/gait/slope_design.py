@@ -10,7 +10,7 @@ what a set does for drops (tested, bit for bit).
 What the physics fixes and what is chosen:
 - The shape of the damping and touch-down-angle laws: fitted through the library's periodic
   downhill gaits (config/gaits.yaml; `damping_law`, `theta_td_slope_law` of the design
-  module). Those gaits sit at the damping limit (their stance ends by 98 % of the step): in
+  module, gait/schedule_design.py). Those gaits sit at the damping limit (their stance ends by 98 % of the step): in
   the first steps of a downhill, when the robot carries more energy than the gait, the same
   damping ends the stance early or pitches the trunk over (results/README.md, "Downhill with
   the one schedule"). So each law is scaled per speed by one factor (`c_scale`, `td_scale`).
@@ -39,12 +39,14 @@ from ..core.params import LAW_GAINS, SimParams
 from .distribution import Sample
 from .library import gait_key, load_library
 from .schedule import SCHEDULE_FILE, GainSet, Schedule, gait_at, load_schedule, save_schedule
+from .schedule_design import RECIPES, damping_law, theta_td_slope_law
+
+WINDOW = RECIPES["vp_b"].window     # VP_B's slope_window: 3 chosen on the training runs (1/2/3/5)
 
 SLOPE_PARTS = ("slope_gains", "leg_damping_offset", "theta_td_slope_offset")
 TRAIN_GRADES = (0.15, 0.25, 0.35, 0.425)     # m per step: none of the paper's 10/20/30/40
 TRAIN_START = 3                               # apex of the first change (the paper's i_SD)
 TRAIN_HOLD = 300                              # steps held after the recovery window
-WINDOW = 3                                    # slope_window of VP_B (chosen on training runs)
 POPSIZE = 10
 SEED = 1
 # the paper's downhill cases (judge set), a held-out set (speeds, grades, start apexes none
@@ -61,7 +63,6 @@ WIDE = tuple((2.0 + 0.25 * i, round(0.05 * j, 2), (1, 4, 9)[(i + j) % 3])
 def gait_laws(vp: str, speed: float, lib=None) -> Dict[str, Tuple[float, float, float]]:
     """The damping and touch-down-angle slope laws fitted through the library's downhill
     gaits at this speed (zero where it has none)."""
-    from .design_vp_b import damping_law, theta_td_slope_law
     return {"leg_damping_offset": damping_law(vp, speed, lib),
             "theta_td_slope_offset": theta_td_slope_law(vp, speed, lib)}
 
