@@ -289,7 +289,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
              extra=()):
     """Plant and controller node processes on a scenario, watched by a monitor in this
     process: (the final EpisodeStatus, {node: cpu seconds from its summary line}).
-    prefix: a command put before each node's (e.g. chrt or nice); extra: (name, command)
+    prefix: a command put before each node's (e.g. chrt or nice), or {node: command} for one
+    per node; extra: (name, command)
     of other processes of the run (a recorder), waited for at the end too."""
     from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args, stop_all
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
@@ -300,7 +301,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
     procs = []
     logs = {n: Path(tmp) / f"{n}.log" for n in ("plant", "controller")}
     try:
-        procs = [NodeProcess(n, list(prefix) + executable(n) + ros_args(pf), env=env,
+        pre = prefix if isinstance(prefix, dict) else {"plant": prefix, "controller": prefix}
+        procs = [NodeProcess(n, list(pre[n]) + executable(n) + ros_args(pf), env=env,
                              stdout=subprocess_devnull(), stderr=open(logs[n], "w"))
                  for n in ("plant", "controller")]
         procs += [NodeProcess(n, list(cmd), env=env, stdout=subprocess_devnull(),

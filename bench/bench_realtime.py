@@ -1,24 +1,37 @@
 """Realtime at 1 kHz over DDS: late commands, overruns, latency and falls, idle and with one
-extra busy core.
+extra busy core, each run beside what the machine itself allows.
 
     ./tslip-vp exec python bench/bench_realtime.py [--sim-time 60] [--idle 1] [--busy 10]
                                                    [--prefix "chrt -f 10"] [--record]
+                                                   [--rows timer.c,pipe.c,timer.py,floor,product]
                                                    [--no-floor]
 
-Each run starts the plant and controller node processes in realtime mode on the default
-scenario (1 kHz), for as many steps as take about --sim-time seconds of simulated time
-(from the in-process engine's step time), and reads the figures from the plant's final
-EpisodeStatus. Beside each run, under the same load and prefix, the machine's floor: a
-bare paced exchange of the same hot messages (bench_dds.py's bytes ping-pong roles, no
-physics) for as many ticks: its "plant" side sleeps to a 1 kHz deadline, takes what has
-arrived, counts the answer to the previous state as late if it is not there, and
-publishes the tick's contact events, clock and state as CDR bytes; its "controller" side
-(bench_dds.py --role pong --bytes) answers every state at once. Late %, overruns and
-latency are counted by the same rules (tslip_vp.ros.realtime's Pacer and histogram), so
-the product's figures are printed beside what this machine allows at that moment. A "busy" run also keeps one extra process spinning on a core for the whole
-run. --prefix puts a command before each node's (a scheduling priority, e.g.
-"chrt -f 10" or "nice -n -10"; needs the right to use it). --record runs the recorder
-node beside them (every topic to a bag, as `./tslip-vp run --record` does).
+A run is a set of rows, one after the other under the same load and --prefix, each for as
+many 1 kHz ticks as --sim-time (the decomposition of the product's late hip torques):
+- timer.c: a C loop (bench/rt_probe.c, compiled with the system's cc) sleeping to absolute
+  1 ms deadlines with clock_nanosleep, nothing else: how late this machine wakes a thread.
+  A hip torque's budget is the period less the plant's tick before its state is out and the
+  exchange's round trip (BUDGET, 0.6 ms); "late" counts wake-ups that alone take more than
+  that from a tick;
+- pipe.c: the same loop exchanging one byte per tick with a second C process over pipes:
+  the answer must be in at the next deadline (two processes, no Python, no DDS);
+- timer.py: the plant's own pacing in Python (precise_sleep, time.sleep to the Pacer's
+  deadline), no work;
+- floor: a bare paced exchange of the same hot messages over DDS (bench_dds.py's bytes
+  ping-pong roles, no physics): its "plant" side sleeps to the 1 kHz deadline, takes what
+  has arrived, counts the answer to the previous state as late if it is not there, and
+  publishes the tick's contact events, clock and state as CDR bytes; its "controller" side
+  (bench_dds.py --role pong --bytes) answers every state at once;
+- product: the plant and controller node processes in realtime mode on the default scenario,
+  for as many steps as take about --sim-time seconds of simulated time (from the in-process
+  engine's step time); figures from the plant's final EpisodeStatus.
+Late %, overruns and latency are counted by the same rules (tslip_vp.ros.realtime's Pacer
+and histogram). Each row also prints the VM's CPU steal and the CPU pressure (PSI) over it
+and the load average at its start. A "busy" run keeps one extra process spinning on a core
+for each row. --prefix puts a command before each process's (a scheduling priority, e.g.
+"chrt -f 10"; CPU affinity, "taskset -c 1"; needs the right to use it). --record runs the
+recorder node beside the product (every topic to a bag, as `./tslip-vp run --record` does).
+Fast DDS's transports follow the environment (e.g. FASTDDS_BUILTIN_TRANSPORTS=UDPv4).
 
 Targets (issue 11), idle: <= 0.1 % late hip torques, no touch-down command too late to
 apply, no fall; with one busy core: no fall in >= 9 of 10 runs.
@@ -66,6 +79,76 @@ BUSY = ("import ctypes\n"
 def busy_process():
     """One process that keeps a core busy until it is stopped (by its PID, or with the bench)."""
     return subprocess.Popen([sys.executable, "-c", BUSY])
+
+
+BUDGET = 0.6e-3
+"""A hip torque's budget for the timer rows: the 1 ms period less the plant's work before the
+state is out (~0.15 ms, realtime_tick) and the exchange's round trip (~0.25 ms p50, the
+floor's latency): a wake-up that takes more than this from a tick leaves its answer late."""
+
+
+class Machine:
+    """What the machine did during one row: CPU steal (the VM's vCPUs not running, /proc/stat)
+    and CPU pressure (time some runnable task waited for a CPU, /proc/pressure/cpu), as % of
+    the row's wall time (steal per CPU, averaged over the CPUs)."""
+
+    def __init__(self):
+        self.t0, self.s0, self.p0 = time.monotonic(), self._steal(), self._pressure()
+
+    @staticmethod
+    def _steal():
+        try:
+            with open("/proc/stat") as f:
+                return int(f.readline().split()[8]) / os.sysconf("SC_CLK_TCK")
+        except (OSError, IndexError, ValueError):
+            return float("nan")
+
+    @staticmethod
+    def _pressure():
+        try:
+            with open("/proc/pressure/cpu") as f:
+                return int(f.readline().split("total=")[1]) * 1e-6
+        except (OSError, IndexError, ValueError):
+            return float("nan")
+
+    def done(self) -> dict:
+        dt = max(time.monotonic() - self.t0, 1e-9)
+        return {"steal": 100.0 * (self._steal() - self.s0) / dt / (os.cpu_count() or 1),
+                "psi": 100.0 * (self._pressure() - self.p0) / dt}
+
+
+def sleep_to_deadline(pacer) -> float:
+    """Sleep to the pacer's next deadline as the plant node does; the time it woke."""
+    while True:
+        now = time.monotonic()
+        wait = pacer.wait(now)
+        if wait <= 0.0:
+            return now
+        time.sleep(wait)
+
+
+def role_timer(args):
+    """The plant's pacing alone (precise_sleep, time.sleep to the Pacer's deadline), no work:
+    late = a wake-up more than BUDGET later than the next one, not an overrun (rt_probe.c)."""
+    import json
+    from tslip_vp.ros.plant_node import precise_sleep
+    from tslip_vp.ros.realtime import LatencyHistogram, Pacer
+    precise_sleep()
+    hist = LatencyHistogram()
+    pacer = Pacer(1e-3, time.monotonic() + 1e-3)
+    late, prev, c0 = 0, 0.0, time.process_time()
+    for k in range(args.ticks):
+        now = sleep_to_deadline(pacer)
+        w = now - pacer.deadline
+        hist.add(w)
+        if k and prev <= pacer.period and prev - w > BUDGET:
+            late += 1
+        prev = w
+        pacer.started(now)
+    print(json.dumps({"ticks": args.ticks, "late": late, "missing": late,
+                      "overruns": pacer.overruns, "overrun_max": pacer.overrun_max,
+                      "p50": hist.quantile(0.5), "p99": hist.quantile(0.99), "max": hist.max,
+                      "cpu": time.process_time() - c0}), flush=True)
 
 
 def role_paced(args):
@@ -140,12 +223,7 @@ def role_paced(args):
     pacer = Pacer(1.0 / rate, time.monotonic())
     c0, missing = time.process_time(), 0
     for k in range(args.ticks):
-        while True:
-            now = time.monotonic()
-            wait = pacer.wait(now)
-            if wait <= 0.0:
-                break
-            time.sleep(wait)
+        now = sleep_to_deadline(pacer)
         loop.take_all()
         pacer.started(now)
         if st["newest"] < k:
@@ -161,19 +239,52 @@ def role_paced(args):
     rclpy.shutdown()
 
 
+def probe_binary(tmp):
+    """rt_probe.c compiled into tmp (None without a C compiler)."""
+    import shutil
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        return None
+    exe = Path(tmp) / "rt_probe"
+    r = subprocess.run([cc, "-O2", "-o", str(exe), str(Path(__file__).resolve().parent /
+                                                         "rt_probe.c")], capture_output=True)
+    return exe if r.returncode == 0 else None
+
+
+def probe_run(label, cmd, ticks, busy: bool, prefix):
+    """A timer or exchange row without the product (rt_probe.c, or role_timer)."""
+    import json
+    hog = busy_process() if busy else None
+    try:
+        out = subprocess.run(list(prefix["plant"]) + [str(c) for c in cmd], capture_output=True,
+                             text=True, timeout=ticks / 100.0 + 120, check=True).stdout
+    finally:
+        if hog is not None:
+            hog.kill()
+            hog.wait()
+    r = json.loads(out.strip().splitlines()[-1])
+    n = max(1, r["ticks"])
+    return {"status": label, "steps": 0, "ticks": r["ticks"], "wall": float("nan"),
+            "hip_late": 100.0 * r["late"] / n, "hip_missing": 100.0 * r["missing"] / n,
+            "td_late": 0, "td_missing": 0, "overruns": r["overruns"],
+            "overrun_max": 1e3 * r["overrun_max"], "p50": 1e3 * r["p50"],
+            "p99": 1e3 * r["p99"], "max": 1e3 * r["max"], "cpu_plant": 1e6 * r["cpu"] / n,
+            "cpu_ctrl": float("nan")}
+
+
 def floor_run(path, ticks, env, busy: bool, prefix):
     """The machine's floor for `ticks` ticks (role_paced against bench_dds' bytes pong)."""
     import json
     from tslip_vp.ros.launch import NodeProcess, stop_all
     here = Path(__file__).resolve().parent
     hog = busy_process() if busy else None
-    pong = NodeProcess("pong", list(prefix) + [sys.executable, str(here / "bench_dds.py"),
-                                               "--scenario", str(path), "--bytes", "--role",
-                                               "pong"],
+    pong = NodeProcess("pong", list(prefix["controller"]) + [
+                           sys.executable, str(here / "bench_dds.py"), "--scenario", str(path),
+                           "--bytes", "--role", "pong"],
                        env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
-    ping = NodeProcess("ping", list(prefix) + [sys.executable, str(Path(__file__).resolve()),
-                                               "--scenario", str(path), "--ticks", str(ticks),
-                                               "--role", "paced"],
+    ping = NodeProcess("ping", list(prefix["plant"]) + [
+                           sys.executable, str(Path(__file__).resolve()), "--scenario", str(path),
+                           "--ticks", str(ticks), "--role", "paced"],
                        env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
     try:
         out, _ = ping.popen.communicate(timeout=ticks / 100.0 + 120)
@@ -212,6 +323,12 @@ def one_run(path, tmp, env, busy: bool, prefix, record: bool):
             hog.kill()
             hog.wait()
     ticks = max(1, f.ticks)
+    if record:      # what the bag holds of the run (the recorder must keep up, lossless)
+        from tslip_vp.bag.reader import open_bag
+        counts = {t.name.rsplit("/", 1)[-1]: t.count for t in open_bag(bag).topics.values()}
+        print(f"  recorded: {counts.get('state', 0)} states of {f.ticks + 1} published, "
+              f"{counts.get('hip_torque', 0)} hip torques, {counts.get('contact', 0)} contact "
+              f"events", flush=True)
     return {
         "status": f.status, "steps": f.steps, "ticks": f.ticks, "sim": f.sim_time,
         "wall": f.wall_time,
@@ -226,11 +343,31 @@ def one_run(path, tmp, env, busy: bool, prefix, record: bool):
 
 ROW = ("{status:9s} {steps:5d} {ticks:7d} {wall:7.2f} {hip_late:7.3f} {hip_missing:7.3f} "
        "{td_late:5d} {td_missing:5d} {overruns:6d} {overrun_max:8.2f} {p50:6.3f} {p99:7.3f} "
-       "{max:8.2f} {cpu_plant:6.0f} {cpu_ctrl:6.0f}")
-HEAD = ("status    steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
-        " p99 ms   max ms  cpu/t  cpu/t\n"
+       "{max:8.2f} {cpu_plant:6.0f} {cpu_ctrl:6.0f} {steal:6.2f} {psi:6.1f}  {load:5.2f}")
+HEAD = ("row       steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
+        " p99 ms   max ms  cpu/t  cpu/t steal%   psi%  load\n"
         "                                 (hip torques)    (touch-downs)                (latency)"
         "                 plant  ctrl us")
+LEGEND = """rows, each under the same load and prefix (--no-floor: the product alone):
+  timer.c   a C loop sleeping to each 1 ms deadline (clock_nanosleep), nothing else; late: a
+            wake-up more than {budget:.2f} ms later than the next one (a hip torque's budget:
+            the period less the plant's tick and the exchange's round trip), overruns
+            excepted (the schedule restarts after one: the next tick has a whole period)
+  pipe.c    the same loop exchanging a byte per tick with a second C process over pipes;
+            late: the answer not in at the next deadline
+  timer.py  the plant's own pacing in Python (precise_sleep, time.sleep to the deadline), no work
+  floor     the bare paced exchange of the same messages over DDS (Python, no physics)
+  product   the plant and controller nodes (status: completed / fell / ...)
+  timer and pipe rows: p50/p99/max are the wake-up's lateness after its deadline, not a
+  latency. steal%: the VM's CPU steal; psi%: CPU pressure (some task waited for a CPU);
+  load: the 1-minute load average at the row's start"""
+
+
+def row(kind, fn):
+    load, m = os.getloadavg()[0], Machine()
+    r = fn()
+    r.update(m.done(), load=load)
+    return r
 
 
 def main():
@@ -239,14 +376,20 @@ def main():
     ap.add_argument("--idle", type=int, default=1, help="runs without an extra load")
     ap.add_argument("--busy", type=int, default=10, help="runs with one extra busy core")
     ap.add_argument("--prefix", default="", help="command before each node's, e.g. 'chrt -f 10'")
+    ap.add_argument("--plant-prefix", help="the plant side's own prefix (default: --prefix)")
+    ap.add_argument("--controller-prefix", help="the controller side's own (default: --prefix)")
     ap.add_argument("--record", action="store_true", help="record every run (the recorder node)")
-    ap.add_argument("--no-floor", action="store_true", help="skip the machine's floor runs")
-    ap.add_argument("--role", choices=["paced"], help=argparse.SUPPRESS)
+    ap.add_argument("--no-floor", action="store_true", help="the product's runs only")
+    ap.add_argument("--rows", default="timer.c,pipe.c,timer.py,floor,product",
+                    help="which rows to run, comma-separated")
+    ap.add_argument("--role", choices=["paced", "timer"], help=argparse.SUPPRESS)
     ap.add_argument("--scenario", help=argparse.SUPPRESS)
     ap.add_argument("--ticks", type=int, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.role == "paced":
         return role_paced(args)
+    if args.role == "timer":
+        return role_timer(args)
 
     from tslip_vp.config import load_scenario, write_scenario
     from bench_dds import bench_environment
@@ -256,55 +399,64 @@ def main():
     path = write_scenario(dataclasses.replace(sc, n_steps=n), Path(tmp) / "bench_rt.yaml")
     # the floor's messages: those of 10 steps, over and over
     floor_path = write_scenario(dataclasses.replace(sc, n_steps=10), Path(tmp) / "floor.yaml")
-    floor_ticks = int(round(args.sim_time * sc.sim.control_rate))
-    prefix = shlex.split(args.prefix)
+    ticks = int(round(args.sim_time * sc.sim.control_rate))
+    # the plant side (plant node, paced loops) and the controller side (controller node, pong)
+    prefix = {"plant": shlex.split(args.prefix if args.plant_prefix is None else args.plant_prefix),
+              "controller": shlex.split(args.prefix if args.controller_prefix is None
+                                        else args.controller_prefix)}
+    rows = ["product"] if args.no_floor else args.rows.split(",")
+    probe = probe_binary(tmp) if {"timer.c", "pipe.c"} & set(rows) else None
+    if probe is None:
+        rows = [r for r in rows if not r.endswith(".c")]
+    us = str(int(round(BUDGET * 1e6)))
+    me = [sys.executable, str(Path(__file__).resolve())]
+    make = {
+        "timer.c": lambda busy: probe_run("timer.c", [probe, "timer", ticks, us], ticks, busy, prefix),
+        "pipe.c": lambda busy: probe_run("pipe.c", [probe, "pipe", ticks, us], ticks, busy, prefix),
+        "timer.py": lambda busy: probe_run("timer.py", me + ["--role", "timer", "--ticks", ticks],
+                                           ticks, busy, prefix),
+        "floor": lambda busy: floor_run(floor_path, ticks, env, busy, prefix),
+        "product": lambda busy: one_run(path, tmp, env, busy, prefix, args.record),
+    }
     print(f"realtime at {sc.sim.control_rate:.0f} Hz, default scenario, {n} steps "
           f"(~{args.sim_time:.0f} s simulated); {os.cpu_count()} cores"
-          f"{'; nodes started with ' + args.prefix if prefix else ''}"
-          f"{'; recorded' if args.record else ''}; load average "
+          + "".join(f"; {side} started with {' '.join(p)}" for side, p in prefix.items() if p)
+          + f"{'; recorded' if args.record else ''}; load average "
           + " / ".join(f"{x:.2f}" for x in os.getloadavg())
           + "\n(background load may include other sessions' nice-19 work)", flush=True)
-    results = {"idle": [], "busy": []}
-    floors = {"idle": [], "busy": []}
+    print(LEGEND.format(budget=BUDGET * 1e3) + ("" if probe or args.no_floor else
+                                                 "\n(no C compiler: no .c rows)"))
+    results = {"idle": {}, "busy": {}}
     for kind, count in (("idle", args.idle), ("busy", args.busy)):
         if not count:
             continue
-        print(f"\n{kind}{' (one extra busy core)' if kind == 'busy' else ''}; each run beside "
-              f"the machine's floor (a bare paced exchange of the same messages, "
-              f"{floor_ticks} ticks):\n{HEAD}", flush=True)
+        print(f"\n{kind}{' (one extra busy core)' if kind == 'busy' else ''}, "
+              f"{ticks} ticks per row:\n{HEAD}", flush=True)
         for _ in range(count):
-            if not args.no_floor:
-                load = os.getloadavg()[0]
-                r = floor_run(floor_path, floor_ticks, env, kind == "busy", prefix)
-                floors[kind].append(r)
-                print(ROW.format(**r) + f"   (load {load:.2f})", flush=True)
-            load = os.getloadavg()[0]
-            r = one_run(path, tmp, env, kind == "busy", prefix, args.record)
-            results[kind].append(r)
-            print(ROW.format(**r) + f"   (load {load:.2f})", flush=True)
+            for what in rows:
+                r = row(kind, lambda: make[what](kind == "busy"))
+                results[kind].setdefault(what, []).append(r)
+                print(ROW.format(**r), flush=True)
     print()
-    for kind, rows in results.items():
-        if not rows:
-            continue
-        falls = sum(r["status"] != "completed" for r in rows)
-        med = lambda key, rows=rows: statistics.median(r[key] for r in rows)
-        print(f"{kind}: {len(rows) - falls} of {len(rows)} completed; median late hip torques "
-              f"{med('hip_late'):.3f} %, missing {med('hip_missing'):.3f} %; touch-downs too "
-              f"late {sum(r['td_late'] for r in rows)}, missing {sum(r['td_missing'] for r in rows)};"
-              f" overruns (median) {med('overruns'):.0f}, worst {max(r['overrun_max'] for r in rows):.2f}"
-              f" ms; latency p50 {med('p50'):.3f} ms, p99 {med('p99'):.3f} ms, worst max "
-              f"{max(r['max'] for r in rows):.2f} ms; cpu per tick plant {med('cpu_plant'):.0f} us, "
-              f"controller {med('cpu_ctrl'):.0f} us")
-        fl = floors[kind]
-        if fl:
-            fmed = lambda key: statistics.median(r[key] for r in fl)
-            print(f"{' ' * len(kind)}  machine's floor, same conditions: median late "
-                  f"{fmed('hip_missing'):.3f} % (product - floor: "
-                  f"{med('hip_missing') - fmed('hip_missing'):+.3f} points), overruns (median) "
-                  f"{fmed('overruns'):.0f}; latency p50 {fmed('p50'):.3f} ms (product / floor "
-                  f"{med('p50') / max(fmed('p50'), 1e-9):.2f}x), p99 {fmed('p99'):.3f} ms "
-                  f"({med('p99') / max(fmed('p99'), 1e-9):.2f}x); cpu per tick {fmed('cpu_plant'):.0f}"
-                  f" + {fmed('cpu_ctrl'):.0f} us")
+    for kind, by_row in results.items():
+        for what, rs in by_row.items():
+            med = lambda key, rs=rs: statistics.median(r[key] for r in rs)
+            text = (f"{kind} {what}: median late {med('hip_late'):.3f} %, missing "
+                    f"{med('hip_missing'):.3f} %; overruns (median) {med('overruns'):.0f}, worst "
+                    f"{max(r['overrun_max'] for r in rs):.2f} ms; p50 {med('p50'):.3f} ms, p99 "
+                    f"{med('p99'):.3f} ms, worst max {max(r['max'] for r in rs):.2f} ms; steal "
+                    f"{med('steal'):.2f} %, psi {med('psi'):.1f} %")
+            if what == "product":
+                falls = sum(r["status"] != "completed" for r in rs)
+                text += (f"; {len(rs) - falls} of {len(rs)} completed; touch-downs too late "
+                         f"{sum(r['td_late'] for r in rs)}, missing "
+                         f"{sum(r['td_missing'] for r in rs)}; cpu per tick plant "
+                         f"{med('cpu_plant'):.0f} us, controller {med('cpu_ctrl'):.0f} us")
+            print(text)
+        if len(by_row) > 1:
+            late = {w: statistics.median(r["hip_late"] for r in rs) for w, rs in by_row.items()}
+            print(f"{kind} decomposition (median late %): "
+                  + ", ".join(f"{w} {v:.3f}" for w, v in late.items()))
     load = os.getloadavg()
     print(f"load average at the end {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}")
     print("targets: idle <= 0.1 % late hip torques, no touch-down too late, no fall; "
