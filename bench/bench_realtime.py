@@ -176,6 +176,8 @@ def role_paced(args):
     clock_codec, clock = cdr.codec(Clock), Clock()
     ch = cdr.codec(HipTorqueCommand)
     i_tick = ch.index("tick")
+    from tslip_vp.ros.common import use_dds_profile
+    use_dds_profile()       # the nodes' Fast DDS profile, as the pong side and the nodes load it
     rclpy.init()
     node = Node("plant")
     loop = TakeLoop(node)
