@@ -288,6 +288,20 @@ def read_rosbags(bag_dir):
     return out, types
 
 
+def without_tick0_repeats(commands):
+    """Commands in bag order without the binding handshake's repeats of the answers to
+    State 0 (CONTRACT.md): each repeat must equal the first tick-0 command exactly."""
+    first = next((c for c in commands if c.tick == 0), None)
+    out = []
+    for c in commands:
+        if c.tick == 0 and c is not first:
+            assert values(c) == values(first), ("a tick-0 command that is not a repeat",
+                                                values(first), values(c))
+            continue
+        out.append(c)
+    return out
+
+
 def values(msg):
     """A message's field values as nested tuples, for rclpy and rosbags messages alike
     (field names from rclpy's or rosbags' definitions; NaN compares equal)."""

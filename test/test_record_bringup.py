@@ -35,11 +35,14 @@ def test_bringup_records_everything_the_nodes_published(tmp_path):
     assert len(got[f"{ns}/clock"]) == final.ticks + 1
     assert [m.step for _, m in got[f"{ns}/step_summary"]] == list(range(4))
     assert len(got[f"{ns}/contact"]) == 3 * 4       # touch-down, take-off, apex per step
-    commands = len(got[f"{ns}/hip_torque"]) + len(got[f"{ns}/touchdown"])
-    assert commands >= final.commands_received and final.commands_refused == 0
-    torque_ticks = [m.tick for _, m in got[f"{ns}/hip_torque"]]
+    # the binding handshake may send the answers to State 0 again (CONTRACT.md): a repeat
+    # must equal the first answer field for field; nothing else may repeat
+    hips = H.without_tick0_repeats([m for _, m in got[f"{ns}/hip_torque"]])
+    tds = H.without_tick0_repeats([m for _, m in got[f"{ns}/touchdown"]])
+    assert len(hips) + len(tds) >= final.commands_received and final.commands_refused == 0
+    torque_ticks = [m.tick for m in hips]
     assert torque_ticks[:final.ticks] == list(range(final.ticks))   # an answer to every tick
-    assert [m.step for _, m in got[f"{ns}/touchdown"]][:5] == list(range(5))
+    assert [m.step for m in tds][:5] == list(range(5))
     for topic, rows in got.items():                  # log time = the simulation-time stamp
         assert all(t == H.stamp_ns(m) for t, m in rows if H.stamp_ns(m) is not None), topic
     assert got.get(f"{ns}/markers"), "the markers node runs with --record and is recorded\n" \
