@@ -81,8 +81,13 @@ def test_timed_playback_keeps_the_timing_at_a_rate_and_publishes_clock(original)
     log, pub = log - log.min(), pub - pub.min()
     assert len(recs) > 500 and log.max() > 0.5
     every = np.linspace(0, len(log) - 1, 400).astype(int)      # 80k pairs, not 6M
-    slope, offset = theilslopes(pub[every], log[every])[:2]
+    slope = theilslopes(pub[every], log[every])[0]
     assert abs(slope * rate - 1.0) <= 0.05, slope
+    # the line's offset: the median residual. (theilslopes' own intercept, median(pub) -
+    # slope median(log), puts the line through the middle message: when that one lies in a
+    # delayed stretch, every on-time message reads as late by the stretch's delay; seen:
+    # median 0.104 s, all topics alike)
+    offset = np.median(pub - slope * log)
     late = np.abs(pub - (offset + slope * log))
     # typical jitter small; a stall of the loaded machine may delay a stretch, not the run
     assert np.median(late) < 0.025 and late.max() < 0.5, (np.median(late), late.max())
