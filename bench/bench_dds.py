@@ -294,6 +294,10 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
     of other processes of the run (a recorder), waited for at the end too."""
     from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args, stop_all
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
+    # tick 0 waits for the monitor's step_summary reader too: a plant that ended before it
+    # matched the monitor took its final (latched) status along (the benchmark then waited
+    # for its whole timeout, seen once at load 6)
+    plant = {"transport.wait_for": ["state", "contact", "step_summary"], **(plant or {})}
     pf = params_file_for(scenario_path, tmp, "", plant=plant, controller=controller)
     spin = BackgroundSpin(int(env["ROS_DOMAIN_ID"]))
     mon = spin.add(EpisodeMonitor("bench_monitor", context=spin.context))

@@ -218,9 +218,12 @@ class Plant:
         if self.awaiting_command:
             raise CommandRefused(f"the touch-down command for step {self.step} has not been applied")
         self.validate_torque(tau)
-        n = K.tick(self.S, self.P, self.Q, self.E, self.W, (self.k + 1) * self.sim.period, tau)
-        self.k += 1
-        self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = self.k
+        k = self.k + 1
+        n = K.tick(self.S, self.P, self.Q, self.E, self.W, k * self.sim.period, tau)
+        self._I[L.I_TICKS] = k
+        if not n:
+            return []            # most ticks: no event, nothing to close (close_steps of 0)
+        self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = k
         return self._closed(n)
 
     def run_sampled(self, max_ticks: int, rec: Optional[np.ndarray] = None):

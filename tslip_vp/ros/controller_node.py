@@ -65,7 +65,7 @@ from ..core.params import ParameterError
 from ..parameters import CONTROLLER_TRANSPORT
 from . import topics as T
 from . import cdr
-from .takeloop import TakeLoop, publish_waiting, wait_all_acked
+from .takeloop import TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
@@ -102,6 +102,7 @@ class ControllerNode(Node):
         self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)
         self.pub_td = self.create_publisher(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS)
+        self._put = {pub: bytes_publisher(pub) for pub in (self.pub_hip, self.pub_td)}
         self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
         self.loop = TakeLoop(self, per_sub=PER_SUB)
         self.sub_state = self.loop.subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
@@ -190,7 +191,7 @@ class ControllerNode(Node):
     # -- answers ------------------------------------------------------------------
     def _send(self, pub, msg):
         if self.matched:
-            publish_waiting(pub, msg)
+            self._put[pub](msg)
             return
         self.outbox.append((pub, msg))
         self.flush_outbox()

@@ -17,7 +17,13 @@
   </participant>
   <data_writer profile_name="tslip_vp_writer" is_default_profile="true">
     <!-- a reliable writer asks for acknowledgements (and repairs a lost sample) every 0.1 s
-         (default: 3 s), so the end-of-episode flush is short -->
-    <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+         (default: 3 s), so the end-of-episode flush is short. A sample just sent is not sent
+         again on a negative acknowledgement for 10 ms (default 0): with 0 every write wakes
+         the event thread to end that window at once, two thread wake-ups per sample, about
+         20-40 us of CPU per lockstep tick in each process (FIGURES.md, tick4) -->
+    <times>
+      <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      <nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec></nackSupressionDuration>
+    </times>
   </data_writer>
 </profiles>

@@ -78,7 +78,7 @@ from ..parameters import PLANT_TRANSPORT
 from . import topics as T
 from . import cdr
 from .realtime import Pacer, RealtimeRules, SlackGC, realtime_text
-from .takeloop import RecorderGate, TakeLoop, publish_waiting, wait_all_acked
+from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
@@ -200,6 +200,8 @@ class PlantNode(Node):
         self.pub_summary = self.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
         self.pub_status = self.create_publisher(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS)
         self.pub_refusal = self.create_publisher(CommandRefusal, T.COMMAND_REFUSALS, stream)
+        self._put_clock, self._put_state = bytes_publisher(self.pub_clock), \
+            bytes_publisher(self.pub_state)
         self.loop = TakeLoop(self, per_sub=PER_SUB)
         self.sub_hip = self.loop.subscribe(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS,
                                            self._on_hip, raw=True)
@@ -424,10 +426,11 @@ class PlantNode(Node):
             if ev.type == L.EV_APEX:
                 self.steps_done += 1
                 apex = True
+        k = p.k
         if self.recorder_gate is not None:
-            self.recorder_gate.wait(p.k)   # the run's recorder stays lossless
-        publish_waiting(self.pub_clock, self._clock_wire.encode(p.k))
-        publish_waiting(self.pub_state, self._state_wire.encode(p.observation(), p.k))
+            self.recorder_gate.wait(k)     # the run's recorder stays lossless
+        self._put_clock(self._clock_wire.encode(k))
+        self._put_state(self._state_wire.encode(p.observation(), k))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
         self._foreign_at_wait = self.n_foreign

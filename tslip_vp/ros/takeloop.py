@@ -27,7 +27,9 @@ class TakeLoop:
         taken, a flood, cannot keep the others' messages waiting. None: each one emptied."""
         self.node = node
         self._per_sub = per_sub
-        self._subs: Dict[object, Callable] = {}   # Subscription -> handler(data, info)
+        # Subscription -> what a wait and a take need, looked up once (not per message):
+        # (handle, handle pointer, take_message, msg_type, raw, handler(data, info))
+        self._subs: Dict[object, tuple] = {}
         self._waitset = None
         self._entries: list = []
         self._executor = SingleThreadedExecutor(context=node.context)
@@ -38,7 +40,8 @@ class TakeLoop:
     def subscribe(self, msg_type, topic: str, qos, handler: Callable, raw: bool = True):
         """A subscription whose every message goes to handler(data, info)."""
         sub = self.node.create_subscription(msg_type, topic, handler, qos, raw=raw)
-        self._subs[sub] = handler
+        h = sub.handle
+        self._subs[sub] = (h, h.pointer, h.take_message, sub.msg_type, sub.raw, handler)
         self._waitset = None
         return sub
 
@@ -49,14 +52,14 @@ class TakeLoop:
 
     def take(self, sub) -> int:
         """Take and handle what one subscription holds (at most per_sub), without waiting."""
-        return self._drain(sub, self._subs[sub], self._per_sub)
+        return self._take(self._subs[sub], self._per_sub)
 
     def take_all(self) -> int:
         """Take and handle every message already received (at most per_sub of each), without
         waiting."""
         n = 0
-        for sub, handler in list(self._subs.items()):
-            n += self._drain(sub, handler, self._per_sub)
+        for entry in list(self._subs.values()):
+            n += self._take(entry, self._per_sub)
         return n
 
     def serve(self):
@@ -94,16 +97,19 @@ class TakeLoop:
         """Wait up to timeout_s for messages; handle all that are ready (for at most budget_s
         seconds, if given: a stream that arrives as fast as it is taken would otherwise keep
         the caller from its other duties). Returns their count."""
-        self.serve()
-        if not self._subs:
-            time.sleep(timeout_s)
-            return 0
+        if time.monotonic() >= self._next_service:
+            self.serve()
         ws = self._waitset
         if ws is None:
+            if not self._subs:
+                time.sleep(timeout_s)
+                return 0
             ws = self._build_waitset()
+        # rcl_wait leaves only the ready entities in the set: it is refilled for every wait
         ws.clear_entities()
+        add = ws.add_subscription
         for e in self._entries:
-            ws.add_subscription(e[0])
+            add(e[0])
         ws.wait(int(timeout_s * 1e9))
         ready = ws.get_ready_entities("subscription")
         if len(ready) == 1 and budget_s is None:      # the lockstep case: one topic ready
@@ -132,30 +138,33 @@ class TakeLoop:
         return n
 
     def _build_waitset(self):
-        # per subscription, what a wait and a take need, looked up once (not per message)
-        self._entries = [(sub.handle, sub.handle.pointer, sub.msg_type, sub.raw, h)
-                         for sub, h in self._subs.items()]
+        self._entries = list(self._subs.values())
         self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
                                        self.node.context.handle)
         return self._waitset
 
     @staticmethod
     def _take(entry, limit: Optional[int]) -> int:
-        handle, _, msg_type, raw, handler = entry
+        # without `with handle`: the subscriptions of a loop are taken and destroyed by the
+        # thread that runs it (unsubscribe, destroy), never while a take is under way, and
+        # the context manager costs about as much as the take itself (~3 us)
+        _, _, take, msg_type, raw, handler = entry
         n = 0
-        with handle:
-            take = handle.take_message
-            while limit is None or n < limit:
-                got = take(msg_type, raw)
-                if got is None:
-                    return n
-                handler(got[0], got[1])
-                n += 1
+        while limit is None or n < limit:
+            got = take(msg_type, raw)
+            if got is None:
+                return n
+            handler(got[0], got[1])
+            n += 1
         return n
 
     @staticmethod
     def _drain(sub, handler, limit: Optional[int] = None) -> int:
-        return TakeLoop._take((sub.handle, None, sub.msg_type, sub.raw, handler), limit)
+        """Take and handle what a subscription outside the loop holds (its handle held in
+        use meanwhile: another thread may own it)."""
+        with sub.handle:
+            return TakeLoop._take((None, None, sub.handle.take_message, sub.msg_type, sub.raw,
+                                   handler), limit)
 
     def destroy(self):
         self._executor.remove_node(self.node)
@@ -182,6 +191,22 @@ def publish_waiting(pub, msg, stop=lambda: False, timeout: float = 60.0):
                 raise TimeoutError(f"{pub.topic_name}: the subscribers took nothing for "
                                    f"{timeout:g} s") from None
             pub.wait_for_all_acked(Duration(nanoseconds=50_000_000))
+
+
+def bytes_publisher(pub) -> Callable[[bytes], None]:
+    """publish(data) of CDR bytes on pub, for the per-tick writers: the rcl publisher's
+    publish_raw called directly, without Publisher.publish's `with handle` and type checks
+    (~2-4 us a call; the node's one thread publishes and destroys its writers). A writer
+    that refuses the sample (a full KEEP_ALL history) goes through publish_waiting."""
+    from rclpy._rclpy_pybind11 import RCLError
+    raw = pub.handle.publish_raw
+
+    def publish(data: bytes):
+        try:
+            raw(data)
+        except RCLError:
+            publish_waiting(pub, data)
+    return publish
 
 
 def wait_all_acked(pubs, timeout: float) -> bool:
