@@ -74,6 +74,11 @@ class StateWire:
         self._slice = slice(leaves[0], leaves[-1] + 1) if run else None
         self._leaves = leaves
         self._obs_idx_arr = np.array(self._obs_idx)
+        # decode: the leaf of each observation index, in index order (one array from them)
+        of = {o: leaf for leaf, o in zip(leaves, self._obs_idx)}
+        of[L.O_STEP], of[L.O_PHASE] = self._i_step, self._i_phase
+        self._obs_leaves = (operator.itemgetter(*(of[o] for o in range(L.N_O)))
+                            if sorted(of) == list(range(L.N_O)) else None)
         self.run_id = run_id
 
     @property
@@ -101,6 +106,9 @@ class StateWire:
     def decode(self, data: bytes):
         """(run_id, tick, (sec, nanosec), obs) of a State's bytes."""
         v = self._lay.unpack(data)
+        if self._obs_leaves is not None:      # every observation entry is a State field
+            return (v[self._i_run], v[self._i_tick], (v[self._i_sec], v[self._i_nsec]),
+                    np.array(self._obs_leaves(v), dtype=float))
         obs = np.empty(L.N_O)
         if self._slice is not None:
             obs[self._obs_idx_arr] = v[self._slice]
