@@ -1,7 +1,10 @@
-# Default scenario (the main job): VP_B (r_vp = -0.3 m, world frame) at 5 m/s over a 20 cm
-# step-down at step 3 (only the plant's terrain knows where: the controller perceives the
-# drop in the APEX event); 60 steps. It is config/cases/sd_vp_b_5ms_20cm.yaml (gait from
-# config/gaits.yaml, gains tuned by ./tslip-vp tune) with fewer steps.
+# Default scenario (the main job): VP_B at 5 m/s over a 20 cm step-down at step 3
+# (only the plant's terrain knows where: the controller perceives the drop in the APEX event);
+# 60 steps. The controller is the gain schedule's (schedule.yaml: one gain set per VP type and
+# speed for every drop) on the level gait of config/gaits.yaml: written by
+# `./tslip-vp schedule default`; rerun it after a change of the schedule (a test says so).
+# Every scenario file is an overlay on this one. Gains tuned for one case are the exception:
+# config/cases/<case>.yaml.
 /**/plant:
   ros__parameters:
     n_steps: 60
@@ -16,12 +19,14 @@
       theta_max: 2.6179938779914944
       t_step_max: 5.0
       tau_max: 5000.0
+      ground_sensing: true
     terrain:
       kind: step_down
       step_height: -0.2
       i_sd: 3
       drop_per_step: 0.0
       i_start: 1
+      heights: []
     initial:
       x: 0.0
       y: 1.0540377216699421
@@ -43,16 +48,33 @@
     k_theta_bar: 0.06640385947823636
     k_r: 0.06033383642601848
     k_theta_vp: 0.023390140603430348
-    # step offsets: functions of the perceived ground change dy, a1 u + a2 u|u| + a3 u^3 with
-    # u = -dy / 0.4 m (tuned at 20 cm: r'_vp = -0.061 m, theta'_vp = 0.0037 rad)
-    r_vp_offset: [-0.12202726889108478, 0.0, 0.0]
-    theta_vp_offset: [0.007489322916232801, 0.0, 0.0]
-    theta_td_offset: [0.0, 0.0, 0.0]
+    r_vp_offset:
+    - 0.21214069359540474
+    - -0.7283184602242854
+    - 0.3782664890417316
+    theta_vp_offset:
+    - -0.0009658552141629777
+    - 0.008433951781530861
+    - -0.010769332438399441
+    theta_td_offset:
+    - -0.00717322023740222
+    - 0.04027848056385874
+    - -0.012207107137431
+    leg_damping_offset:
+    - 13961.908185090877
+    - -13172.907789840774
+    - 4485.102201357648
+    slope_window: 5
+    slope_estimate: consecutive
+    theta_td_slope_offset:
+    - 0.19463928885643794
+    - -0.16465966930855747
+    - 0.05669944558811129
     ky_reference: ground_next
     r_vp_law: magnitude
     theta_bar_window: step
     theta_vp_window: stance
-
+    ground_input: apex
 /**:
   ros__parameters:
     model:

@@ -19,12 +19,49 @@ def _load(path, namespace: str = ""):
 
 
 
+def _on_schedule(args, sc, command: str):
+    """sc on the gain schedule of --schedule (a note if the file has gains of its own), or
+    sc; None after one line on stderr (exit 2) for a schedule that cannot serve it."""
+    if args.schedule is None:
+        return sc
+    from .config import default_scenario_path, read_yaml, section
+    from .gait import schedule as S
+    path = Path(args.scenario or default_scenario_path())
+    try:
+        out = S.on_schedule(sc, S.load_schedule(args.schedule))
+    except S.ScheduleError as e:
+        print(f"tslip-vp {command}: --schedule: {e}", file=sys.stderr)
+        return None
+    doc = read_yaml(path) or {}
+    # the gains the file sets that the schedule's differ from (config/default.yaml: none)
+    own = sorted(k for k in set(section(doc, "controller")) & set(S.LAW_GAINS + S.FUNCTIONS)
+                 if getattr(sc.controller, k) != getattr(out.controller, k))
+    if own:
+        what = (f"a per-case gain file (gains tuned for that case)" if "tuning" in doc
+                else "a scenario with gains of its own")
+        print(f"tslip-vp {command}: note: {path} is {what}; --schedule replaces its "
+              f"{len(own)} gains ({', '.join(own[:3])}{', ...' if len(own) > 3 else ''}) with "
+              f"the schedule's at {sc.controller.xdot_des:g} m/s ({args.schedule})",
+              file=sys.stderr)
+    return out
+
+
+def _add_schedule_option(p):
+    p.add_argument("--schedule", nargs="?", metavar="FILE",
+                   const=str(Path(__file__).resolve().parent.parent / "config" / "schedule.yaml"),
+                   help="run on a gain schedule (default config/schedule.yaml): its gains at the "
+                   "scenario's target speed on that speed's level gait replace the file's "
+                   "(config/default.yaml is already the shipped schedule's run)")
+
+
 def _cmd_simulate(args) -> int:
     """In-process run of a scenario; prints the per-step table as the steps complete."""
     import dataclasses
     from .analysis.table import print_table, write_csv
     from .core.engine import Engine
-    sc = _load(args.scenario)
+    sc = _on_schedule(args, _load(args.scenario), "simulate")
+    if sc is None:
+        return 2
     if args.steps:
         sc = dataclasses.replace(sc, n_steps=args.steps)
     if args.mode:
@@ -41,9 +78,23 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_run(args) -> int:
-    """DDS bringup of a scenario (default config/default.yaml): tslip_vp.bringup."""
+    """DDS bringup of a scenario (default config/default.yaml): tslip_vp.bringup. With
+    --schedule the nodes load the scenario on the schedule, written to a file of its own
+    (what simulate --schedule runs, so the two runs are the same, bit for bit)."""
+    import tempfile
     from .bringup import run_args
-    return run_args(args)
+    if args.schedule is None:
+        return run_args(args)
+    from .config import write_scenario
+    from .ros.launch import normalize_namespace
+    sc = _on_schedule(args, _load(args.scenario, normalize_namespace(args.namespace)), "run")
+    if sc is None:
+        return 2
+    with tempfile.TemporaryDirectory(prefix="tslip_vp_schedule_") as tmp:
+        name = Path(args.scenario or "default.yaml").stem
+        args.scenario = str(write_scenario(sc, Path(tmp) / f"{name}.schedule.yaml", header=(
+            f"# {name} on the gain schedule {args.schedule} (./tslip-vp run --schedule)\n")))
+        return run_args(args)
 
 
 def _add_bag_commands(sub):
@@ -369,6 +420,18 @@ def _cmd_schedule(args) -> int:
                     " local processes", "hold": HOLD_FOR, "recover_within": RECOVER_WITHIN}
             _write_report(out, "validation", rows, meta, T.validation_markdown(rows, meta), say, t0)
             return 0
+        if args.action == "default":
+            from .config import default_scenario, default_scenario_path, write_scenario
+            sc = default_scenario()
+            new = S.on_schedule(sc, S.load_schedule(args.schedule))
+            path = default_scenario_path()
+            v, vp = sc.controller.xdot_des, sc.controller.vp_type
+            write_scenario(new, path, header=DEFAULT_HEADER.format(
+                vp=vp.upper(), speed=v, drop=-100 * new.terrain.step_height, i=new.terrain.i_sd,
+                n=new.n_steps, schedule=Path(args.schedule).name))
+            say(f"written {path}: {vp} at {v:g} m/s on the schedule {args.schedule} "
+                + ("(unchanged)" if new == sc else "(its gains changed)"))
+            return 0
         # scenario
         from .config import write_scenario
         from .core.terrain import Terrain
@@ -392,6 +455,17 @@ def _cmd_schedule(args) -> int:
         return 2
 
 
+DEFAULT_HEADER = """\
+# Default scenario (the main job): {vp} at {speed:g} m/s over a {drop:g} cm step-down at step {i}
+# (only the plant's terrain knows where: the controller perceives the drop in the APEX event);
+# {n} steps. The controller is the gain schedule's ({schedule}: one gain set per VP type and
+# speed for every drop) on the level gait of config/gaits.yaml: written by
+# `./tslip-vp schedule default`; rerun it after a change of the schedule (a test says so).
+# Every scenario file is an overlay on this one. Gains tuned for one case are the exception:
+# config/cases/<case>.yaml.
+"""
+
+
 def _add_schedule_command(sub):
     # nothing heavy is imported here: every command builds this parser
     from pathlib import Path
@@ -412,12 +486,14 @@ def _add_schedule_command(sub):
                         "-> results/schedule/downhill/"),
                        ("validate", "the schedule on its training terrains and on held-out ones "
                         "-> results/schedule/validation.md"),
-                       ("scenario", "write a scenario at any speed in the schedule's range")):
+                       ("scenario", "write a scenario at any speed in the schedule's range"),
+                       ("default", "rewrite config/default.yaml's controller from the schedule "
+                        "(its VP type and speed; run it after every change of the schedule)")):
         q = act.add_parser(name, help=text)
         q.add_argument("--schedule", default=str(root / "config" / "schedule.yaml"),
                        help="the schedule file (default config/schedule.yaml)")
         q.add_argument("--vp", nargs="+", choices=["vp_a", "vp_b"], default=["vp_a", "vp_b"])
-        if name != "scenario":
+        if name not in ("scenario", "default"):
             q.add_argument("--workers", type=int, help="local processes (default: one per core)")
             q.add_argument("--scheduler", help="address of a Dask scheduler to run on instead")
     q = act.choices["tune"]
@@ -478,12 +554,14 @@ def main(argv=None) -> int:
     p.add_argument("--mode", choices=["sampled", "continuous"], help="override the hip-law mode")
     p.add_argument("--every", type=positive_int, default=1, help="print every n-th step")
     p.add_argument("--csv", help="also write the per-step table to this CSV file")
+    _add_schedule_option(p)
     p.set_defaults(func=_cmd_simulate)
 
     p = sub.add_parser("run", help="the main job: run a scenario over DDS (plant and controller "
                        "nodes as separate processes), print the per-step table")
     from .bringup import add_arguments
     add_arguments(p)
+    _add_schedule_option(p)
     p.set_defaults(func=_cmd_run)
 
     _add_bag_commands(sub)

@@ -29,6 +29,10 @@
       theta_dot: 0.4185252572343212
 /**/controller:
   ros__parameters:
+    # set here, so that the case does not take them from config/default.yaml (the gain
+    # schedule's run): the values it was tuned with
+    slope_estimate: mean
+    theta_td_slope_offset: [0.0, 0.0, 0.0]
     vp_type: vp_b
     r_vp: -0.3
     theta_vp: -3.0693170451567295e-05

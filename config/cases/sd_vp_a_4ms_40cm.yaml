@@ -29,6 +29,12 @@
       theta_dot: -0.23049666027784838
 /**/controller:
   ros__parameters:
+    # set here, so that the case does not take them from config/default.yaml (the gain
+    # schedule's run): the values it was tuned with
+    leg_damping_offset: [0.0, 0.0, 0.0]
+    slope_window: 1
+    slope_estimate: mean
+    theta_td_slope_offset: [0.0, 0.0, 0.0]
     vp_type: vp_a
     r_vp: 0.3
     theta_vp: 0.10100785131248445

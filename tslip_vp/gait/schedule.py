@@ -16,9 +16,13 @@ schedule refuses (ScheduleError): it was tuned for none of it.
 `controller(vp, speed)` is the schedule's controller for a run at that speed and
 `scenario(...)` a scenario for any speed and terrain (`./tslip-vp schedule scenario`);
 `./tslip-vp robustness --gains <schedule file>` measures it. The shipped file holds VP_A
-and VP_B at 2-5 m/s (gait/schedule_design.py, `./tslip-vp schedule design`), and is the default
-of no scenario yet: the case files stay the default until a schedule is
-measured better than they are (results/README.md).
+and VP_B at 2-5 m/s (gait/schedule_design.py, `./tslip-vp schedule design`). It is the
+default: config/default.yaml (the main job, and the base every scenario file overlays) is
+its run at 5 m/s (`./tslip-vp schedule default` rewrites it from the file), `schedule
+scenario` writes its run at any speed, `simulate`/`run --schedule` put any scenario on it
+(`on_schedule`); a case file in config/cases/ (gains tuned for that one case) is the
+exception. Measured better than the case files on every grid (results/README.md);
+`./tslip-vp reproduce` marks a paper case that still needs its own gains.
 """
 from __future__ import annotations
 
@@ -313,3 +317,20 @@ def scenario(vp: str, speed: float, terrain: Terrain, n_steps: int,
     return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(), terrain=terrain,
                     initial=ApexState(**gait["initial"]),
                     controller=schedule.controller(vp, speed, gait), n_steps=n_steps)
+
+
+# what a schedule sets of a controller (on_schedule keeps every other setting of it)
+SCHEDULE_FIELDS = LAW_GAINS + FUNCTIONS + ("slope_window", "slope_estimate", "r_vp", "theta_vp",
+                                           "theta_td", "xdot_des", "theta_des")
+
+
+def on_schedule(sc: Scenario, schedule: Optional[Schedule] = None) -> Scenario:
+    """sc with the schedule's controller (default: the shipped one) at its target speed
+    (controller.xdot_des) on the level gait of that speed: the gains, offset functions, slope
+    law and the gait's targets; the plant and the controller's other settings (ground
+    input, law readings) are sc's. ScheduleError if the schedule does not cover the speed."""
+    schedule = schedule if schedule is not None else shipped()
+    cp = sc.controller
+    new = schedule.controller(cp.vp_type, cp.xdot_des)
+    return dataclasses.replace(sc, controller=dataclasses.replace(
+        cp, **{k: getattr(new, k) for k in SCHEDULE_FIELDS}))
