@@ -31,6 +31,7 @@
   ros__parameters:
     # set here, so that the case does not take them from config/default.yaml (the gain
     # schedule's run): the values it was tuned with
+    slope_gains: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     slope_estimate: mean
     theta_td_slope_offset: [0.0, 0.0, 0.0]
     vp_type: vp_b

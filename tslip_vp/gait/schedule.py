@@ -320,8 +320,8 @@ def scenario(vp: str, speed: float, terrain: Terrain, n_steps: int,
 
 
 # what a schedule sets of a controller (on_schedule keeps every other setting of it)
-SCHEDULE_FIELDS = LAW_GAINS + FUNCTIONS + ("slope_window", "slope_estimate", "r_vp", "theta_vp",
-                                           "theta_td", "xdot_des", "theta_des")
+SCHEDULE_FIELDS = LAW_GAINS + FUNCTIONS + ("slope_gains", "slope_window", "slope_estimate", "r_vp",
+                                           "theta_vp", "theta_td", "xdot_des", "theta_des")
 
 
 def on_schedule(sc: Scenario, schedule: Optional[Schedule] = None) -> Scenario:
