@@ -85,6 +85,15 @@ def test_the_gait_between_tabulated_speeds_is_solved_from_its_neighbours():
     assert guess[3] == pytest.approx(0.5 * (lo["theta_td"] + hi["theta_td"]))
 
 
+def test_a_speed_next_to_a_library_speed_is_its_own_gait():
+    """4.05 m/s is not the library's 4.0 m/s gait (a key of one decimal made it that: every
+    run at 4.05 m/s started and steered at 4.0 and was judged off target at 4.05)."""
+    lib = load_library()
+    g = S.gait_at("vp_b", 4.05, lib)
+    assert g["speed"] == 4.05 and g["initial"]["x_dot"] == 4.05 and g["residual"] < 1e-3
+    assert S.gait_at("vp_b", 4.05, lib) is g and S.gait_at("vp_b", 4.0, lib) is lib["vp_b_4.0"]
+
+
 def test_the_held_out_draw_shares_no_terrain_with_the_training_draw():
     from tslip_vp.gait.distribution import Distribution
     d = Distribution()
@@ -158,9 +167,11 @@ def test_a_format_1_file_is_read_with_the_slope_laws_off(tmp_path):
         for g in doc[vp]["gains"]:
             g.pop("theta_td_slope_offset")
             g.pop("slope_gains")            # the test sets have slope gains
+            g.pop("leg_damping_drop_offset")
     path.write_text(yaml.safe_dump(doc))
     back = S.load_schedule(path)
     assert back.gain_set("vp_b", 3.0).slope_gains == (0.0,) * len(S.LAW_GAINS)
     assert back.gains("vp_b", 2.0).slope_estimate == "mean"
     assert back.gain_set("vp_b", 3.0).functions["theta_td_slope_offset"] == (0.0, 0.0, 0.0)
+    assert back.gain_set("vp_b", 3.0).functions["leg_damping_drop_offset"] == (0.0, 0.0, 0.0)
     assert back.gain_set("vp_b", 3.0).gains == _set(3.0, 3.0).gains

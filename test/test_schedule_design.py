@@ -1,8 +1,8 @@
-"""The schedule by design (gait/schedule_design.py), both recipes: VP_A's deadbeat step
-offsets put the apex after a drop back on the level gait, the shipped section is the fit
-of the table its provenance holds and that table is what the engine solves again; VP_B's
-slope laws go through the downhill gaits and a settle solve brings the apexes after a
-drop back; designing one VP type's section keeps the other's whole."""
+"""The schedule by design (gait/schedule_design.py): the deadbeat drop-step offsets put
+the apex after a drop back on the level gait (VP_B with its slope laws on: the drop's
+damping takes its energy out at once), the shipped section is the fit of the table its
+provenance holds and that table is what the engine solves again; VP_B's slope laws go
+through the downhill gaits; designing one VP type's section keeps the other's whole."""
 import json
 
 import numpy as np
@@ -11,7 +11,7 @@ import pytest
 from tslip_vp.core.params import offset_value
 from tslip_vp.gait import schedule_design as D
 from tslip_vp.gait.library import gait_key, load_library
-from tslip_vp.gait.schedule import FUNCTIONS, GainSet, load_schedule
+from tslip_vp.gait.schedule import load_schedule
 
 SPEED = 3.0
 
@@ -22,7 +22,7 @@ def shipped():
     info = next(p for p in s.provenance("vp_a")["per_speed"] if p["speed"] == SPEED)
     gait = load_library()[gait_key("vp_a", SPEED)]
     info = dict(info, table=D.design_tables(s.provenance("vp_a"))[SPEED])
-    return s, info, gait, D._zero_offsets(s.gains("vp_a", SPEED), gait, D.RECIPES["vp_a"].window)
+    return s, info, gait, D.deadbeat_base("vp_a", s.gain_set("vp_a", SPEED), gait)
 
 
 def test_the_deadbeat_offsets_put_the_next_apex_on_the_gait(shipped):
@@ -44,7 +44,7 @@ def test_the_deadbeat_offsets_put_the_next_apex_on_the_gait(shipped):
 def test_the_shipped_offsets_are_the_fit_of_their_provenance_table(shipped):
     s, info, gait, base = shipped
     dead = info["table"]
-    names = D.DEADBEAT_UNKNOWNS
+    names = D.UNKNOWNS
     table = np.array([dead[k] for k in names]).T
     coef, err = D.fit_table(dead["heights"], table, names)
     cp = s.gains("vp_a", SPEED)
@@ -61,19 +61,19 @@ def test_the_provenance_table_is_what_the_engine_solves(shipped):
     dead = info["table"]
     j = 7
     table, _ = D.deadbeat_table(base, gait, heights=tuple(dead["heights"][:j + 1]))
-    stored = np.array([dead[k][j] for k in D.DEADBEAT_UNKNOWNS])
+    stored = np.array([dead[k][j] for k in D.UNKNOWNS])
     np.testing.assert_allclose(table[-1], stored, rtol=1e-4, atol=1e-7)
 
 
 def test_between_the_tabulated_speeds_the_offsets_are_designed_on_that_gait(shipped, tmp_path):
     s, info, gait, base = shipped
-    assert s.offsets_between == {"vp_a": "design"}
+    assert s.offsets_between == {"vp_a": "design", "vp_b": "design"}
     g = s.gain_set("vp_a", 2.5)
     interp = D.dataclasses.replace(s, offsets_between={}).gain_set("vp_a", 2.5)
     assert g.gains == interp.gains and g.functions != interp.functions
     from tslip_vp.gait.schedule import gait_at
-    d = D.design_offsets("vp_a", g, gait_at("vp_a", 2.5))
-    assert d.solve_residual < 1e-6 and {k: g.functions[k] for k in D.DEADBEAT_UNKNOWNS} == d.coefficients
+    d = D.design_offsets("vp_a", g, gait_at("vp_a", 2.5), keep_slope_laws=True)
+    assert d.solve_residual < 1e-6 and {k: g.functions[k] for k in D.UNKNOWNS} == d.coefficients
     # the file says so, and a word it does not know is refused
     from tslip_vp.gait.schedule import SCHEDULE_FILE, ScheduleError
     bad = tmp_path / "s.yaml"
@@ -101,26 +101,29 @@ def test_the_damping_law_goes_through_the_downhill_gaits():
             assert abs(offset_value(fc, -drop) - dc) <= 0.08 * dc, (v, drop)
 
 
-def test_a_solved_drop_brings_the_apexes_back_closer_than_no_offsets():
-    """One settle solve at a drop no case file was tuned at: the solved offsets' residual
-    (speed and pitch errors of the 14 apexes after the drop) is below the residual without
-    offsets."""
-    lib = load_library()
-    gait = lib["vp_b_5.0"]
-    laws = D.candidates("vp_b", 5.0)["sd_vp_b_5ms_20cm"]["laws"]
-    gs = GainSet(5.0, laws, {n: (0.0, 0.0, 0.0) for n in FUNCTIONS})
-    drop = 0.27
-    x, rms, _ = D.solve_drop(gs, "vp_b", gait, drop, np.zeros(3), 5, iterations=4)
-    sc = D._scenario(D._with_values(gs, drop, np.zeros(3)), "vp_b", gait, (0.0, -drop),
-                     D.SOLVE_STEPS, 5)
-    r0 = D.residuals(D.simulate([sc], fields=D.FIELDS), 0, D.SOLVE_STEPS, 5.0,
-                     gait["mean_theta_step"])
-    rms0 = float(np.sqrt(np.mean(r0 ** 2)))
-    assert rms < 0.5 * rms0, (rms, rms0, x)
+def test_vp_b_takes_a_drops_energy_out_on_its_step():
+    """VP_B, shipped section, 3.5 m/s (gains interpolated, offsets designed there) and a
+    drop off the design grid: the apex after the drop step is back at the gait's height
+    above the new ground (the deadbeat damping took m g h out); with the drop's damping
+    zeroed it stays centimetres high, as VP_B's earlier design left it."""
+    from tslip_vp.gait.schedule import gait_at
+    s = load_schedule()
+    v, h = 3.5, 0.265
+    g = s.gain_set("vp_b", v)
+    gait = gait_at("vp_b", v)
+    base = D.deadbeat_base("vp_b", g, gait, keep_slope_laws=True)
+    vals = [offset_value(g.functions[k], -h) for k in D.UNKNOWNS]
+    assert vals[3] > 0.5 * gait["c"]                           # the drop step's extra damping
+    height = D.drop_step(base, gait, h, np.zeros(4), n_steps=1)[0].apex_height
+    rs = D.drop_step(base, gait, h, vals)
+    assert rs[1].leg_damping == pytest.approx(gait["c"] + vals[3], rel=1e-9)
+    assert abs(rs[2].apex_height - height) < 0.01 and abs(rs[2].apex_x_dot - v) < 0.01 * v
+    undamped = D.drop_step(base, gait, h, vals[:3] + [0.0])
+    assert undamped[2].apex_height - height > 0.03
 
 
 def test_a_recipe_refuses_a_slope_mode_it_does_not_take():
-    with pytest.raises(ValueError, match="vp_a's design takes --slope step"):
+    with pytest.raises(ValueError, match="vp_a's design takes --slope off"):
         D.recipe("vp_a", "consecutive")
     assert D.recipe("vp_b", None)[1] == "consecutive"
 
@@ -150,7 +153,7 @@ def test_designing_one_vp_section_keeps_the_others_whole(tmp_path):
     back = load_schedule(out)
     assert back.sets["vp_b"] == (new,) == got.sets["vp_b"]
     assert back.sets["vp_a"] == old.sets["vp_a"]
-    assert back.offsets_between == old.offsets_between == {"vp_a": "design"}
+    assert back.offsets_between == old.offsets_between and back.offsets_between["vp_a"] == "design"
     assert back.slope_window == old.slope_window and back.slope_estimate == old.slope_estimate
     assert back.provenance("vp_a") == old.provenance("vp_a")
     assert back.provenance("vp_b")["per_speed"][0]["laws_from"] == "a test"

@@ -2,8 +2,8 @@
 never ran, judged by the robustness benchmark's own run and criterion (from 50 steps after
 the last drop, 500 steps within 1 % of the speed and 1 deg of the mean pitch). It fails if
 the schedule is good only at its training points. VP_B's sets are at 2, 3, 4, 5 m/s
-(config/schedule.yaml); 2.5, 3.5 and 4.5 m/s have no gain set of their own: their gains
-are interpolated and their gaits solved here. The heights are off the design's drop grid
+(config/schedule.yaml); 2.1-4.5 m/s off those have no gain set of their own: their gains
+are interpolated, their gaits solved and their drop-step offsets designed here. The heights are off the design's drop grid
 (multiples of 2.5 cm) and off the training draw."""
 import pytest
 
@@ -13,7 +13,12 @@ from tslip_vp.gait import schedule_design as D
 from tslip_vp.gait.schedule_tune import distribution_of
 
 HELD_OUT = [R.Spec("vp_b", 2.5, "single", 0.12, 7), R.Spec("vp_b", 3.5, "single", 0.28, 17),
-            R.Spec("vp_b", 4.5, "double", 0.18, 4, gap=12), R.Spec("vp_b", 4.5, "single", 0.37, 26)]
+            R.Spec("vp_b", 4.5, "double", 0.18, 4, gap=12), R.Spec("vp_b", 4.5, "single", 0.37, 26),
+            # where VP_B's earlier design (no drop damping) failed: a second drop 11 steps
+            # after the first (off target: a lightly damped pitch mode), large drops at 2-2.5
+            # m/s (a fall: the drop's energy left in the gait)
+            R.Spec("vp_b", 3.9, "double", 0.31, 6, gap=11), R.Spec("vp_b", 2.3, "single", 0.36, 9),
+            R.Spec("vp_b", 2.1, "double", 0.34, 4, gap=14)]
 
 
 @pytest.mark.parametrize("spec", HELD_OUT, ids=lambda s: f"{s.kind}-{100 * s.drop:g}cm-{s.speed:g}ms")

@@ -1,6 +1,9 @@
 """The controller's slope estimate (CONVENTIONS.md, "Leg damping"): 'consecutive' tells a
 slope from a single drop, so the damping and touch-down angle a slope needs are not given
-to a drop, and the step offsets answer only the change the slope does not explain."""
+to a drop, and the step offsets (a drop's own damping among them) answer only the change
+the slope does not explain."""
+import dataclasses
+
 import pytest
 
 from tslip_vp.core.apex import ApexInfo, ApexLaws
@@ -10,6 +13,7 @@ C0 = 700.0
 DAMP = (9000.0, -3000.0, 0.0)
 TD_SLOPE = (0.08, -0.02, 0.0)
 TD_STEP = (-0.01, 0.004, 0.0)
+DROP_DAMP = (4000.0, -1500.0, 300.0)
 
 
 def _apex(i, ground=0.0):
@@ -60,6 +64,23 @@ def test_a_slope_that_changes_keeps_only_the_repeated_part():
     assert got[1].leg_damping == pytest.approx(C0 + offset_value(DAMP, -0.1), rel=1e-12)
     assert got[1].theta_td == pytest.approx(
         1.17 + offset_value(TD_STEP, -0.2) + offset_value(TD_SLOPE, -0.1), abs=1e-15)
+
+
+def test_a_drop_gets_its_own_damping_on_its_step_only():
+    def laws(n=3):
+        cp = dataclasses.replace(_laws("consecutive", n).cp, leg_damping_drop_offset=DROP_DAMP)
+        return ApexLaws(cp, _apex(0), C0)
+    got = _run(laws(), [0.0, 0.0, -0.3, -0.3, -0.3, -0.3])
+    assert [c.leg_damping for c in got] == [C0, C0 + offset_value(DROP_DAMP, -0.3), C0, C0, C0]
+    # a downhill: its first apex is a drop (the drop's damping), then the slope law's
+    n, dy = 3, -0.2
+    got = _run(laws(n), [0.0] + [dy * i for i in range(1, 8)])
+    s = [dy * min(k, n) / n for k in range(1, 7)]             # slope estimate at apex 2..7
+    assert [c.leg_damping for c in got] == pytest.approx(
+        [C0 + offset_value(DROP_DAMP, dy)] + [C0 + offset_value(DAMP, v) for v in s], rel=1e-12)
+    # a step-up lowers it, never below 0
+    up = _run(laws(), [0.0, 0.0, 0.4, 0.4])
+    assert up[1].leg_damping == max(0.0, C0 + offset_value(DROP_DAMP, 0.4)) < C0
 
 
 def test_an_unknown_estimate_is_refused_by_name():

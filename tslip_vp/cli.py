@@ -476,10 +476,10 @@ def _add_schedule_command(sub):
     for name, text in (("tune", "tune config/schedule.yaml (CMA-ES per VP type and speed over "
                         "random drops, double drops, downhill; resumes from runs/schedule/)"),
                        ("design", "design the VP types' sections of config/schedule.yaml from "
-                        "the physics (gait/schedule_design.py): drop-step offsets solved per drop "
-                        "on the engine, VP_B's damping from the downhill gaits, the laws chosen "
-                        "(VP_A: and CMA-tuned) on the training draw; resumes from "
-                        "runs/schedule_design/"),
+                        "the physics (gait/schedule_design.py): deadbeat drop-step offsets and "
+                        "damping solved per drop on the engine, VP_B's slope laws from the "
+                        "downhill gaits, the laws chosen (VP_A: and CMA-tuned) on the training "
+                        "draw; resumes from runs/schedule_design/"),
                        ("slope", "tune VP_B's slope laws in config/schedule.yaml (slope gains, "
                         "damping and touch-down-angle scales; CMA-ES on training downhill runs, "
                         "the rest of the sets kept) and judge them on the paper's downhill cases "
@@ -509,11 +509,11 @@ def _add_schedule_command(sub):
     q = act.choices["design"]
     q.add_argument("--speeds", type=_numbers(float), help="m/s (default 2,3,4,5)")
     q.add_argument("--seed", type=int, default=1, help="of the training draw (default 1)")
-    q.add_argument("--slope", choices=["consecutive", "mean", "off", "step"],
+    q.add_argument("--slope", choices=["consecutive", "mean", "off"],
                    help="the slope laws: consecutive (VP_B's default: damping and touch-down "
                    "angle of the downhill gaits on the consecutive-change slope estimate), mean "
-                   "(the damping on the mean of the perceived changes), off (level damping); "
-                   "step (VP_A's only mode: the damping an offset of the drop step)")
+                   "(the damping on the mean of the perceived changes), off (VP_A's only mode: "
+                   "none; a drop's step still gets its deadbeat damping)")
     q.add_argument("--generations", type=int, help="CMA-ES generations over the law gains per "
                    "speed after the best case file's (default: VP_A 12, VP_B 0)")
     q.add_argument("--popsize", type=int, help="CMA-ES population (default 8)")

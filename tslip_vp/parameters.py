@@ -112,6 +112,9 @@ DESCRIPTIONS = {
     "slope_gains": "the apex laws' gains on a downhill: [k_y, k_xdot0, k_xdot, k_theta, "
                    "k_theta_bar, k_r, k_theta_vp] each plus this entry times u = -s / 0.4 m "
                    "(0 level or uphill) at the slope estimate s (k_r kept >= 0)",
+    "leg_damping_drop_offset": "leg damping added on a drop's own step: coefficients [a1, a2, "
+                               "a3] of the offsets' form at the change the step offsets answer "
+                               "(dy less a slope's repeated part) [N s/m^2]",
     "ky_reference": "height change k_y acts on: 'ground_next' | 'ground_last' | 'world' | "
                     "'signed' (CONVENTIONS.md, Readings)",
     "r_vp_law": "VP radius law reading: 'magnitude' (sign kept) | 'literal'",

@@ -101,8 +101,11 @@ class ApexLaws:
         k["k_r"] = max(0.0, k["k_r"])
         return k
 
-    def _damping(self) -> float:
-        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope))
+    def _damping(self, dy: float = 0.0) -> float:
+        """c + the slope's damping at the running estimate + the drop's at dy, the change the
+        step offsets answer at this apex (this step only), clipped at 0."""
+        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope)
+                   + offset_value(self.cp.leg_damping_drop_offset, dy))
 
     def perceived_drop(self, a: ApexInfo) -> float:
         """The ground change the controller perceives at apex i: the ground of step i (in
@@ -151,5 +154,5 @@ class ApexLaws:
 
         self._ground_before_prev = self._prev.ground
         self._prev = a
-        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame, self._damping())
+        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame, self._damping(dy))
         return self.command

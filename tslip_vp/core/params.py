@@ -189,6 +189,9 @@ class ControllerParams:
     # the apex laws' gains on a slope: each of LAW_GAINS plus its entry times u(s) (u = 1 at
     # 40 cm per step, the offsets' u), k_r clipped at 0 (CONVENTIONS.md, "Leg damping")
     slope_gains: Tuple[float, ...] = (0.0,) * 7
+    # the damping a drop's own step adds, a function of the offsets' form at the change the
+    # step offsets answer (dy, less a slope's repeated part); that step only [N s/m^2]
+    leg_damping_drop_offset: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     # readings where the paper is loose (CONVENTIONS.md, "Readings")
     ky_reference: str = "ground_next"   # 'ground_next' | 'ground_last' | 'world' | 'signed'
     r_vp_law: str = "magnitude"         # 'magnitude' (sign kept) | 'literal'
@@ -206,7 +209,8 @@ class ControllerParams:
                   "k_xdot", "k_theta", "k_theta_bar", "k_r", "k_theta_vp"):
             _check(n, getattr(self, n))
         _check("theta_td", self.theta_td, lo=0.0, hi=math.pi)
-        for n in OFFSETS + ("leg_damping_offset", "theta_td_slope_offset"):
+        for n in OFFSETS + ("leg_damping_offset", "theta_td_slope_offset",
+                            "leg_damping_drop_offset"):
             object.__setattr__(self, n, _coefficients(n, getattr(self, n)))
         object.__setattr__(self, "slope_gains", _coefficients("slope_gains", self.slope_gains,
                                                               len(LAW_GAINS)))

@@ -37,7 +37,10 @@ GAITS_FILE = Path(__file__).resolve().parents[2] / "config" / "gaits.yaml"
 
 
 def gait_key(vp_type: str, speed: float, drop: float = 0.0) -> str:
-    return f"{vp_type}_{speed:.1f}" + (f"_dh{abs(drop) * 100:.0f}" if drop else "")
+    """The library's key: the speed with one decimal (the library's speeds), or with the
+    digits it has (a speed between them is its own gait: 4.05 m/s is not 4.0 m/s)."""
+    v = f"{speed:.1f}" if abs(speed - round(speed, 1)) < 1e-9 else f"{speed:.6g}"
+    return f"{vp_type}_{v}" + (f"_dh{abs(drop) * 100:.0f}" if drop else "")
 
 
 def level_gait(vp_type: str, speed: float, sim: SimParams, guess=None) -> Tuple[Gait, dict]:

@@ -605,5 +605,11 @@ def row_scenario(out: Path, index: int, select=None) -> Tuple[Scenario, dict]:
     if gains.name != row["gains"]:
         raise KeyError(f"row {index} ran with gains {row['gains']!r}; {meta['gains']} now gives "
                        f"{gains.name!r}")
-    return scenario_of(spec, gaits[gait_key(spec.vp, spec.speed)], gains.controller,
+    # by the record's own speed: folders written before gait_key kept a speed's digits
+    # key a 2.25 m/s gait as 2.2
+    gait = next((g for g in gaits.values() if g.get("vp_type") == spec.vp
+                 and abs(g.get("speed", -1.0) - spec.speed) < 1e-9), None)
+    if gait is None:
+        raise KeyError(f"{out / GAITS} holds no {spec.vp} gait at {spec.speed:g} m/s")
+    return scenario_of(spec, gait, gains.controller,
                        meta["grid"].get("ground_input", "apex")), row

@@ -45,14 +45,14 @@ from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library
 ROOT = Path(__file__).resolve().parents[2]
 SCHEDULE_FILE = ROOT / "config" / "schedule.yaml"
 # format 2 adds a section's slope_estimate and the function theta_td_slope_offset, format 3
-# a set's slope_gains (older files, and sets without, are read with their defaults: 'mean',
-# zero)
+# a set's slope_gains and the function leg_damping_drop_offset (older files, and sets
+# without them, are read with their defaults: 'mean', zero)
 FORMAT = "tslip_vp gain schedule 3"
 FORMATS = ("tslip_vp gain schedule 1", "tslip_vp gain schedule 2", FORMAT)
 FUNCTIONS = ("r_vp_offset", "theta_vp_offset", "theta_td_offset", "leg_damping_offset",
-             "theta_td_slope_offset")
+             "theta_td_slope_offset", "leg_damping_drop_offset")
 # functions a file may leave out (zero)
-OPTIONAL_FUNCTIONS = ("theta_td_slope_offset",)
+OPTIONAL_FUNCTIONS = ("theta_td_slope_offset", "leg_damping_drop_offset")
 SPEED_EPS = 1e-9
 
 

@@ -1,4 +1,4 @@
-"""The gain schedule by design (issue 13): one module for both VP types
+"""The gain schedule by design (issue 13): one module, one recipe per VP type
 (`./tslip-vp schedule design --vp vp_a vp_b`).
 
 A drop of h perceived at apex i brings m g h of energy and a longer flight; a downhill of
@@ -6,39 +6,40 @@ dy per step brings m g |dy| at every step. The parts of a gain set that answer t
 from the physics, not from a blind search over terrains; what is left (the apex laws'
 seven gains) is chosen on a training draw. Per VP type a `Recipe` says how:
 
-1. **Slope laws** (`slope` mode, VP_B): the leg damping and touch-down angle of the
-   library's periodic downhill gaits (config/gaits.yaml, 10-40 cm per step) minus the
-   level gait's, fitted as functions of the slope estimate s (`leg_damping_offset`,
-   `theta_td_slope_offset`; CONVENTIONS.md "Leg damping"). With `slope: mean` a single
-   drop of dy is a slope of dy / W for W = slope_window steps: the damper is raised for W
-   steps by about m g |dy| in all. VP_A has none (`slope: step`; the paper finds VP_A
-   downhill unstable): its damping is one of the drop step's unknowns, slope_window 1.
-2. **Drop-step offsets**, per drop height on a grid (by continuation in the drop: each
-   height starts from the last one's solution, one smooth branch), then fitted by the
-   schedule's form a1 u + a2 u|u| + a3 u^3 (u = h / 0.4 m) in least squares:
-   - `deadbeat` (VP_A): the four commands of the drop step (theta'_td, r'_vp, theta'_vp,
-     c') meet the four numbers that say the gait is back at apex i+1 (apex height above
-     the new ground, speed, pitch, pitch rate): a 4x4 root finding on the engine.
-   - `settle` (VP_B): theta'_td, r'_vp, theta'_vp (the damping is the slope laws') that
-     bring the speed and mean pitch of the SOLVE_STEPS apexes after the drop back to the
-     level gait's: Levenberg-Marquardt on the engine.
-3. **The law gains**: each shipped step-down case file's (and, for VP_B with the
-   consecutive slope estimate, each downhill case file's) at that speed, with its own
-   designed offsets, scored on the training draw (distribution.py, the tuner's hold; the
-   recipe's `errors` misperceive the first drop by that much); the best one and, with
-   `generations` > 0, CMA-ES over its law gains (each member with its own designed
-   offsets). The held-out draw, heights, apexes and the speeds between are for judging.
+1. **Slope laws** (the `slope` mode; VP_B 'consecutive', VP_A 'off': the paper finds VP_A
+   downhill unstable): the leg damping and touch-down angle of the library's periodic
+   downhill gaits (config/gaits.yaml, 10-40 cm per step) minus the level gait's, fitted as
+   functions of the slope estimate s (`leg_damping_offset`, `theta_td_slope_offset`;
+   CONVENTIONS.md "Leg damping"). A slope's energy comes every step: the slope laws.
+2. **Drop-step offsets, deadbeat.** A drop's energy comes once: the drop's own step has
+   four free commands (theta'_td, r'_vp, theta'_vp and its damping c',
+   `leg_damping_drop_offset`) and the gait is back when four numbers are (apex height
+   above the new ground, speed, pitch, pitch rate at apex i+1). So for each drop height on
+   a grid a 4x4 root finding on the engine (one drop step per evaluation, the slope laws
+   on) gives them, by continuation in the drop (one smooth branch); they are fitted by the
+   schedule's form a1 u + a2 u|u| + a3 u^3 (u = h / 0.4 m) in least squares.
+   Why the damping: without it (VP_B's earlier design, offsets that settle speed and pitch
+   only) the drop's energy stays in the gait as apex height for ~20 steps; a second drop
+   in that window meets a gait off its fixed point (results/schedule/README.md).
+3. **The law gains**: each shipped step-down case file's (and, with the consecutive slope
+   estimate, each downhill case file's) at that speed, with its own designed offsets,
+   scored on the training draw (distribution.py, the tuner's hold; the recipe's `errors`
+   misperceive the first drop by that much); the best one and, with `generations` > 0,
+   CMA-ES over its law gains (each member with its own designed offsets). The held-out
+   draw, heights, apexes and the speeds between are for judging only.
 
 Between the tabulated speeds the schedule interpolates the gains; with `offsets_between:
-design` (VP_A's recipe) the offsets are designed again on the gait at that speed
-(`offsets_at`: VP_A's deadbeat offsets are not linear in the speed).
+design` (both recipes) the offsets are designed again on the gait at that speed with the
+interpolated law gains and slope laws (`offsets_at`: the deadbeat offsets are not linear
+in the speed; interpolated, they leave 1-2.5 tolerances of apex error at 30-40 cm between
+2 and 3 m/s for VP_B, designed 0.1-0.5).
 
 Finished speeds are kept as JSON (runs/schedule_design/<vp>/<slope>/<speed>.json: data
 only) with the design's inputs, and read back only when those match, so a killed run
 resumes there. The solved tables go to results/schedule/<vp>_design.json, the provenance
 to the schedule file's tuning.<vp>; the other VP type's section is kept whole.
-Deterministic: no random numbers but the seeded draw and CMA-ES; the runs are
-batch.simulate's (bit for bit Engine runs).
+Deterministic: no random numbers but the seeded draw and CMA-ES; the runs are Engine runs
+(batch.simulate's, bit for bit).
 """
 from __future__ import annotations
 
@@ -55,10 +56,9 @@ import numpy as np
 
 from ..core.batch import simulate
 from ..core.engine import Engine, Scenario
-from ..core.params import (OFFSET_DROP_SCALE, ApexState, ControllerParams, ModelParams,
-                           SimParams, offset_value)
+from ..core.params import OFFSET_DROP_SCALE, ApexState, ControllerParams, ModelParams, SimParams
 from ..core.terrain import Terrain
-from .cases import PITCH_TOL, SPEED_TOL, on_gait
+from .cases import on_gait
 from .distribution import TRAIN_HOLD, Distribution
 from .library import gait_key, load_library
 from .schedule import (FUNCTIONS, LAW_GAINS, SCHEDULE_FILE, GainSet, Schedule, ScheduleError,
@@ -148,8 +148,8 @@ def theta_td_slope_law(vp: str, speed: float, lib: Optional[dict] = None) -> Tup
 # the slope modes: 'consecutive' (damping and touch-down angle of the downhill gaits on the
 # consecutive-change slope estimate: a single drop gets neither), 'mean' (the damping on the
 # mean of the perceived changes: a single drop gets it for slope_window steps), 'off' (the
-# level damping, no slope law), 'step' (no slope law; the damping an offset of the drop step)
-SLOPES = ("consecutive", "mean", "off", "step")
+# level damping, no slope law)
+SLOPES = ("consecutive", "mean", "off")
 
 
 def estimator(slope: str) -> str:
@@ -159,6 +159,9 @@ def estimator(slope: str) -> str:
     return "consecutive" if slope == "consecutive" else "mean"
 
 
+SLOPE_LAWS = ("leg_damping_offset", "theta_td_slope_offset")
+
+
 def slope_laws(vp: str, speed: float, slope: str, lib: Optional[dict] = None) -> Dict[str, tuple]:
     """The functions a slope mode fixes before the drop-step design."""
     fc = damping_law(vp, speed, lib) if slope in ("consecutive", "mean") else (0.0, 0.0, 0.0)
@@ -166,37 +169,50 @@ def slope_laws(vp: str, speed: float, slope: str, lib: Optional[dict] = None) ->
     return {"leg_damping_offset": fc, "theta_td_slope_offset": ftd}
 
 
-# -- 2a. drop-step offsets, deadbeat on the next apex (VP_A) -----------------------------------------
-DEADBEAT_UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset", "leg_damping_offset")
+# -- 2. drop-step offsets, deadbeat on the next apex --------------------------------------------------
+# the four commands of the drop step; its damping is the drop's own function (the slope
+# laws' leg_damping_offset answers a slope, not a drop)
+UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset", "leg_damping_drop_offset")
 X_SCALE = np.array([0.05, 0.05, 0.05, 1000.0])        # one solver unit of each unknown
 # the residual: apex i+1 back on the gait, each term 1 at a tolerance-sized error
 TOL_HEIGHT, TOL_SPEED, TOL_PITCH, TOL_RATE = 0.01, 0.01, math.radians(1.0), 0.1
 
 
-def _zero_offsets(cp: ControllerParams, gait: dict, window: int) -> ControllerParams:
-    zero = (0.0, 0.0, 0.0)
-    return on_gait(dataclasses.replace(cp, vp_type=gait["vp_type"], r_vp_offset=zero,
-                                       theta_vp_offset=zero, theta_td_offset=zero,
-                                       leg_damping_offset=zero, slope_window=window), gait)
+def _controller(gs: GainSet, vp: str, gait: dict, window: int,
+                estimate: str = "consecutive") -> ControllerParams:
+    return on_gait(gs.params(vp, window, estimate), gait)
+
+
+def deadbeat_base(vp: str, gs: GainSet, gait: dict, slope: Optional[str] = None,
+                  lib: Optional[dict] = None, keep_slope_laws: bool = False) -> ControllerParams:
+    """The controller a deadbeat table is solved with: gs's law gains on the gait, the slope
+    mode's laws (slope_laws through the downhill gaits at the gait's speed, or gs's own with
+    keep_slope_laws: a speed between the library's), the recipe's window, no step offsets."""
+    rc, slope = recipe(vp, slope)
+    laws = ({n: gs.functions[n] for n in SLOPE_LAWS} if keep_slope_laws
+            else slope_laws(vp, gait["speed"], slope, lib))
+    funcs = {**{n: (0.0, 0.0, 0.0) for n in FUNCTIONS}, **laws}
+    return _controller(GainSet(float(gait["speed"]), dict(gs.gains), funcs, gs.slope_gains), vp,
+                       gait, rc.window, estimator(slope))
 
 
 def drop_step(base: ControllerParams, gait: dict, h: float, values: Sequence[float],
-              n_steps: int = 3):
+              n_steps: int = 3, unknowns: Sequence[str] = UNKNOWNS):
     """The run from the gait's apex with a drop of h at apex 1 whose step gets the offset
-    `values` (DEADBEAT_UNKNOWNS order): proportional functions through their value at h."""
+    `values` (`unknowns` order): proportional functions through their value at h."""
     u = h / OFFSET_DROP_SCALE
     cp = dataclasses.replace(base, **{k: (float(x) / u, 0.0, 0.0)
-                                      for k, x in zip(DEADBEAT_UNKNOWNS, values)})
+                                      for k, x in zip(unknowns, values)})
     sc = Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
                   terrain=Terrain(kind="sequence", heights=(0.0, -h)),
                   initial=ApexState(**gait["initial"]), controller=cp, n_steps=n_steps)
     return Engine(sc).run()
 
 
-def deadbeat_residual(values, base, gait, h, height) -> np.ndarray:
+def deadbeat_residual(values, base, gait, h, height, unknowns=UNKNOWNS) -> np.ndarray:
     """Apex 2 (after the drop step) minus the gait's apex, in tolerances; a fall or an
     invalid step is a large residual the solver steps back from."""
-    rs = drop_step(base, gait, h, np.asarray(values) * X_SCALE)
+    rs = drop_step(base, gait, h, np.asarray(values) * X_SCALE, unknowns=unknowns)
     a = gait["initial"]
     if len(rs) < 3 or not rs[2].valid:
         return np.full(4, 100.0)
@@ -207,147 +223,26 @@ def deadbeat_residual(values, base, gait, h, height) -> np.ndarray:
                      (r.apex_theta_dot - a["theta_dot"]) / TOL_RATE])
 
 
-def deadbeat_table(base: ControllerParams, gait: dict, heights: Sequence[float]
-                   ) -> Tuple[np.ndarray, List[float]]:
+def deadbeat_table(base: ControllerParams, gait: dict, heights: Sequence[float],
+                   unknowns: Sequence[str] = UNKNOWNS) -> Tuple[np.ndarray, List[float]]:
     """The offsets that put apex i+1 back on the gait, per height (continuation from the
     smaller drop); each height's residual norm."""
     from scipy.optimize import least_squares
-    height = drop_step(base, gait, 0.1, np.zeros(4), n_steps=1)[0].apex_height
+    height = drop_step(base, gait, 0.1, np.zeros(4), n_steps=1, unknowns=unknowns)[0].apex_height
     x, out, res = np.zeros(4), [], []
     for h in heights:
-        sol = least_squares(deadbeat_residual, x, args=(base, gait, h, height), diff_step=1e-4,
-                            xtol=1e-12, ftol=1e-12)
+        sol = least_squares(deadbeat_residual, x, args=(base, gait, h, height, unknowns),
+                            diff_step=1e-4, xtol=1e-12, ftol=1e-12)
         x = sol.x
         res.append(float(np.linalg.norm(sol.fun)))
         out.append(x * X_SCALE)
     return np.array(out), res
 
 
-# -- 2b. drop-step offsets settling the apexes after the drop, slope laws on (VP_B) ---------------
-SETTLE_UNKNOWNS = ("theta_td_offset", "r_vp_offset", "theta_vp_offset")
-SOLVE_STEPS = 14              # apexes run after the drop's (the residual's window)
-FD_STEP = (2e-4, 2e-4, 2e-4)  # finite-difference steps of the three offsets [rad, m, rad]
-FIELDS = ["apex_x_dot", "mean_theta_step", "apex_height", "valid"]
-MISSING = 30.0                # residual of a step the run did not reach (it fell)
-
-
-def _controller(gs: GainSet, vp: str, gait: dict, window: int,
-                estimate: str = "consecutive") -> ControllerParams:
-    return on_gait(gs.params(vp, window, estimate), gait)
-
-
-def _with_values(gs: GainSet, drop: float, values: Sequence[float]) -> GainSet:
-    """gs with the step offsets set so that they are `values` at this drop (a1 only)."""
-    u = drop / OFFSET_DROP_SCALE
-    f = dict(gs.functions)
-    for name, v in zip(SETTLE_UNKNOWNS, values):
-        f[name] = (float(v) / u, 0.0, 0.0)
-    return dataclasses.replace(gs, functions=f)
-
-
-def _scenario(gs: GainSet, vp: str, gait: dict, heights: Sequence[float], n_steps: int,
-              window: int, estimate: str = "consecutive") -> Scenario:
-    return Scenario(model=ModelParams(c=gait["c"]), sim=SimParams(),
-                    terrain=Terrain(kind="sequence", heights=tuple(heights)),
-                    initial=ApexState(**gait["initial"]),
-                    controller=_controller(gs, vp, gait, window, estimate), n_steps=n_steps)
-
-
-def residuals(batch, b: int, n_steps: int, speed: float, theta: float) -> np.ndarray:
-    """Speed and mean-pitch errors (1 = the recovery bound) of apexes 2 .. n_steps of run b;
-    a step the run did not complete counts MISSING in both."""
-    n = int(batch.n_rows[b])
-    xd = batch.column("apex_x_dot")[b, :n]
-    th = batch.column("mean_theta_step")[b, :n]
-    ok = batch.column("valid")[b, :n] > 0.5
-    out = np.full((n_steps - 1, 2), MISSING)
-    for i in range(1, n_steps):
-        if i < n and ok[i]:
-            out[i - 1] = ((xd[i] - speed) / (SPEED_TOL * speed), (th[i] - theta) / PITCH_TOL)
-    return out.ravel()
-
-
-def solve_drop(gs: GainSet, vp: str, gait: dict, drop: float, x0: Sequence[float],
-               window: int, n_steps: int = SOLVE_STEPS, iterations: int = 12,
-               estimate: str = "consecutive") -> Tuple[np.ndarray, float, int]:
-    """The three offset values at `drop` (theta'_td [rad], r'_vp [m], theta'_vp [rad]) that
-    minimise the speed and pitch errors of the apexes after the drop: Levenberg-Marquardt with
-    a forward-difference Jacobian, each iteration's 4 runs one batch. Returns the values, the
-    residual's RMS and the runs used."""
-    heights = (0.0, -drop)
-    speed, theta = gait["speed"], gait["mean_theta_step"]
-    h = np.asarray(FD_STEP)
-
-    def runs(points):
-        scs = [_scenario(_with_values(gs, drop, p), vp, gait, heights, n_steps, window, estimate)
-               for p in points]
-        out = simulate(scs, fields=FIELDS)
-        return [residuals(out, b, n_steps, speed, theta) for b in range(len(points))]
-    x = np.asarray(x0, dtype=float)
-    lam, used = 1e-2, 0
-    r = runs([x])[0]
-    used += 1
-    cost = float(r @ r)
-    for _ in range(iterations):
-        pts = [x + h[j] * np.eye(3)[j] for j in range(3)]
-        rs = runs(pts)
-        used += 3
-        Jm = np.stack([(rj - r) / h[j] for j, rj in enumerate(rs)], axis=1)
-        # scale-free steps: columns normalised, the step trust-region damped (LM)
-        g = Jm.T @ r
-        A = Jm.T @ Jm
-        improved = False
-        for _try in range(4):
-            step = -np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-12), g)
-            cand = [x + step, x + 0.5 * step]
-            rc = runs(cand)
-            used += 2
-            cc = [float(v @ v) for v in rc]
-            k = int(np.argmin(cc))
-            if cc[k] < cost:
-                x, r, cost = cand[k], rc[k], cc[k]
-                lam = max(lam / 3.0, 1e-6)
-                improved = True
-                break
-            lam *= 10.0
-        if not improved or float(np.linalg.norm(step)) < 1e-7:
-            break
-    return x, math.sqrt(cost / len(r)), used
-
-
-def solve_grid(gs: GainSet, vp: str, gait: dict, window: int, drops: Sequence[float],
-               log=None, starts=None, estimate: str = "consecutive") -> List[dict]:
-    """solve_drop over the drops by continuation: each drop starts from the best (on its
-    residual) of the previous drop's solution, no offsets, and `starts(drop)` (e.g. the
-    offsets a case file tuned, at this drop)."""
-    x = np.zeros(3)
-    rows = []
-    speed, theta = gait["speed"], gait["mean_theta_step"]
-    for d in drops:
-        t0 = time.time()
-        pts = [x, np.zeros(3)] + ([np.asarray(starts(d), dtype=float)] if starts else [])
-        scs = [_scenario(_with_values(gs, d, p), vp, gait, (0.0, -d), SOLVE_STEPS, window,
-                         estimate) for p in pts]
-        ev = simulate(scs, fields=FIELDS)
-        cost = [float(np.sum(residuals(ev, b, SOLVE_STEPS, speed, theta) ** 2))
-                for b in range(len(pts))]
-        x, rms, used = solve_drop(gs, vp, gait, d, pts[int(np.argmin(cost))], window,
-                                  estimate=estimate)
-        used += len(pts)
-        rows.append({"drop": d, "values": [float(v) for v in x], "rms": rms, "runs": used,
-                     "wall_s": time.time() - t0})
-        if log:
-            log(f"  {100 * d:4.1f} cm: theta_td' {x[0]:+.4f} rad, r_vp' {x[1]:+.4f} m, "
-                f"theta_vp' {x[2]:+.4f} rad; rms error {rms:.2f} ({used} runs, "
-                f"{time.time() - t0:.1f} s)")
-    return rows
-
-
 # -- the recipes ----------------------------------------------------------------------------------
 @dataclasses.dataclass(frozen=True)
 class Recipe:
     """How one VP type's section is designed (module docstring)."""
-    offsets: str                      # 'deadbeat' | 'settle'
     slope: str                        # the default slope mode (SLOPES)
     slopes: Tuple[str, ...]           # the slope modes it takes
     window: int                       # slope_window of the damping law
@@ -358,23 +253,21 @@ class Recipe:
     generations: int                  # CMA-ES generations over the law gains (0: none)
     popsize: int
 
-    @property
-    def unknowns(self) -> Tuple[str, ...]:
-        return DEADBEAT_UNKNOWNS if self.offsets == "deadbeat" else SETTLE_UNKNOWNS
-
 
 RECIPES = {
     # the fit covers the 45 cm reported alone; the training draw misperceives the first
     # drop by +-2 cm (an offset a little off, as the fit's residual, another apex's tick
     # phase or the interpolation between speeds make it, must still recover); no downhill
-    "vp_a": Recipe("deadbeat", "step", ("step",), 1, tuple(round(0.025 * k, 4) for k in range(1, 20)),
+    "vp_a": Recipe("off", ("off",), 1, tuple(round(0.025 * k, 4) for k in range(1, 20)),
                    Distribution(counts=(("single", 12), ("double", 4), ("downhill", 0))),
                    (0.0, -0.02, 0.02), "design", 12, 8),
+    # the slope laws on the consecutive estimate (a drop is the deadbeat offsets', a slope the
+    # slope laws'); laws chosen among the step-down and downhill case files' (no CMA-ES);
     # window 3: what the slope laws were chosen with (gait/slope_design.py); a single or
     # double drop never sees the slope estimate under 'consecutive', whatever the window
-    "vp_b": Recipe("settle", "consecutive", ("consecutive", "mean", "off"), 3,
+    "vp_b": Recipe("consecutive", ("consecutive", "mean", "off"), 3,
                    tuple(round(0.025 * k, 3) for k in range(1, 19)), Distribution(),
-                   (0.0,), "interpolate", 0, 8),
+                   (0.0,), "design", 0, 8),
 }
 
 
@@ -394,10 +287,9 @@ def recipe(vp: str, slope: Optional[str] = None) -> Tuple[Recipe, str]:
 class Design:
     """One gain set's designed offsets: the set, its solved table and the fit."""
     gain_set: GainSet
-    unknowns: Tuple[str, ...]           # the table's columns
     heights: Tuple[float, ...]
-    table: np.ndarray                   # [len(heights), len(unknowns)]
-    residual: Tuple[float, ...]         # per height: deadbeat norm / settle RMS
+    table: np.ndarray                   # [len(heights), len(UNKNOWNS)]
+    residual: Tuple[float, ...]         # per height: the deadbeat residual's norm
     fit_error: Dict[str, float]         # largest |fit - table| over the grid
     wall_s: float
 
@@ -407,43 +299,30 @@ class Design:
 
     @property
     def coefficients(self) -> Dict[str, Tuple[float, float, float]]:
-        return {k: self.gain_set.functions[k] for k in self.unknowns}
+        return {k: self.gain_set.functions[k] for k in UNKNOWNS}
 
     def record(self) -> dict:
         """The solved table as data (full precision: the fit is recomputed from it)."""
         return {"heights": list(self.heights),
-                **{k: [float(v) for v in self.table[:, j]] for j, k in enumerate(self.unknowns)},
+                **{k: [float(v) for v in self.table[:, j]] for j, k in enumerate(UNKNOWNS)},
                 "residual": [float(v) for v in self.residual],
                 "largest_residual": self.solve_residual}
 
 
 def design_offsets(vp: str, gs: GainSet, gait: dict, slope: Optional[str] = None,
                    lib: Optional[dict] = None, drops: Optional[Sequence[float]] = None,
-                   log=None) -> Design:
-    """gs's law gains with the recipe's slope laws and drop-step offsets designed on `gait`
-    (gs's own offsets are a start of the settle solves)."""
+                   log=None, keep_slope_laws: bool = False) -> Design:
+    """gs's law gains with the recipe's slope laws (gs's own with keep_slope_laws) and the
+    drop-step offsets designed on `gait`: the deadbeat table over the drops, fitted."""
     t0 = time.time()
     rc, slope = recipe(vp, slope)
     drops = rc.drops if drops is None else tuple(drops)
-    zero = {n: (0.0, 0.0, 0.0) for n in FUNCTIONS}
-    if rc.offsets == "deadbeat":
-        cp = ControllerParams(vp_type=vp, **gs.gains)
-        table, res = deadbeat_table(_zero_offsets(cp, gait, rc.window), gait, drops)
-        weights = None
-    else:
-        base = dataclasses.replace(gs, functions={**zero, **slope_laws(vp, gait["speed"], slope, lib)})
-        own = {n: gs.functions[n] for n in SETTLE_UNKNOWNS}
-        rows = solve_grid(base, vp, gait, rc.window, drops, log=log,
-                          starts=lambda d: [offset_value(own[n], -d) for n in SETTLE_UNKNOWNS],
-                          estimate=estimator(slope))
-        table = np.array([r["values"] for r in rows])
-        res = [r["rms"] for r in rows]
-        # a solve that could not bring the gait back counts less
-        weights = [1.0 / (1.0 + r) for r in res]
-        zero = base.functions
-    coef, err = fit_table(drops, table, rc.unknowns, weights)
-    out = GainSet(float(gs.speed), {k: float(gs.gains[k]) for k in LAW_GAINS}, {**zero, **coef})
-    return Design(out, rc.unknowns, drops, table, tuple(res), err, time.time() - t0)
+    base = deadbeat_base(vp, gs, gait, slope, lib, keep_slope_laws)
+    table, res = deadbeat_table(base, gait, drops)
+    coef, err = fit_table(drops, table, UNKNOWNS)
+    funcs = {**{n: tuple(getattr(base, n)) for n in FUNCTIONS}, **coef}
+    out = GainSet(float(gs.speed), {k: float(gs.gains[k]) for k in LAW_GAINS}, funcs, gs.slope_gains)
+    return Design(out, drops, table, tuple(res), err, time.time() - t0)
 
 
 # -- scoring on the training draw ---------------------------------------------------------------------
@@ -486,10 +365,9 @@ def evaluate(gs: GainSet, vp: str, gait: dict, samples, window: int, estimate: s
 
 # -- the law gains --------------------------------------------------------------------------------------
 def candidates(vp: str, speed: float, cases_dir=None, downhill: bool = False
-               ) -> Dict[str, Dict[str, dict]]:
-    """The apex laws' gains to design from: each shipped step-down case file's at this speed,
-    with its own offsets (a start of the settle solves), and with `downhill` the downhill
-    case files' (no offsets)."""
+               ) -> Dict[str, Dict[str, float]]:
+    """The apex laws' gains to design from: each shipped step-down case file's at this speed
+    and, with `downhill`, each downhill case file's (their offsets are not used)."""
     from ..config import load_scenario
     from .tuner import CASES_DIR
     out = {}
@@ -498,9 +376,7 @@ def candidates(vp: str, speed: float, cases_dir=None, downhill: bool = False
              for p in sorted(Path(cases_dir or CASES_DIR).glob(f"{k}_{vp}_{speed:.0f}ms_*cm.yaml"))]
     for p in files:
         sc = load_scenario(p)
-        out[p.stem] = {"laws": {k: float(getattr(sc.controller, k)) for k in LAW_GAINS},
-                       "functions": {**{n: (0.0, 0.0, 0.0) for n in FUNCTIONS},
-                                     **{n: tuple(getattr(sc.controller, n)) for n in SETTLE_UNKNOWNS}}}
+        out[p.stem] = {k: float(getattr(sc.controller, k)) for k in LAW_GAINS}
     return out
 
 
@@ -559,8 +435,8 @@ def design_speed(vp: str, speed: float, samples, slope: Optional[str] = None,
     t0 = time.time()
     rows = []
     for name, c in candidates(vp, speed, downhill=slope == "consecutive").items():
-        d = design_offsets(vp, GainSet(float(speed), dict(c["laws"]), c["functions"]), gait,
-                           slope, lib)
+        zero = {n: (0.0, 0.0, 0.0) for n in FUNCTIONS}
+        d = design_offsets(vp, GainSet(float(speed), dict(c), zero), gait, slope, lib)
         ev = evaluate(d.gain_set, vp, gait, samples, window, estimate, rc.errors)
         rows.append((ev["cost"], name, d, ev))
         log(f"{vp} {speed:g} m/s, laws of {name}: training {ev['recovered']}/{ev['n']} "
@@ -617,14 +493,14 @@ def offsets_at(vp: str, g: GainSet, slope: Optional[str] = None) -> GainSet:
     from .schedule import gait_at
     key = (vp, slope, round(g.speed, 9), tuple(sorted(g.gains.items())))
     if key not in _BETWEEN:
-        d = design_offsets(vp, g, gait_at(vp, g.speed), slope)
-        if RECIPES[vp].offsets == "deadbeat" and d.solve_residual > 1e-3:
+        d = design_offsets(vp, g, gait_at(vp, g.speed), slope, keep_slope_laws=True)
+        if d.solve_residual > 1e-3:
             warnings.warn(f"schedule: the {vp} offsets at {g.speed:g} m/s did not solve "
                           f"(residual {d.solve_residual:.1e}); interpolated offsets used")
             _BETWEEN[key] = {}
         else:
             _BETWEEN[key] = dict(d.coefficients)
-    return GainSet(g.speed, g.gains, dict(g.functions, **_BETWEEN[key]))
+    return dataclasses.replace(g, functions=dict(g.functions, **_BETWEEN[key]))
 
 
 # -- the schedule section --------------------------------------------------------------------------
@@ -686,23 +562,19 @@ def provenance(vp, rc: Recipe, slope, results, seed, generations, popsize, worke
     import scipy
     from .. import __version__
     from ..provenance import git_revision
-    how = {"deadbeat": "per drop height of the grid, theta'_td, r'_vp, theta'_vp and c' of the "
-                       "drop step solved (scipy least_squares on the engine) so that the next "
-                       "apex is the level gait's (height above ground, speed, pitch, pitch rate)",
-           "settle": f"per drop height of the grid, theta'_td, r'_vp, theta'_vp solved "
-                     f"(Levenberg-Marquardt on the engine) so that the {SOLVE_STEPS} apexes after "
-                     "the drop have the level gait's speed and mean pitch"}[rc.offsets]
+    how = ("per drop height of the grid, theta'_td, r'_vp, theta'_vp and the drop step's damping "
+           "c' (leg_damping_drop_offset) solved (scipy least_squares on the engine, the slope "
+           "laws on) so that the next apex is the level gait's (height above ground, speed, "
+           "pitch, pitch rate); fitted as a1 u + a2 u|u| + a3 u^3")
     slopes = {"consecutive": "slope_estimate consecutive; leg_damping_offset and "
                              "theta_td_slope_offset fitted through config/gaits.yaml's downhill gaits",
               "mean": "slope_estimate mean; leg_damping_offset fitted through config/gaits.yaml's "
                       "downhill gaits",
-              "off": "no slope law (the level damping on every step)",
-              "step": "no slope law; leg_damping_offset one of the drop step's offsets "
-                      "(slope_window 1)"}
+              "off": "no slope law (the level damping but on a drop's step)"}
     return {
-        "tool": "tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe "
-                f"{rc.offsets}: offsets solved per drop height on the engine and fitted as "
-                "a1 u + a2 u|u| + a3 u^3; law gains: the best case file's on the training draw"
+        "tool": "tslip_vp.gait.schedule_design (./tslip-vp schedule design: deadbeat drop-step "
+                "offsets solved per drop height on the engine and fitted; law gains: the best "
+                "case file's on the training draw"
                 + (", then CMA-ES with each member's own designed offsets" if generations else "")
                 + ")",
         "offsets": how, "slope": slopes[slope], "drop_grid_m": list(rc.drops),
