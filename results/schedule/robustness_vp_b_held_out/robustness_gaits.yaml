@@ -1,5 +1,5 @@
 # level gaits the robustness runs start from (config/gaits.yaml's, or solved by ./tslip-vp robustness)
-vp_b_2.2:
+vp_b_2.25:
   open_loop_eigenvalues:
   - 1.211383862761093
   - 1.2076968806578134
@@ -26,7 +26,7 @@ vp_b_2.2:
   conditions:
     duty_factor: 0.3416666666666667
     damping_fraction: 0.1
-vp_b_2.8:
+vp_b_2.75:
   open_loop_eigenvalues:
   - 1.1893225789678723
   - 1.1893225789678723
@@ -53,7 +53,7 @@ vp_b_2.8:
   conditions:
     duty_factor: 0.32499999999999996
     damping_fraction: 0.1
-vp_b_3.2:
+vp_b_3.25:
   open_loop_eigenvalues:
   - 1.1682710823461595
   - 1.1682710823461595
@@ -80,7 +80,7 @@ vp_b_3.2:
   conditions:
     duty_factor: 0.30833333333333335
     damping_fraction: 0.1
-vp_b_3.8:
+vp_b_3.75:
   open_loop_eigenvalues:
   - 1.1330001607837188
   - 1.1330001607837188
@@ -107,7 +107,7 @@ vp_b_3.8:
   conditions:
     duty_factor: 0.29166666666666663
     damping_fraction: 0.1
-vp_b_4.2:
+vp_b_4.25:
   open_loop_eigenvalues:
   - 1.1037508911844451
   - 1.1037508911844451
@@ -134,7 +134,7 @@ vp_b_4.2:
   conditions:
     duty_factor: 0.275
     damping_fraction: 0.1
-vp_b_4.8:
+vp_b_4.75:
   open_loop_eigenvalues:
   - 1.075608143617662
   - 1.075608143617662
