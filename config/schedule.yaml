@@ -35,13 +35,17 @@ vp_a:
     - -0.339858921370673
     - 0.14448716625107
     leg_damping_offset:
-    - 28936.645982729668
-    - -39045.03125621476
-    - 17007.993718691978
+    - 0.0
+    - 0.0
+    - 0.0
     theta_td_slope_offset:
     - 0.0
     - 0.0
     - 0.0
+    leg_damping_drop_offset:
+    - 28936.645982729668
+    - -39045.03125621476
+    - 17007.993718691978
   - speed: 3.0
     k_y: 0.11099995510342114
     k_xdot0: 0.036636454607016714
@@ -63,13 +67,17 @@ vp_a:
     - -0.2092665317846785
     - 0.08518105500685919
     leg_damping_offset:
-    - 18556.550572463053
-    - -24165.449559047353
-    - 10392.57028042368
+    - 0.0
+    - 0.0
+    - 0.0
     theta_td_slope_offset:
     - 0.0
     - 0.0
     - 0.0
+    leg_damping_drop_offset:
+    - 18556.550572463053
+    - -24165.449559047353
+    - 10392.57028042368
   - speed: 4.0
     k_y: 0.05062934133163262
     k_xdot0: 0.12465193791363266
@@ -91,13 +99,17 @@ vp_a:
     - -0.07004492866877654
     - 0.024619774411813344
     leg_damping_offset:
-    - 11608.478692563309
-    - -14360.680386310674
-    - 6064.110770329409
+    - 0.0
+    - 0.0
+    - 0.0
     theta_td_slope_offset:
     - 0.0
     - 0.0
     - 0.0
+    leg_damping_drop_offset:
+    - 11608.478692563309
+    - -14360.680386310674
+    - 6064.110770329409
   - speed: 5.0
     k_y: 0.04644144209803176
     k_xdot0: 0.01870507048326893
@@ -119,13 +131,17 @@ vp_a:
     - 0.031479604583642476
     - -0.01810138676558989
     leg_damping_offset:
-    - 7396.167218997985
-    - -8657.825453772897
-    - 3585.2449320933806
+    - 0.0
+    - 0.0
+    - 0.0
     theta_td_slope_offset:
     - 0.0
     - 0.0
     - 0.0
+    leg_damping_drop_offset:
+    - 7396.167218997985
+    - -8657.825453772897
+    - 3585.2449320933806
   offsets_between: design
 vp_b:
   slope_window: 3
@@ -140,33 +156,37 @@ vp_b:
     k_r: 0.06509358649874349
     k_theta_vp: 0.06178954362880281
     r_vp_offset:
-    - -0.6617148979770319
-    - 1.8055462155018063
-    - -1.1144625579375853
+    - 0.10329516949241338
+    - -0.10612975671643644
+    - 0.044539353684750205
     theta_vp_offset:
-    - 0.027219723901555238
-    - -0.018473435166853097
-    - -0.00601567351162776
+    - -1.5928061490503692e-05
+    - -4.934641739881381e-06
+    - 6.022301355442362e-06
     theta_td_offset:
-    - 0.02412752688533514
-    - -0.022541885230880753
-    - -0.0002741628554264118
+    - 0.19519273344368804
+    - -0.2753762331839916
+    - 0.11744853381382164
     leg_damping_offset:
-    - 43240.14862390126
-    - -61091.721478643376
-    - 27839.724456825883
+    - 36433.57561241298
+    - -51475.074083216925
+    - 23457.3825092231
     theta_td_slope_offset:
-    - 0.14147339993096106
-    - -0.1603116975199818
-    - 0.06868396378652113
+    - 0.2025014068578056
+    - -0.2294660642877134
+    - 0.09831246935557136
+    leg_damping_drop_offset:
+    - 24507.330086947924
+    - -31825.27888853268
+    - 14028.20616031133
     slope_gains:
-    - -0.11637836511006697
-    - 0.009275795363934556
-    - 0.13075072381373604
-    - 0.03096776311350997
-    - 0.04162199596822624
-    - 0.11529369472691148
-    - -0.052587805472692525
+    - -0.09313610054403287
+    - 0.023362446519612768
+    - 0.15761615922588013
+    - -3.783011139911715e-05
+    - 0.002302875291449985
+    - 0.051274116074852105
+    - -0.021511540629143084
   - speed: 3.0
     k_y: 0.07842354594367253
     k_xdot0: 0.04833498323359668
@@ -176,33 +196,29 @@ vp_b:
     k_r: 0.01762792529498335
     k_theta_vp: 0.06409264857343873
     r_vp_offset:
-    - -0.7525883923200433
-    - 1.3237998328778555
-    - -0.6205784749666284
+    - 0.015923779770123707
+    - 0.0034345385922562523
+    - -0.003413894186030112
     theta_vp_offset:
-    - -0.019625013917294175
-    - 0.044907674741431584
-    - -0.021690725101494418
+    - -9.527808870818598e-05
+    - 0.00012901382943237912
+    - -6.151122893897818e-05
     theta_td_offset:
-    - -0.026334799311538797
-    - 0.058294265440649286
-    - -0.03296903109930949
+    - 0.16709810810780681
+    - -0.19696065284590034
+    - 0.08037963689844148
     leg_damping_offset:
-    - 30764.21247084057
-    - -43310.87041036899
-    - 19563.01184540618
+    - 37839.17550653394
+    - -53271.236127109005
+    - 24061.992139612245
     theta_td_slope_offset:
-    - 0.1857542535039951
-    - -0.20241826990249934
-    - 0.08216036610456019
-    slope_gains:
-    - 0.06963864368507916
-    - -0.011799920206791598
-    - 0.02417022801421938
-    - -0.00586842315996156
-    - -0.005927686346890061
-    - -0.0076664119617079925
-    - 0.007553417022137843
+    - 0.27053874200819905
+    - -0.29480877592781735
+    - 0.11966112037581272
+    leg_damping_drop_offset:
+    - 16467.276400407925
+    - -20678.02241436184
+    - 9003.147945099183
   - speed: 4.0
     k_y: 0.05172959622874419
     k_xdot0: 0.05244372817201443
@@ -212,76 +228,77 @@ vp_b:
     k_r: 0.04321609855688043
     k_theta_vp: 0.04922777743889755
     r_vp_offset:
-    - 0.37080959581505
-    - -0.6529266852496778
-    - 0.3197288521413156
+    - -0.055975078690649466
+    - 0.08330467710275727
+    - -0.03717127774175706
     theta_vp_offset:
-    - -0.028904010265344997
-    - 0.05727584974277806
-    - -0.030851500477257845
+    - -0.00020082959621828432
+    - 0.0003215539088654262
+    - -0.00016138340585229833
     theta_td_offset:
-    - 0.022830229507875985
-    - -0.056405563511536826
-    - 0.02938125701716921
+    - 0.10645281738574922
+    - -0.10139143850513765
+    - 0.03835955168441004
     leg_damping_offset:
-    - 18557.123701182158
-    - -18832.563795562502
-    - 5688.415863824687
+    - 23565.135594360356
+    - -23914.908720665633
+    - 7223.548934989309
     theta_td_slope_offset:
-    - 0.32224603032483107
-    - -0.27819778791451094
-    - 0.08163296411762724
-    slope_gains:
-    - -0.02600752965447119
-    - -0.013801360506242966
-    - 0.003452618079478707
-    - -0.011380543283483781
-    - 0.011401017406309333
-    - 0.005520078760272555
-    - 0.0042091653558816765
+    - 0.2397745134573567
+    - -0.20699941338260996
+    - 0.0607408700540249
+    leg_damping_drop_offset:
+    - 10589.700407142349
+    - -12654.449741754466
+    - 5416.239506041006
   - speed: 5.0
-    k_y: -0.11036158626339293
-    k_xdot0: 0.1283606410280337
-    k_xdot: -0.22981806487727302
-    k_theta: -0.024227746068578197
-    k_theta_bar: 0.06640385947823636
-    k_r: 0.06033383642601848
-    k_theta_vp: 0.023390140603430348
+    k_y: -0.07006908075490643
+    k_xdot0: 0.11938524141290933
+    k_xdot: -0.19675391339057438
+    k_theta: -0.02112920884844324
+    k_theta_bar: 0.06165553163603995
+    k_r: 0.0660091259809878
+    k_theta_vp: 0.03385553117447358
     r_vp_offset:
-    - 0.21214069359540474
-    - -0.7283184602242854
-    - 0.3782664890417316
+    - -0.09931031539157396
+    - 0.12500686907090916
+    - -0.05397970521535716
     theta_vp_offset:
-    - -0.0009658552141629777
-    - 0.008433951781530861
-    - -0.010769332438399441
+    - -0.00036792225307968044
+    - 0.0006248886993812877
+    - -0.0003166440641269071
     theta_td_offset:
-    - -0.00717322023740222
-    - 0.04027848056385874
-    - -0.012207107137431
+    - 0.09166726376181399
+    - -0.0263253166686545
+    - 0.006710774118562291
     leg_damping_offset:
-    - 11071.11338804797
-    - -10445.474490898061
-    - 3556.467666879366
+    - 10495.076372581629
+    - -9901.989862029344
+    - 3371.422410036147
     theta_td_slope_offset:
-    - 0.39543897974665065
-    - -0.33453087513499286
-    - 0.11519344859557554
+    - 0.30880448467538885
+    - -0.26124039306962965
+    - 0.08995636584518801
+    leg_damping_drop_offset:
+    - 6757.293734660043
+    - -7599.597134891449
+    - 3183.798517836589
     slope_gains:
-    - 0.2575446714550845
-    - 0.0422123321279111
-    - 0.09527607443356087
-    - 0.0241453192101821
-    - 0.07321560290303994
-    - 0.01029518548239904
-    - -0.0020479039064508517
+    - -0.05287269186308984
+    - -0.07082356931665906
+    - -0.02609067463217651
+    - 0.035380773777186354
+    - 0.027055745439299086
+    - 0.054723101156446484
+    - -0.022883468673446403
+  offsets_between: design
 tuning:
   vp_b:
-    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe settle: offsets solved per
-      drop height on the engine and fitted as a1 u + a2 u|u| + a3 u^3; law gains: the best case file''s
-      on the training draw)'
-    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp solved (Levenberg-Marquardt on the
-      engine) so that the 14 apexes after the drop have the level gait's speed and mean pitch
+    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design: deadbeat drop-step offsets solved
+      per drop height on the engine and fitted; law gains: the best case file''s on the training draw)'
+    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp and the drop step's damping c' (leg_damping_drop_offset)
+      solved (scipy least_squares on the engine, the slope laws on) so that the next apex is the level
+      gait's (height above ground, speed, pitch, pitch rate); fitted as a1 u + a2 u|u| + a3 u^3
     slope: slope_estimate consecutive; leg_damping_offset and theta_td_slope_offset fitted through config/gaits.yaml's
       downhill gaits
     drop_grid_m:
@@ -334,13 +351,13 @@ tuning:
     - 3.0
     - 4.0
     - 5.0
-    slope_window: 5
+    slope_window: 3
     generations: 0
     popsize: 8
     per_speed:
     - speed: 2.0
       laws_from: sd_vp_b_2ms_40cm
-      cost: 2975.3770868587403
+      cost: 2970.076745753402
       recovered: 17
       fell: 3
       n: 20
@@ -360,55 +377,56 @@ tuning:
       recovered_by_error:
         '0.0': 17
       fit_error:
-        theta_td_offset: 0.0019028177390480257
-        r_vp_offset: 0.10250323072497781
-        theta_vp_offset: 0.005182580593926322
+        theta_td_offset: 0.004018664935724977
+        r_vp_offset: 0.0014791054133432464
+        theta_vp_offset: 1.7655483743273897e-06
+        leg_damping_drop_offset: 508.4973413450316
       tuned: null
       candidates:
         sd_vp_b_2ms_10cm:
-          cost: 12940.098299476009
-          recovered: 7
-          fell: 13
+          cost: 3977.5845064538603
+          recovered: 16
+          fell: 4
           n: 20
         sd_vp_b_2ms_20cm:
-          cost: 3021.187204987118
-          recovered: 8
+          cost: 2970.0913698828344
+          recovered: 17
           fell: 3
           n: 20
         sd_vp_b_2ms_30cm:
-          cost: 6932.64072197692
-          recovered: 13
-          fell: 7
+          cost: 3957.590219090884
+          recovered: 16
+          fell: 4
           n: 20
         sd_vp_b_2ms_40cm:
-          cost: 2975.3770868587403
+          cost: 2970.076745753402
           recovered: 17
           fell: 3
           n: 20
         dh_vp_b_2ms_10cm:
-          cost: 15972.81866939441
-          recovered: 1
-          fell: 16
+          cost: 3975.135053419678
+          recovered: 16
+          fell: 4
           n: 20
         dh_vp_b_2ms_20cm:
-          cost: 9030.191636515121
+          cost: 4063.3948378371615
           recovered: 1
-          fell: 9
+          fell: 4
           n: 20
         dh_vp_b_2ms_30cm:
-          cost: 5046.057069389404
-          recovered: 2
-          fell: 5
+          cost: 2053.8297351905367
+          recovered: 3
+          fell: 2
           n: 20
         dh_vp_b_2ms_40cm:
-          cost: 18375.27098175283
+          cost: 16607.960071557598
           recovered: 0
-          fell: 19
+          fell: 17
           n: 20
-      wall_s: 15.622568368911743
+      wall_s: 10.9830322265625
     - speed: 3.0
       laws_from: sd_vp_b_3ms_40cm
-      cost: 0.30597356571298173
+      cost: 0.10351535740499351
       recovered: 20
       fell: 0
       n: 20
@@ -428,55 +446,125 @@ tuning:
       recovered_by_error:
         '0.0': 20
       fit_error:
-        theta_td_offset: 0.0007794234453496942
-        r_vp_offset: 0.0125123969472812
-        theta_vp_offset: 0.002277806092465655
+        theta_td_offset: 0.002381775279710188
+        r_vp_offset: 0.00032123084264974765
+        theta_vp_offset: 8.21484522774562e-06
+        leg_damping_drop_offset: 316.5869307417223
       tuned: null
       candidates:
         sd_vp_b_3ms_10cm:
-          cost: 4945.11981351343
-          recovered: 15
-          fell: 5
+          cost: 3967.509438156434
+          recovered: 16
+          fell: 4
           n: 20
         sd_vp_b_3ms_20cm:
-          cost: 7780.168401440673
-          recovered: 12
-          fell: 8
+          cost: 3962.5104248549746
+          recovered: 16
+          fell: 4
           n: 20
         sd_vp_b_3ms_30cm:
-          cost: 18857.53513782773
-          recovered: 1
-          fell: 19
+          cost: 19895.0
+          recovered: 0
+          fell: 20
           n: 20
         sd_vp_b_3ms_40cm:
-          cost: 0.30597356571298173
+          cost: 0.10351535740499351
           recovered: 20
           fell: 0
           n: 20
         dh_vp_b_3ms_10cm:
-          cost: 9872.548056248837
-          recovered: 10
-          fell: 10
+          cost: 2962.552559985264
+          recovered: 17
+          fell: 3
           n: 20
         dh_vp_b_3ms_20cm:
-          cost: 3970.334642523657
-          recovered: 13
-          fell: 4
+          cost: 2982.6739672982953
+          recovered: 16
+          fell: 3
           n: 20
         dh_vp_b_3ms_30cm:
-          cost: 5652.251159262454
+          cost: 2858.2848166648255
           recovered: 0
-          fell: 6
+          fell: 3
           n: 20
         dh_vp_b_3ms_40cm:
-          cost: 15710.240747681743
-          recovered: 2
-          fell: 17
+          cost: 14972.726788353955
+          recovered: 3
+          fell: 16
           n: 20
-      wall_s: 12.780415058135986
+      wall_s: 8.022222518920898
     - speed: 4.0
       laws_from: dh_vp_b_4ms_20cm
-      cost: 987.6843245351629
+      cost: 0.06574084061353642
+      recovered: 20
+      fell: 0
+      n: 20
+      kinds:
+        single:
+        - 12
+        - 0
+        - 12
+        double:
+        - 4
+        - 0
+        - 4
+        downhill:
+        - 4
+        - 0
+        - 4
+      recovered_by_error:
+        '0.0': 20
+      fit_error:
+        theta_td_offset: 0.0009474185713483976
+        r_vp_offset: 0.0014339479727394533
+        theta_vp_offset: 1.707515015023654e-05
+        leg_damping_drop_offset: 183.03349992597748
+      tuned: null
+      candidates:
+        sd_vp_b_4ms_10cm:
+          cost: 1990.1461198643713
+          recovered: 18
+          fell: 2
+          n: 20
+        sd_vp_b_4ms_20cm:
+          cost: 1980.1247687762545
+          recovered: 18
+          fell: 2
+          n: 20
+        sd_vp_b_4ms_30cm:
+          cost: 1990.1075955790336
+          recovered: 18
+          fell: 2
+          n: 20
+        sd_vp_b_4ms_40cm:
+          cost: 1990.1269978097357
+          recovered: 18
+          fell: 2
+          n: 20
+        dh_vp_b_4ms_10cm:
+          cost: 1985.047481468228
+          recovered: 18
+          fell: 2
+          n: 20
+        dh_vp_b_4ms_20cm:
+          cost: 0.06574084061353642
+          recovered: 20
+          fell: 0
+          n: 20
+        dh_vp_b_4ms_30cm:
+          cost: 1821.6362880733654
+          recovered: 4
+          fell: 2
+          n: 20
+        dh_vp_b_4ms_40cm:
+          cost: 12443.851489429424
+          recovered: 2
+          fell: 14
+          n: 20
+      wall_s: 9.147477626800537
+    - speed: 5.0
+      laws_from: sd_vp_b_5ms_30cm
+      cost: 995.0745845121152
       recovered: 19
       fell: 1
       n: 20
@@ -496,125 +584,58 @@ tuning:
       recovered_by_error:
         '0.0': 19
       fit_error:
-        theta_td_offset: 0.0003227765653834535
-        r_vp_offset: 0.005953426185952397
-        theta_vp_offset: 0.0006825488826146503
-      tuned: null
-      candidates:
-        sd_vp_b_4ms_10cm:
-          cost: 3970.184970040401
-          recovered: 15
-          fell: 4
-          n: 20
-        sd_vp_b_4ms_20cm:
-          cost: 4942.53294462913
-          recovered: 15
-          fell: 5
-          n: 20
-        sd_vp_b_4ms_30cm:
-          cost: 4940.037233444768
-          recovered: 15
-          fell: 5
-          n: 20
-        sd_vp_b_4ms_40cm:
-          cost: 4932.529703743456
-          recovered: 15
-          fell: 5
-          n: 20
-        dh_vp_b_4ms_10cm:
-          cost: 3955.043913285533
-          recovered: 16
-          fell: 4
-          n: 20
-        dh_vp_b_4ms_20cm:
-          cost: 987.6843245351629
-          recovered: 19
-          fell: 1
-          n: 20
-        dh_vp_b_4ms_30cm:
-          cost: 7621.670727229425
-          recovered: 2
-          fell: 8
-          n: 20
-        dh_vp_b_4ms_40cm:
-          cost: 13212.409841687026
-          recovered: 2
-          fell: 14
-          n: 20
-      wall_s: 13.042057514190674
-    - speed: 5.0
-      laws_from: sd_vp_b_5ms_20cm
-      cost: 2987.622539504481
-      recovered: 17
-      fell: 3
-      n: 20
-      kinds:
-        single:
-        - 12
-        - 0
-        - 12
-        double:
-        - 4
-        - 0
-        - 4
-        downhill:
-        - 1
-        - 3
-        - 4
-      recovered_by_error:
-        '0.0': 17
-      fit_error:
-        theta_td_offset: 0.000707819913311581
-        r_vp_offset: 0.023146008476469637
-        theta_vp_offset: 0.0009952390536583497
+        theta_td_offset: 9.11312518368677e-05
+        r_vp_offset: 0.0019151431050988743
+        theta_vp_offset: 3.666662414880656e-05
+        leg_damping_drop_offset: 99.93401583487815
       tuned: null
       candidates:
         sd_vp_b_5ms_10cm:
-          cost: 2987.629174801572
-          recovered: 17
-          fell: 3
+          cost: 995.0993344442004
+          recovered: 19
+          fell: 1
           n: 20
         sd_vp_b_5ms_20cm:
-          cost: 2987.622539504481
-          recovered: 17
-          fell: 3
+          cost: 995.086538776239
+          recovered: 19
+          fell: 1
           n: 20
         sd_vp_b_5ms_30cm:
-          cost: 2987.6257679430246
-          recovered: 17
-          fell: 3
+          cost: 995.0745845121152
+          recovered: 19
+          fell: 1
           n: 20
         sd_vp_b_5ms_40cm:
-          cost: 2987.628231576301
-          recovered: 17
-          fell: 3
+          cost: 995.0834452628472
+          recovered: 19
+          fell: 1
           n: 20
         dh_vp_b_5ms_10cm:
-          cost: 4036.142417349499
-          recovered: 1
-          fell: 4
+          cost: 1062.044850709229
+          recovered: 3
+          fell: 1
           n: 20
         dh_vp_b_5ms_20cm:
-          cost: 15288.903109270084
-          recovered: 1
-          fell: 17
-          n: 20
-        dh_vp_b_5ms_30cm:
-          cost: 16796.008775025155
-          recovered: 0
-          fell: 18
-          n: 20
-        dh_vp_b_5ms_40cm:
-          cost: 14413.058799595568
-          recovered: 1
+          cost: 14555.061120546103
+          recovered: 4
           fell: 16
           n: 20
-      wall_s: 9.518154859542847
+        dh_vp_b_5ms_30cm:
+          cost: 14910.113595594114
+          recovered: 3
+          fell: 16
+          n: 20
+        dh_vp_b_5ms_40cm:
+          cost: 13673.285088605267
+          recovered: 4
+          fell: 15
+          n: 20
+      wall_s: 8.875979661941528
     tables: results/schedule/vp_b_design.json
-    wall_s: 50.96319580078125
+    wall_s: 37.028712034225464
     workers: 2 local process(es) for CMA-ES, nice 19, shared 2-core machine
     tslip_vp: 0.1.0
-    git_revision: 88bd59a94348eda2e56853d649f48b188fa0b131-dirty
+    git_revision: 29f6ab05a2e4f8b995af9d57503f4c6a2259bda4-dirty
     python: 3.11.7
     numpy: 2.4.6
     scipy: 1.17.1
@@ -637,78 +658,78 @@ tuning:
       generations: 30
       per_speed:
       - speed: 2.0
-        c_scale: 0.9236025781855652
-        td_scale: 0.553616129056199
-        cost: 0.2651139498666984
+        c_scale: 0.7782152799896492
+        td_scale: 0.7924319698809912
+        cost: 0.42791015635837465
         recovered: 4
         n: 4
-        start_cost: 19921.428571428572
+        start_cost: 19900.0
         start_recovered: 0
-        generations: 23
-        wall_s: 21.486085891723633
+        generations: 26
+        wall_s: 46.747506618499756
         rho_on_gaits:
           '0': 0.9576655052741854
-          '10': 0.9511601549066211
-          '20': 0.9580394116901934
-          '30': 0.9699319305321586
-          '40': 0.9865337078836118
+          '10': 0.9120381817769444
+          '20': 0.8497905808999995
+          '30': 0.7840854900533735
+          '40': 0.9285071939645696
       - speed: 3.0
-        c_scale: 0.8130254441069498
-        td_scale: 0.6866086983518448
-        cost: 0.2744746353163568
+        c_scale: 1.0
+        td_scale: 1.0
+        cost: 0.33992232876514705
         recovered: 4
         n: 4
-        start_cost: 0.3300026737912027
+        start_cost: 0.33992232876514705
         start_recovered: 4
         generations: 12
-        wall_s: 13.655752420425415
+        wall_s: 12.130218744277954
         rho_on_gaits:
           '0': 0.9816419528945975
-          '10': 0.8614350282017345
-          '20': 0.8354974116219979
-          '30': 0.8266858979760747
-          '40': 0.8223637876095686
+          '10': 0.8392363332441274
+          '20': 0.799053363790032
+          '30': 0.7662933168199256
+          '40': 0.7318429263786327
       - speed: 4.0
-        c_scale: 0.7874821524737281
-        td_scale: 1.343954474886847
-        cost: 0.4005146401764462
+        c_scale: 1.0
+        td_scale: 1.0
+        cost: 0.2350294812256655
         recovered: 4
         n: 4
-        start_cost: 14928.688508011659
-        start_recovered: 1
+        start_cost: 0.2350294812256655
+        start_recovered: 4
         generations: 12
-        wall_s: 15.586078405380249
+        wall_s: 12.541569948196411
         rho_on_gaits:
           '0': 0.9742163691402036
-          '10': 0.8796460273127424
-          '20': 0.801415905190488
-          '30': 0.7706233435131434
-          '40': 0.8016396689631761
+          '10': 0.8640497459974736
+          '20': 0.7620003047131628
+          '30': 0.69068104537314
+          '40': 0.6395910126374641
       - speed: 5.0
-        c_scale: 0.7929513101848198
-        td_scale: 2.0316503521461104
-        cost: 0.39613051756121276
+        c_scale: 0.7516935531626486
+        td_scale: 1.5865475387302554
+        cost: 0.4414938897872994
         recovered: 4
         n: 4
-        start_cost: 14971.63927170847
-        start_recovered: 1
-        generations: 30
-        wall_s: 25.242814779281616
+        start_cost: 9971.585547913706
+        start_recovered: 2
+        generations: 12
+        wall_s: 16.14606547355652
         rho_on_gaits:
-          '0': 0.9630869739465882
-          '10': 0.7735824536533025
-          '20': 0.8491203577020775
-          '30': 0.8740106385384627
-          '40': 0.96355367853128
-      wall_s: 1.181016445159912
+          '0': 0.9583151130746771
+          '10': 0.8334019527960743
+          '20': 0.9086055689423631
+          '30': 0.9540004131232096
+          '40': 0.9785600625544951
+      wall_s: 50.06813287734985
   vp_a:
-    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design; recipe deadbeat: offsets solved
-      per drop height on the engine and fitted as a1 u + a2 u|u| + a3 u^3; law gains: the best case file''s
-      on the training draw, then CMA-ES with each member''s own designed offsets)'
-    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp and c' of the drop step solved (scipy
-      least_squares on the engine) so that the next apex is the level gait's (height above ground, speed,
-      pitch, pitch rate)
-    slope: no slope law; leg_damping_offset one of the drop step's offsets (slope_window 1)
+    tool: 'tslip_vp.gait.schedule_design (./tslip-vp schedule design: deadbeat drop-step offsets solved
+      per drop height on the engine and fitted; law gains: the best case file''s on the training draw,
+      then CMA-ES with each member''s own designed offsets)'
+    offsets: per drop height of the grid, theta'_td, r'_vp, theta'_vp and the drop step's damping c' (leg_damping_drop_offset)
+      solved (scipy least_squares on the engine, the slope laws on) so that the next apex is the level
+      gait's (height above ground, speed, pitch, pitch rate); fitted as a1 u + a2 u|u| + a3 u^3
+    slope: no slope law (the level damping but on a drop's step)
     drop_grid_m:
     - 0.025
     - 0.05
@@ -787,7 +808,7 @@ tuning:
         theta_td_offset: 0.007610860447933181
         r_vp_offset: 0.00539297026967747
         theta_vp_offset: 0.000491497124941437
-        leg_damping_offset: 936.0706359403305
+        leg_damping_drop_offset: 936.0706359403305
       tuned:
         generations: 12
         popsize: 8
@@ -826,7 +847,7 @@ tuning:
           recovered: 42
           fell: 6
           n: 48
-      wall_s: 92.18222618103027
+      wall_s: 173.25736784934998
     - speed: 3.0
       laws_from: sd_vp_a_3ms_10cm, tuned
       cost: 0.005487954695730074
@@ -850,7 +871,7 @@ tuning:
         theta_td_offset: 0.003829497501956665
         r_vp_offset: 0.0016724763987667553
         theta_vp_offset: 0.0003876118464201648
-        leg_damping_offset: 557.5588739903144
+        leg_damping_drop_offset: 557.5588739903144
       tuned:
         generations: 5
         popsize: 8
@@ -882,7 +903,7 @@ tuning:
           recovered: 32
           fell: 14
           n: 48
-      wall_s: 76.01596879959106
+      wall_s: 135.32790064811707
     - speed: 4.0
       laws_from: sd_vp_a_4ms_10cm, tuned
       cost: 0.003953146186435486
@@ -906,7 +927,7 @@ tuning:
         theta_td_offset: 0.0005932262922492826
         r_vp_offset: 0.007053202738469332
         theta_vp_offset: 0.00033986227109447263
-        leg_damping_offset: 309.139442956023
+        leg_damping_drop_offset: 309.139442956023
       tuned:
         generations: 5
         popsize: 8
@@ -938,7 +959,7 @@ tuning:
           recovered: 48
           fell: 0
           n: 48
-      wall_s: 65.84026265144348
+      wall_s: 252.53550720214844
     - speed: 5.0
       laws_from: sd_vp_a_5ms_40cm, tuned
       cost: 0.00499595089174934
@@ -962,7 +983,7 @@ tuning:
         theta_td_offset: 0.0017454559724368105
         r_vp_offset: 0.009560346281541385
         theta_vp_offset: 0.0002991190654147262
-        leg_damping_offset: 170.20666892615725
+        leg_damping_drop_offset: 170.20666892615725
       tuned:
         generations: 5
         popsize: 8
@@ -994,12 +1015,12 @@ tuning:
           recovered: 48
           fell: 0
           n: 48
-      wall_s: 53.3036322593689
+      wall_s: 99.18056845664978
     tables: results/schedule/vp_a_design.json
-    wall_s: 287.3420898914337
+    wall_s: 660.3013441562653
     workers: 2 local process(es) for CMA-ES, nice 19, shared 2-core machine
     tslip_vp: 0.1.0
-    git_revision: 88bd59a94348eda2e56853d649f48b188fa0b131-dirty
+    git_revision: 29f6ab05a2e4f8b995af9d57503f4c6a2259bda4-dirty
     python: 3.11.7
     numpy: 2.4.6
     scipy: 1.17.1

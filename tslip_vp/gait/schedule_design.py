@@ -24,7 +24,8 @@ seven gains) is chosen on a training draw. Per VP type a `Recipe` says how:
 3. **The law gains**: each shipped step-down case file's (and, with the consecutive slope
    estimate, each downhill case file's) at that speed, with its own designed offsets,
    scored on the training draw (distribution.py, the tuner's hold; the recipe's `errors`
-   misperceive the first drop by that much); the best one and, with `generations` > 0,
+   misperceive the first drop by that much); the best one (the most terrains recovered,
+   then the lowest mean cost) and, with `generations` > 0,
    CMA-ES over its law gains (each member with its own designed offsets). The held-out
    draw, heights, apexes and the speeds between are for judging only.
 
@@ -446,7 +447,10 @@ def design_speed(vp: str, speed: float, samples, slope: Optional[str] = None,
             f"{' '.join(f'{r:.1g}' for r in d.residual)}; fit error "
             f"{', '.join(f'{k} {v:.3g}' for k, v in d.fit_error.items())} "
             f"({d.wall_s:.1f} s design, {time.time() - t0:.0f} s)")
-    cost, name, d, ev = min(rows, key=lambda t: t[0])
+    # the most training terrains recovered, then the lowest mean cost: the cost weights a fall
+    # 100 times an unrecovered run, so by cost alone a set that recovers 3 of 20 and falls
+    # twice beats one that recovers 17 and falls 3 times (VP_B at 2 m/s, slope window 3)
+    cost, name, d, ev = min(rows, key=lambda t: (-t[3]["recovered"], t[0]))
     tuned = None
     if generations > 0:
         from .schedule_tune import _search_seed
