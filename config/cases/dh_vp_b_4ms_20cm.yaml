@@ -32,6 +32,7 @@
     # set here, so that the case does not take them from config/default.yaml (the gain
     # schedule's run): the values it was tuned with
     slope_gains: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    leg_damping_drop_offset: [0.0, 0.0, 0.0]
     slope_estimate: mean
     theta_td_slope_offset: [0.0, 0.0, 0.0]
     vp_type: vp_b

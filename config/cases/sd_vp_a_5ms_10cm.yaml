@@ -33,6 +33,7 @@
     # schedule's run): the values it was tuned with
     slope_gains: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     leg_damping_offset: [0.0, 0.0, 0.0]
+    leg_damping_drop_offset: [0.0, 0.0, 0.0]
     slope_window: 1
     slope_estimate: mean
     theta_td_slope_offset: [0.0, 0.0, 0.0]
