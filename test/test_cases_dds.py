@@ -19,17 +19,18 @@ from tslip_vp.gait.tuner import CASES_DIR
 
 
 def _scenario(case, n_steps):
-    if case.startswith("schedule_dh"):      # the schedule at 4 m/s, 30 cm per step from apex 3
+    if case.startswith("schedule_dh"):      # the schedule at 5 m/s, 30 cm per step from apex 3
+        # (a set with slope gains: at 3 and 4 m/s the slope laws' search kept none)
         from tslip_vp.core.terrain import Terrain
         from tslip_vp.gait.schedule import scenario
-        sc = scenario("vp_b", 4.0, Terrain(kind="downhill", drop_per_step=-0.3, i_start=3),
+        sc = scenario("vp_b", 5.0, Terrain(kind="downhill", drop_per_step=-0.3, i_start=3),
                       n_steps)
         assert any(sc.controller.slope_gains)
         return sc
     return dataclasses.replace(load_scenario(CASES_DIR / f"{case}.yaml"), n_steps=n_steps)
 
 
-@pytest.mark.parametrize("case, n_steps", [("sd_vp_b_5ms_20cm", 10), ("schedule_dh_4ms_30cm", 12)])
+@pytest.mark.parametrize("case, n_steps", [("sd_vp_b_5ms_20cm", 10), ("schedule_dh_5ms_30cm", 12)])
 def test_shipped_case_over_dds_recorded_equals_in_process(case, n_steps, tmp_path):
     sc = _scenario(case, n_steps)
     path = write_scenario(sc, tmp_path / f"{case}.yaml")
