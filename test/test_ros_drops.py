@@ -86,6 +86,8 @@ def test_a_drop_only_the_terrain_knows_gets_its_offsets_over_dds(tmp_path):
         law_vp = cp.theta_vp + cp.k_theta_vp * (cp.theta_des - res[i - 1].mean_theta_stance)
         assert by_step[i].theta_vp == pytest.approx(
             law_vp + offset_value(cp.theta_vp_offset, dy_i), abs=1e-15), i
-    # ... scaled by the perceived height: 15 cm gets 3/4 of the offset tuned at 20 cm
-    a1 = cp.r_vp_offset[0]
-    assert abs(m.r_vp) - abs(law[DROP_STEP].r_vp) == pytest.approx(a1 * 0.15 / 0.4, abs=1e-15)
+    # ... a function of the perceived height: the offset function at 15 cm, not its value at
+    # the 20 cm of the default scenario's own drop
+    got = abs(m.r_vp) - abs(law[DROP_STEP].r_vp)
+    assert got == pytest.approx(offset_value(cp.r_vp_offset, dy), abs=1e-15)
+    assert abs(got - offset_value(cp.r_vp_offset, -0.20)) > 1e-3
