@@ -21,14 +21,22 @@ def ros(tmp_path):
     rclpy.shutdown()
 
 
-def _capture(pub):
-    """Replace publish; keep a copy (a node may reuse its message object) or, for the CDR
-    bytes the nodes publish per tick, the message they hold."""
+def _capture(node, pub):
+    """Replace publish, and the node's per-tick bytes path to the same writer
+    (takeloop.bytes_publisher: the controller's _put, the plant's _put_state); keep a copy
+    (a node may reuse its message object) or, for CDR bytes, the message they hold."""
     import copy
     from rclpy.serialization import deserialize_message
     out = []
-    pub.publish = lambda m: out.append(deserialize_message(m, pub.msg_type)
-                                       if isinstance(m, bytes) else copy.deepcopy(m))
+
+    def publish(m):
+        out.append(deserialize_message(m, pub.msg_type) if isinstance(m, bytes)
+                   else copy.deepcopy(m))
+    pub.publish = publish
+    if pub in getattr(node, "_put", {}):
+        node._put[pub] = publish
+    if pub is getattr(node, "pub_state", None):
+        node._put_state = publish
     return out
 
 
@@ -55,7 +63,7 @@ def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(
     for contact_first in (False, True):
         node = ControllerNode()
         node.matched = True
-        hips, tds = _capture(node.pub_hip), _capture(node.pub_td)
+        hips, tds = _capture(node, node.pub_hip), _capture(node, node.pub_td)
         node._on_state(_cdr(obs_to_state(rows[0], 0, rate)))
         assert [m.tick for m in tds] == [0] and [m.tick for m in hips] == [0]
         k = apex.tick
@@ -87,7 +95,7 @@ def test_plant_integrates_a_tick_only_with_every_command_due_either_order(ros):
     finals = []
     for hip_first in (False, True):
         node = PlantNode()
-        states = _capture(node.pub_state)
+        states = _capture(node, node.pub_state)
         node.start()
         assert node.plant.k == 0 and node.plant.awaiting_command
         ids = (node.run_id, 7)                  # this run's, from one controller
