@@ -4,10 +4,10 @@
 # VP section's provenance is tuning.<vp>, its solved tables results/schedule/<vp>_design.json.
 # VP_A: deadbeat drop-step offsets (the damping one of them), law gains tuned on a
 # training draw; between its speeds the offsets are designed again (offsets_between:
-# design). VP_B: the damping and touch-down angle from the downhill gaits (slope laws),
-# the drop-step offsets solved over the apexes after the drop.
-# The default of NO scenario: results/README.md ("The gain schedule") says why,
-# measured. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule
+# design). VP_B: the same deadbeat drop steps with the drop's own damping; on a slope
+# the damping and touch-down angle laws of the downhill gaits and slope_gains (slope laws).
+# The default scenario (config/default.yaml, ./tslip-vp schedule default) is this file's
+# run. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule
 # scenario, ./tslip-vp schedule validate.
 format: tslip_vp gain schedule 3
 vp_a:

@@ -75,10 +75,10 @@ HEADER = ("# The gain schedule (tslip_vp.gait.schedule): one gain set per VP typ
           "# VP section's provenance is tuning.<vp>, its solved tables results/schedule/<vp>_design.json.\n"
           "# VP_A: deadbeat drop-step offsets (the damping one of them), law gains tuned on a\n"
           "# training draw; between its speeds the offsets are designed again (offsets_between:\n"
-          "# design). VP_B: the damping and touch-down angle from the downhill gaits (slope laws),\n"
-          "# the drop-step offsets solved over the apexes after the drop.\n"
-          "# The default of NO scenario: results/README.md (\"The gain schedule\") says why,\n"
-          "# measured. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule\n"
+          "# design). VP_B: the same deadbeat drop steps with the drop's own damping; on a slope\n"
+          "# the damping and touch-down angle laws of the downhill gaits and slope_gains (slope laws).\n"
+          "# The default scenario (config/default.yaml, ./tslip-vp schedule default) is this file's\n"
+          "# run. Use: ./tslip-vp robustness --gains <this file>, ./tslip-vp schedule\n"
           "# scenario, ./tslip-vp schedule validate.\n")
 
 
