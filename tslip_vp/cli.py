@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -154,9 +155,50 @@ def _cmd_tune(args) -> int:
 def _cmd_reproduce(args) -> int:
     """Run the 32 step-down and 16 downhill cases from config/cases and with the gain
     schedule, table + figures."""
+    import os
     import time
-    from .gait.sweep import reproduce
     t0 = time.time()
+    figures = None
+    if not args.no_figures and (args.scheduler or (args.workers or os.cpu_count() or 1) > 1):
+        # the figures' process, forked before this one loads the kernel: it imports
+        # matplotlib meanwhile and draws while the schedule's runs go on
+        from .gait.parallel import Background
+        figures = Background(_figure_process)
+    try:
+        return _reproduce(args, t0, figures)
+    finally:
+        if figures is not None:
+            figures.close()
+
+
+def _figure_process():
+    from .analysis.paper_figures import warm_up
+    warm_up()
+
+
+@contextlib.contextmanager
+def _not_importable(*names):
+    """Imports of these modules fail inside (as if not installed), unless loaded already."""
+    blocked = [n for n in names if n not in sys.modules]
+    sys.modules.update(dict.fromkeys(blocked))
+    try:
+        yield
+    finally:
+        for n in blocked:
+            if sys.modules.get(n, 0) is None:
+                del sys.modules[n]
+
+
+# What numba imports only to offer what the kernel does not use: `coverage` (to report the
+# compiled lines to a running coverage measurement) and, at its first load of compiled code,
+# scipy.linalg (to find a BLAS for np.dot & co): 0.1-0.3 s of the run's serial start
+_UNUSED_BY_THE_KERNEL = ("coverage", "scipy.linalg.cython_blas")
+
+
+def _reproduce(args, t0, figures) -> int:
+    import time
+    with _not_importable(*_UNUSED_BY_THE_KERNEL):
+        from .gait.sweep import reproduce
     try:
         names = [c.name for c in _select_cases(args.cases)]
     except KeyError as e:
@@ -170,32 +212,45 @@ def _cmd_reproduce(args) -> int:
         except ScheduleError as e:
             print(f"tslip-vp reproduce: --schedule: {e}", file=sys.stderr)
             return 2
+    from .gait.cases import case_by_name
     from .gait.parallel import Workers, progress_lines
-    from .gait.sweep import PAPER
+    from .gait.sweep import PAPER, row_of
     say = lambda m: print(m, flush=True)
-    figures = () if args.no_figures else ("tslip_vp.analysis.paper_figures",)
-    # one pool for the runs, the figures and the comparison, forked with the kernel (and
-    # matplotlib) loaded
+    out = Path(args.out)
+    drawn, started = [], set()
+
+    def draw(runs):
+        """The figures whose case files' runs are done (drawn while the others run)."""
+        from .analysis.paper_figures import draw, figure_cases, figure_jobs
+        ready = [j for j, cases in enumerate(figure_cases(names))
+                 if j not in started and all(n in runs for n in cases)]
+        if not ready:
+            return
+        rows = [row_of(case_by_name(n), runs[n]) for n in names if n in runs]
+        jobs = figure_jobs(rows, runs, out, PAPER)
+        # without that process (one worker): drawn here, now
+        where = figures if figures is not None else Workers(1)
+        for j in ready:
+            started.add(j)
+            drawn.append(where.submit(draw, jobs[j]))
     compare_all = sorted(names) == sorted(c.name for c in _select_cases(["all"]))
-    with Workers(args.workers, args.scheduler, preload=figures) as pool:
-        # with the comparison, a downhill case runs once: its per-tick details are its run
-        rows, runs = reproduce(Path(args.out), names, progress=say, pool=pool, schedule=schedule,
-                               details=compare_all)
-        drawn = []
-        if figures:
-            from .analysis.paper_figures import draw, figure_jobs
-            jobs = figure_jobs(rows, runs, Path(args.out), PAPER)
-            # on local workers beside the comparison's runs; a cluster's workers need not
-            # have matplotlib: drawn here then
-            drawn = [(pool if pool.local else Workers(1)).submit(draw, job) for job in jobs]
-        if compare_all:
-            from .gait.comparison import compare, run_details, write_comparison
-            details = run_details(names, progress=say, pool=pool, runs=runs)
-            for p in write_comparison(compare(details), Path(args.out)):
-                print(f"written {p}")
-        figure_done = progress_lines(say, len(drawn), "figure")
-        for f in drawn:
-            figure_done(f.result())
+    # one pool for the runs (forked with the kernel loaded); with the comparison, every
+    # case's details are made in the sweep (a downhill case runs once: its details are its run)
+    with _not_importable(*_UNUSED_BY_THE_KERNEL):
+        from .core.batch import warm_up
+        warm_up()                  # the kernel loaded (the pool's workers fork with it)
+    with Workers(args.workers, args.scheduler) as pool:
+        rows, runs = reproduce(out, names, progress=say, pool=pool, schedule=schedule,
+                               details=compare_all, compare=compare_all,
+                               on_runs=None if args.no_figures else draw)
+    if compare_all:
+        from .gait.comparison import compare, run_details, write_comparison
+        details = run_details(names, progress=say, runs=runs, workers=1)
+        for p in write_comparison(compare(details), out):
+            print(f"written {p}")
+    figure_done = progress_lines(say, len(drawn), "figure")
+    for f in drawn:
+        figure_done(f.result())
     ok = sum(bool(r.get("recovered")) for r in rows)
     flagged = [r for r in rows if r.get("flags")]
     print(f"\n{ok}/{len(rows)} cases recovered or periodic with their own gains "

@@ -1,22 +1,34 @@
-"""Paper-style figures of the reproduction sweeps (PNG, matplotlib Agg)."""
+"""Paper-style figures of the reproduction sweeps (PNG, matplotlib Agg).
+
+The figure functions take the step index of the drop (i_sd, gait.cases.I_SD, which
+figure_jobs passes) rather than importing gait/: a process that only draws (the CLI's
+figure process) then loads matplotlib, not the kernel. Matplotlib is imported when the
+first figure is drawn (`_plt`): a process that only makes the jobs does not load it."""
 from __future__ import annotations
 
+import functools
+import io
 import math
 from pathlib import Path
 from typing import Dict, List
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
-from ..gait.cases import I_SD  # noqa: E402
+@functools.lru_cache(maxsize=1)
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
 
 SPEED_COLORS = {2.0: "#1b9e77", 3.0: "#d95f02", 4.0: "#7570b3", 5.0: "#e7298a"}
 HEIGHT_COLORS = {10: "#fdcc8a", 20: "#fc8d59", 30: "#e34a33", 40: "#b30000"}
 VP_COLORS = {"vp_a": "#2166ac", "vp_b": "#b2182b"}
 
+
+RECOVERY_STEPS = 120     # the recovery figures: steps after the step-down
+WORK_STEPS = 30          # the work figure: steps from step 0 to this many after the step-down
 
 # subplot margins per figure: what tight_layout gives for them, a little wider (tight_layout
 # measured every tick label again and took half of the drawing time)
@@ -32,12 +44,12 @@ _MARGINS = {
 def _save(fig, path: Path, margins: str):
     fig.subplots_adjust(**_MARGINS[margins])
     fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _plt().close(fig)
     return path
 
 
 def duty_and_damping(rows: List[dict], out: Path, paper) -> List[Path]:
-    fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, ax = _plt().subplots(1, 3, figsize=(13, 3.8))
     for vp in ("vp_a", "vp_b"):
         lv = sorted([r for r in rows if r["kind"] == "step_down" and r["vp"] == vp
                      and r["height_cm"] == 10 and "duty_factor" in r], key=lambda r: r["speed"])
@@ -70,19 +82,20 @@ def duty_and_damping(rows: List[dict], out: Path, paper) -> List[Path]:
     return [_save(fig, out / "duty_factor_damping.png", "row")]
 
 
-def recovery(runs: Dict[str, dict], out: Path, vps=("vp_a", "vp_b")) -> List[Path]:
-    """Apex speed and mean trunk pitch over the steps after each step-down."""
+def recovery(runs: Dict[str, dict], out: Path, i_sd: int, vps=("vp_a", "vp_b")) -> List[Path]:
+    """Apex speed and mean trunk pitch over the steps after each step-down (the drop at
+    step i_sd); RECOVERY_STEPS of them."""
     paths = []
     for vp in vps:
-        fig, ax = plt.subplots(2, 4, figsize=(15, 6), sharex=True)
+        fig, ax = _plt().subplots(2, 4, figsize=(15, 6), sharex=True)
         for j, v in enumerate((2.0, 3.0, 4.0, 5.0)):
             for h in (10, 20, 30, 40):
                 run = runs.get(f"sd_{vp}_{v:.0f}ms_{h}cm")
                 if not run or "steps" not in run:
                     continue
                 st = run["steps"]
-                k = np.array([s["step"] for s in st]) - I_SD
-                sel = k <= 120
+                k = np.array([s["step"] for s in st]) - i_sd
+                sel = k <= RECOVERY_STEPS
                 xd = np.array([s["apex_x_dot"] for s in st])
                 th = np.degrees([s["mean_theta_step"] for s in st])
                 ax[0, j].plot(k[sel], xd[sel], color=HEIGHT_COLORS[h], label=f"-{h} cm")
@@ -101,16 +114,17 @@ def recovery(runs: Dict[str, dict], out: Path, vps=("vp_a", "vp_b")) -> List[Pat
     return paths
 
 
-def step_down_work(runs: Dict[str, dict], out: Path, speed: float = 5.0) -> List[Path]:
-    """Spring, damper and hip work per step around the step-down (paper Fig. 'work')."""
-    fig, ax = plt.subplots(2, 3, figsize=(13, 6), sharex=True)
+def step_down_work(runs: Dict[str, dict], out: Path, i_sd: int, speed: float = 5.0) -> List[Path]:
+    """Spring, damper and hip work per step around the step-down (paper Fig. 'work'), up
+    to WORK_STEPS after it (the drop at step i_sd)."""
+    fig, ax = _plt().subplots(2, 3, figsize=(13, 6), sharex=True)
     for i, vp in enumerate(("vp_a", "vp_b")):
         for h in (10, 20, 30, 40):
             run = runs.get(f"sd_{vp}_{speed:.0f}ms_{h}cm")
             if not run or "steps" not in run:
                 continue
-            st = run["steps"][: I_SD + 30]
-            k = np.array([s["step"] for s in st]) - I_SD
+            st = run["steps"][: i_sd + WORK_STEPS]
+            k = np.array([s["step"] for s in st]) - i_sd
             spring = [s["work_spring_pos"] for s in st]
             damper = [s["work_damper"] for s in st]
             hip = [s["work_hip_pos"] + s["work_hip_neg"] for s in st]
@@ -127,7 +141,7 @@ def step_down_work(runs: Dict[str, dict], out: Path, speed: float = 5.0) -> List
 
 
 def downhill(rows: List[dict], out: Path, paper) -> List[Path]:
-    fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, ax = _plt().subplots(1, 3, figsize=(13, 3.8))
     for v in (2.0, 3.0, 4.0, 5.0):
         dh = sorted([r for r in rows if r["kind"] == "downhill" and r["speed"] == v
                      and "peak_grf_y_bw" in r], key=lambda r: r["height_cm"])
@@ -155,14 +169,41 @@ def downhill(rows: List[dict], out: Path, paper) -> List[Path]:
 
 def figure_jobs(rows: List[dict], runs: Dict[str, dict], out: Path, paper) -> List[tuple]:
     """The figures as independent jobs (for `draw`, e.g. on a process pool), each with
-    only the runs it plots; the largest first."""
+    only the runs it plots, and of those only the steps it plots; the largest first."""
+    from ..gait.cases import I_SD
     out.mkdir(parents=True, exist_ok=True)
-    sd = lambda vp=None, speed=None: {k: r for k, r in runs.items()
-                                      if k.startswith("sd_") and (vp is None or k.startswith(f"sd_{vp}_"))
-                                      and (speed is None or f"_{speed:.0f}ms_" in k)}
-    return [(recovery, sd("vp_a"), out, ("vp_a",)), (recovery, sd("vp_b"), out, ("vp_b",)),
-            (duty_and_damping, rows, out, paper), (step_down_work, sd(speed=5.0), out),
+
+    def sd(n, vp=None, speed=None):
+        return {k: {"steps": r["steps"][:I_SD + n]} for k, r in runs.items()
+                if k.startswith("sd_") and "steps" in r
+                and (vp is None or k.startswith(f"sd_{vp}_"))
+                and (speed is None or f"_{speed:.0f}ms_" in k)}
+    n = RECOVERY_STEPS + 1
+    return [(recovery, sd(n, "vp_a"), out, I_SD, ("vp_a",)),
+            (recovery, sd(n, "vp_b"), out, I_SD, ("vp_b",)),
+            (duty_and_damping, rows, out, paper),
+            (step_down_work, sd(WORK_STEPS, speed=5.0), out, I_SD, 5.0),
             (downhill, rows, out, paper)]
+
+
+def figure_cases(names) -> List[List[str]]:
+    """The cases each job of figure_jobs plots, of `names` (in the jobs' order): a job can
+    be drawn once their runs are done."""
+    sd = [n for n in names if n.startswith("sd_")]
+    return [[n for n in sd if n.startswith("sd_vp_a_")], [n for n in sd if n.startswith("sd_vp_b_")],
+            list(names), [n for n in sd if "_5ms_" in n], list(names)]
+
+
+def warm_up():
+    """Draw a small figure with the fonts and the mathtext the figures use, to memory:
+    matplotlib's first text layout and mathtext parse happen here (a figure process does
+    this while the runs start), not in the first figure. Changes no figure (caches only)."""
+    fig, ax = _plt().subplots(figsize=(2, 1))
+    ax.plot([0, 1], [0, 1], "o-", label="$-\\Delta E_P$")
+    ax.set(xlabel="c [N s/m$^2$]", title="t")
+    ax.legend(fontsize=8)
+    fig.savefig(io.BytesIO(), dpi=110, format="png")
+    _plt().close(fig)
 
 
 def draw(job: tuple) -> List[Path]:

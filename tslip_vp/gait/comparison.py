@@ -68,16 +68,37 @@ def _tick_metrics(o: np.ndarray, r: StepResult, l0: float) -> dict:
     }
 
 
-def case_details(name: str, cases_dir: str = str(CASES_DIR), known: Optional[dict] = None) -> dict:
+def extra_scenarios(sc):
+    """A step-down case's two other runs the comparison measures: its drop step once more
+    with the laws' own command there (offsets and k_y off; I_SD + 1 steps), and the whole
+    case without the step offsets (paper III-C: why they are there)."""
+    import dataclasses
+    zero = (0.0, 0.0, 0.0)
+    cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero,
+                             theta_td_offset=zero, k_y=0.0)
+    plain = dataclasses.replace(sc, controller=cp, n_steps=I_SD + 1)
+    cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero)
+    return plain, dataclasses.replace(sc, controller=cp)
+
+
+def plain_drop_step(r: StepResult) -> dict:
+    """The plain drop step's measures (r: step I_SD of extra_scenarios' first run)."""
+    return {"hip": r.work_hip_pos + r.work_hip_neg, "damper": r.work_damper}
+
+
+def case_details(name: str, cases_dir: str = str(CASES_DIR), known: Optional[dict] = None,
+                 extras: Optional[dict] = None, scenario=None) -> dict:
     """Run a shipped case; its per-step results and, for the steps around the perturbation
     (and the last ones), the tick metrics.
 
     known: the case's run from the sweep (its `steps` dicts and `status`): a step-down
     then runs only the steps it measures ticks of and takes the rest from there (the same
-    runs, bit for bit: checked on the steps run here)."""
+    runs, bit for bit: checked on the steps run here). extras: a step-down's
+    `plain_drop_step` and `recovered_without_offsets` from the runs of extra_scenarios
+    made elsewhere (the sweep's batch), not run here. scenario: the case file, loaded."""
     from ..config import load_scenario
     case = case_by_name(name)
-    sc = load_scenario(Path(cases_dir) / f"{case.name}.yaml")
+    sc = scenario if scenario is not None else load_scenario(Path(cases_dir) / f"{case.name}.yaml")
     first = min(I_SD + DETAIL_AFTER + 1, sc.n_steps)
     last = min(3, sc.n_steps - first)
     if known is not None and case.kind == "step_down":
@@ -112,19 +133,13 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR), known: Optional[dic
         if r.step in keep and r.valid:
             detail[r.step] = _tick_metrics(ticks[ticks[:, L.O_STEP] == r.step], r, sc.model.l0)
     plain = no_offsets = None
-    if case.kind == "step_down":
-        import dataclasses
+    if case.kind == "step_down" and extras is not None:
+        plain, no_offsets = extras["plain_drop_step"], extras["recovered_without_offsets"]
+    elif case.kind == "step_down":
         from .cases import score, target_record
-        zero = (0.0, 0.0, 0.0)
-        # the drop step once more with the laws' own command there: offsets and k_y off
-        cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero,
-                                 theta_td_offset=zero, k_y=0.0)
-        r = Engine(dataclasses.replace(sc, controller=cp, n_steps=I_SD + 1)).run()
-        plain = {"hip": r[I_SD].work_hip_pos + r[I_SD].work_hip_neg, "damper": r[I_SD].work_damper}
-        # the whole case without the step offsets (paper III-C: why they are there)
-        cp = dataclasses.replace(sc.controller, r_vp_offset=zero, theta_vp_offset=zero)
-        no_offsets = score(case, dataclasses.replace(sc, controller=cp),
-                           target_record(case, _library())).recovered
+        plain_sc, free_sc = extra_scenarios(sc)
+        plain = plain_drop_step(Engine(plain_sc).run()[I_SD])
+        no_offsets = score(case, free_sc, target_record(case, _library())).recovered
     return {"case": case.name, "status": status, "steps": steps,
             "detail": detail, "plain_drop_step": plain, "recovered_without_offsets": no_offsets, "m": sc.model.m, "g": sc.model.g, "l0": sc.model.l0,
             # the level damping, and the one the controller commanded for the last step

@@ -11,6 +11,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import os
 import time
+from collections import deque
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from functools import partial
 from typing import Callable, List, Optional, Sequence
@@ -93,6 +94,86 @@ class _Done:
 
     def result(self):
         return self._value
+
+
+class Background:
+    """One helper process, forked at once: it runs `init` (e.g. an import of matplotlib)
+    while this process goes on, then fn(*args) of each `submit`, in order. For work that
+    needs other modules than the pool's (the figures: matplotlib, not the kernel), forked
+    before this process loads those (a light fork, a core that is idle at start-up busy).
+    No thread: `submit` sends on a pipe, `result` receives in submission order."""
+
+    def __init__(self, init: Optional[Callable[[], None]] = None):
+        ctx = mp.get_context("fork")
+        self._conn, child = ctx.Pipe()
+        self._proc = ctx.Process(target=_serve, args=(child, init), daemon=True)
+        self._proc.start()
+        child.close()
+        self._waiting: deque = deque()
+
+    def __enter__(self) -> "Background":
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def submit(self, fn: Callable, *args) -> "_Later":
+        self._conn.send((fn, args))
+        later = _Later(self)
+        self._waiting.append(later)
+        return later
+
+    def _receive(self):
+        ok, value = self._conn.recv()
+        later = self._waiting.popleft()
+        later._set(ok, value)
+
+    def close(self):
+        if self._proc is None:
+            return
+        try:
+            self._conn.send(None)
+        except OSError:            # the helper has gone (its error was received)
+            pass
+        self._conn.close()
+        self._proc.join()
+        self._proc = None
+
+
+class _Later:
+    def __init__(self, owner: Background):
+        self._owner, self._done = owner, False
+
+    def _set(self, ok: bool, value):
+        self._ok, self._value, self._done = ok, value, True
+
+    def result(self):
+        while not self._done:
+            self._owner._receive()
+        if not self._ok:
+            raise self._value
+        return self._value
+
+
+def _serve(conn, init):
+    failed = None
+    try:
+        if init is not None:
+            init()
+    except BaseException as e:            # every job gets it
+        failed = e
+    while True:
+        job = conn.recv()
+        if job is None:
+            return
+        fn, args = job
+        if failed is not None:
+            conn.send((False, failed))
+            continue
+        try:
+            conn.send((True, fn(*args)))
+        except BaseException as e:        # raised in the parent, by result()
+            conn.send((False, e))
 
 
 def progress_lines(progress: Optional[Callable[[str], None]], n: int, what: str) -> Callable:

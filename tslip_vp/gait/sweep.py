@@ -53,14 +53,19 @@ COLUMNS = ["case", "kind", "vp", "speed", "height_cm", "recovered", "steps_to_re
 
 
 def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
-              gaits_file: str = str(GAITS_FILE), details: bool = False) -> List[dict]:
+              gaits_file: str = str(GAITS_FILE), details: bool = False,
+              compare: bool = False) -> List[dict]:
     """Simulate shipped case files (what the nodes load) as one batch; per case its
     outcome and per-step results (`rows`, columns metrics.FIELDS; `with_steps` makes
     the dicts). details: a downhill case is run once, by comparison.case_details (the
-    same run, with the paper comparison's tick metrics: `details`), not in the batch."""
+    same run, with the paper comparison's tick metrics: `details`), not in the batch.
+    compare: details, and a step-down too carries its `details` (and `steps`), made here
+    from its run in the batch, with the comparison's two other runs of it
+    (comparison.extra_scenarios) in batches too: the comparison then runs nothing."""
     import yaml
     from ..core.batch import simulate
     from .cases import case_by_name
+    details = details or compare
     lib = load_library(gaits_file)
     out, todo = [], []
     for name in case_names:
@@ -85,17 +90,51 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
         out.append(run)
         if details and case.kind == "downhill":
             from .comparison import case_details
-            run["details"] = d = case_details(case.name, cases_dir)
+            run["details"] = d = case_details(case.name, cases_dir, scenario=sc)
             run["steps"] = d["steps"]
             _finish(run, case, sc, target, [StepResult(**r) for r in d["steps"]], d["status"])
             continue
         todo.append((run, case, sc, target))
-    batch = simulate([t[2] for t in todo])
+    extra = [t for t in todo if compare and t[1].kind == "step_down"]
+    if extra:
+        from .comparison import extra_scenarios
+        plain, free = zip(*(extra_scenarios(t[2]) for t in extra))
+        free = _free_runs(extra, free)
+    batch = simulate([t[2] for t in todo] + (list(plain) if extra else []))
     for j, (run, case, sc, target) in enumerate(todo):
         rows = batch.rows[j, :batch.n_rows[j]]
         _finish(run, case, sc, target, [StepResult.from_row(r) for r in rows],
                 batch.summaries[j].status)
         run["rows"] = rows
+    for i, (run, case, sc, _) in enumerate(extra):
+        from .comparison import case_details, plain_drop_step
+        with_steps(run)
+        drop = StepResult.from_row(batch.rows[len(todo) + i, I_SD])
+        run["details"] = case_details(
+            case.name, cases_dir, known={"steps": run["steps"], "status": run["status"]},
+            extras={"plain_drop_step": plain_drop_step(drop),
+                    "recovered_without_offsets": free[i]}, scenario=sc)
+    return out
+
+
+def _free_runs(todo, scenarios) -> List[bool]:
+    """Whether each case (todo: run_cases') recovers in its scenario (comparison: without
+    the step offsets), as cases.score judges it, run as one batch stopped where a run
+    cannot recover any more (as run_schedule)."""
+    from ..core.batch import simulate
+    from .cases import outcome
+    from .distribution import FELL, _Stop
+    from .robustness import RUN_FIELDS
+    rules = [_Stop([I_SD + RECOVER_WITHIN], case.speed, target["mean_theta_step"], margin=0)
+             for _, case, _, target in todo]
+    batch = simulate(scenarios, fields=RUN_FIELDS, stop=_EachRun(rules))
+    out = []
+    for j, (_, case, _, target) in enumerate(todo):
+        rows = batch.rows[j, :batch.n_rows[j]]
+        valid = rows[:, 2] > 0.5
+        status = batch.summaries[j].status
+        out.append(outcome(case, rows[valid, 0], rows[valid, 1], status in FELL, status,
+                           target).recovered)
     return out
 
 
@@ -185,25 +224,42 @@ def chunks_of(items: Sequence, n: int) -> List[list]:
 
 def run_all(case_names: Sequence[str], workers: Optional[int] = None,
             scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None,
-            schedule: Optional[str] = None, **kw) -> List[dict]:
+            schedule: Optional[str] = None, on_runs=None, **kw) -> List[dict]:
     """run_cases over every case, in chunks on local processes or a Dask cluster (or on
     `pool`); the runs carry their per-step results as `steps` dicts, in the order of
     case_names. schedule: a gain schedule file: each run also carries the case run with
-    it as `schedule` (run_schedule), its chunks beside the case files'."""
+    it as `schedule` (run_schedule), its chunks after the case files'. on_runs(runs):
+    called with the case files' runs done so far after each of their chunks, in the order
+    of case_names (the schedule's chunks may still run), e.g. to draw from them meanwhile."""
     if pool is None:
         with Workers(workers, scheduler) as w:
-            return run_all(case_names, progress=progress, pool=w, schedule=schedule, **kw)
+            return run_all(case_names, progress=progress, pool=w, schedule=schedule,
+                           on_runs=on_runs, **kw)
     names = list(case_names)
     # a few chunks per worker (a worker slowed by a busy machine holds up less); on a
     # cluster of unknown size, chunks of about 4 cases
     n = 2 * pool.workers if pool.local else math.ceil(len(names) / 4)
     chunks = chunks_of(names, n)
+    if on_runs is not None and pool.local:
+        # the case files' runs in chunks of 8 in the order of the names (the paper's: VP_A
+        # step-downs, VP_B, downhill), so the figures of the first ones can start early
+        chunks = chunks_of(names, max(n, math.ceil(len(names) / 8)))
     tasks = [(run_cases, c, kw) for c in chunks]
     if schedule is not None:
         gk = {"gaits_file": kw["gaits_file"]} if "gaits_file" in kw else {}
-        tasks += [(run_schedule, c, dict(gk, schedule=str(schedule))) for c in chunks]
-    parts = pool.map(_task, tasks, progress_lines(progress, len(tasks), "chunk of cases"))
-    own = [with_steps(r) for part in parts[:len(chunks)] for r in part]
+        tasks += [(run_schedule, c, dict(gk, schedule=str(schedule)))
+                  for c in chunks_of(names, n)]
+    # all submitted at once (a pool runs them in this order); waited for in this order
+    futures = [pool.submit(_task, t) for t in tasks]
+    done = progress_lines(progress, len(tasks), "chunk of cases")
+    parts, own = [], []
+    for f in futures:
+        parts.append(f.result())
+        done(parts[-1])
+        if len(parts) <= len(chunks):
+            own += [with_steps(r) for r in parts[-1]]
+            if on_runs is not None:
+                on_runs(own)
     by_schedule = [r for part in parts[len(chunks):] for r in part]
     for r, s in zip(own, by_schedule):
         r["schedule"] = s
@@ -345,16 +401,20 @@ def schedule_outcome(rows: Sequence[dict], schedule: str) -> str:
 
 def reproduce(out: Path, case_names: Optional[Sequence[str]] = None, workers: Optional[int] = None,
               scheduler: Optional[str] = None, progress=print, pool: Optional[Workers] = None,
-              schedule: Optional[str] = str(SCHEDULE_FILE), details: bool = False):
+              schedule: Optional[str] = str(SCHEDULE_FILE), details: bool = False,
+              compare: bool = False, on_runs=None):
     """Run both sweeps, with the case files and (unless schedule is None) with the gain
     schedule, and write the table (Markdown, CSV); return (rows, runs by case: the case
     files' runs, each with its schedule run as `schedule`). The figures are
-    analysis/paper_figures.py's, drawn from these (on `pool` too, if given). details: the
-    downhill cases' runs are comparison.case_details' (run_cases), for the comparison."""
+    analysis/paper_figures.py's, drawn from these (on_runs: run_all's, with the case files'
+    runs by case, while the others run). details: the downhill cases' runs are
+    comparison.case_details' (run_cases), for the comparison; compare: every case's details
+    made in the sweep (run_cases)."""
     from .cases import case_by_name
     names = list(case_names or [c.name for c in all_cases()])
+    hook = None if on_runs is None else (lambda own: on_runs({r["case"]: r for r in own}))
     runs = run_all(names, workers=workers, scheduler=scheduler, progress=progress, pool=pool,
-                   schedule=schedule, details=details)
+                   schedule=schedule, details=details, compare=compare, on_runs=hook)
     rows = [row_of(case_by_name(r["case"]), r) for r in runs]
     write_table(rows, Path(out))
     if schedule is not None and sorted(names) == sorted(c.name for c in all_cases()):
