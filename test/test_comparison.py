@@ -101,3 +101,26 @@ def test_run_details_as_reproduce_calls_it_gives_each_cases_own_details(sd_detai
         runs[names[1]]["steps"][2]["energy"] += 1e-9
         with pytest.raises(RuntimeError, match="differ"):
             run_details(names, pool=pool, runs=runs, progress=lambda m: None)
+
+
+def test_the_sweep_makes_the_comparisons_runs_and_the_comparison_runs_none(sd_details,
+                                                                          monkeypatch):
+    """reproduce's sweep (run_cases(compare=True)) makes every case's details, a
+    step-down's two other runs (its plain drop step, the case without the step offsets:
+    one recovers that way, one does not) batched beside the case files': each what
+    case_details gives for the case alone, bit for bit; run_details then runs nothing."""
+    from tslip_vp.gait import comparison
+    names = ["sd_vp_b_5ms_20cm", "sd_vp_a_2ms_10cm", "dh_vp_b_3ms_20cm"]
+    runs = {r["case"]: with_steps(r) for r in run_cases(names, compare=True)}
+    alone = {"sd_vp_b_5ms_20cm": sd_details, **{n: case_details(n) for n in names[1:]}}
+    assert [alone[n]["recovered_without_offsets"] for n in names] == [True, False, None]
+    for n in names[:2]:
+        got, own = runs[n]["details"], alone[n]
+        own = dict(own, detail={k: own["detail"][k] for k in got["detail"]})  # its first steps
+        assert pickle.dumps(got) == pickle.dumps(own), n
+        assert got["steps"] is runs[n]["steps"]
+    assert pickle.dumps(runs[names[2]]["details"]) == pickle.dumps(alone[names[2]])
+    monkeypatch.setattr(comparison, "case_details", lambda *a, **k: pytest.fail("ran again"))
+    with Workers(1) as pool:
+        got = run_details(names, pool=pool, runs=runs, progress=lambda m: None)
+    assert list(got) == names and all(got[n] is runs[n]["details"] for n in names)
