@@ -4,7 +4,7 @@ extra busy core, each run beside what the machine itself allows.
     ./tslip-vp exec python bench/bench_realtime.py [--sim-time 60] [--idle 1] [--busy 10]
                                                    [--prefix "chrt -f 10"] [--record]
                                                    [--rows timer.c,pipe.c,timer.py,floor,product]
-                                                   [--no-floor]
+                                                   [--no-floor] [--cpu-latency on|off|both]
 
 A run is a set of rows, one after the other under the same load and --prefix, each for as
 many 1 kHz ticks as --sim-time (the decomposition of the product's late hip torques):
@@ -32,6 +32,12 @@ for each row. --prefix puts a command before each process's (a scheduling priori
 "chrt -f 10"; CPU affinity, "taskset -c 1"; needs the right to use it). --record runs the
 recorder node beside the product (every topic to a bag, as `./tslip-vp run --record` does).
 Fast DDS's transports follow the environment (e.g. FASTDDS_BUILTIN_TRANSPORTS=UDPv4).
+--cpu-latency: "on" (default, as the nodes do in realtime) holds a PM QoS CPU latency request
+of 0 us (tslip_vp.ros.realtime.CpuLatency) for each row: the bench holds it for the timer,
+pipe and floor rows, the product's nodes hold their own (transport.cpu_latency_us 0); "off"
+makes none (transport.cpu_latency_us -1); "both" runs each row twice, without and with,
+alternating which goes first. The request is the whole machine's: it also acts on the other
+processes while held.
 
 Targets (issue 11), idle: <= 0.1 % late hip torques, no touch-down command too late to
 apply, no fall; with one busy core: no fall in >= 9 of 10 runs.
@@ -307,10 +313,12 @@ def floor_run(path, ticks, env, busy: bool, prefix):
             "cpu_ctrl": 1e6 * cpu_ctrl / n}
 
 
-def one_run(path, tmp, env, busy: bool, prefix, record: bool):
+def one_run(path, tmp, env, busy: bool, prefix, record: bool, qos: bool):
     from bench_dds import run_pair
     hog = busy_process() if busy else None
-    plant, ctrl, extra = {"transport.mode": "realtime"}, {}, []
+    us = 0 if qos else -1      # the nodes' own PM QoS request (or none)
+    plant = {"transport.mode": "realtime", "transport.cpu_latency_us": us}
+    ctrl, extra = {"transport.cpu_latency_us": us}, []
     if record:     # the recorder node on every topic of the run, as bringup --record starts it
         from tslip_vp.bringup import recorder_command
         bag = Path(tempfile.mkdtemp(prefix="bag_", dir=tmp)) / "rt"
@@ -343,12 +351,12 @@ def one_run(path, tmp, env, busy: bool, prefix, record: bool):
     }
 
 
-ROW = ("{status:9s} {steps:5d} {ticks:7d} {wall:7.2f} {hip_late:7.3f} {hip_missing:7.3f} "
+ROW = ("{status:9s} {qos:3s} {steps:5d} {ticks:7d} {wall:7.2f} {hip_late:7.3f} {hip_missing:7.3f} "
        "{td_late:5d} {td_missing:5d} {overruns:6d} {overrun_max:8.2f} {p50:6.3f} {p99:7.3f} "
        "{max:8.2f} {cpu_plant:6.0f} {cpu_ctrl:6.0f} {steal:6.2f} {psi:6.1f}  {load:5.2f}")
-HEAD = ("row       steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
+HEAD = ("row       qos steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
         " p99 ms   max ms  cpu/t  cpu/t steal%   psi%  load\n"
-        "                                 (hip torques)    (touch-downs)                (latency)"
+        "                                     (hip torques)    (touch-downs)                (latency)"
         "                 plant  ctrl us")
 LEGEND = """rows, each under the same load and prefix (--no-floor: the product alone):
   timer.c   a C loop sleeping to each 1 ms deadline (clock_nanosleep), nothing else; late: a
@@ -360,15 +368,23 @@ LEGEND = """rows, each under the same load and prefix (--no-floor: the product a
   timer.py  the plant's own pacing in Python (precise_sleep, time.sleep to the deadline), no work
   floor     the bare paced exchange of the same messages over DDS (Python, no physics)
   product   the plant and controller nodes (status: completed / fell / ...)
+  qos       on: a PM QoS CPU latency request of 0 us held over the row (the bench's for the
+            timer, pipe and floor rows, the nodes' own for the product), off: none
   timer and pipe rows: p50/p99/max are the wake-up's lateness after its deadline, not a
   latency. steal%: the VM's CPU steal; psi%: CPU pressure (some task waited for a CPU);
   load: the 1-minute load average at the row's start"""
 
 
-def row(kind, fn):
-    load, m = os.getloadavg()[0], Machine()
-    r = fn()
-    r.update(m.done(), load=load)
+def row(kind, fn, qos: bool, hold: bool):
+    """One row; `hold`: the bench holds a PM QoS request of 0 us over it (`qos` says whether
+    anyone does: the product's nodes hold their own)."""
+    from tslip_vp.ros.realtime import CpuLatency
+    with CpuLatency(0 if hold else -1) as cl:
+        if hold and not cl.held:
+            raise SystemExit(f"bench_realtime: --cpu-latency: {cl.text()}")
+        load, m = os.getloadavg()[0], Machine()
+        r = fn()
+        r.update(m.done(), load=load, qos="on" if qos else "off")
     return r
 
 
@@ -382,6 +398,9 @@ def main():
     ap.add_argument("--controller-prefix", help="the controller side's own (default: --prefix)")
     ap.add_argument("--record", action="store_true", help="record every run (the recorder node)")
     ap.add_argument("--no-floor", action="store_true", help="the product's runs only")
+    ap.add_argument("--cpu-latency", choices=["on", "off", "both"], default="on",
+                    help="a PM QoS CPU latency request of 0 us over each row (both: each row "
+                         "without and with, alternating)")
     ap.add_argument("--rows", default="timer.c,pipe.c,timer.py,floor,product",
                     help="which rows to run, comma-separated")
     ap.add_argument("--role", choices=["paced", "timer"], help=argparse.SUPPRESS)
@@ -418,27 +437,34 @@ def main():
         "timer.py": lambda busy: probe_run("timer.py", me + ["--role", "timer", "--ticks", ticks],
                                            ticks, busy, prefix),
         "floor": lambda busy: floor_run(floor_path, ticks, env, busy, prefix),
-        "product": lambda busy: one_run(path, tmp, env, busy, prefix, args.record),
+        "product": lambda busy, qos: one_run(path, tmp, env, busy, prefix, args.record, qos),
     }
     print(f"realtime at {sc.sim.control_rate:.0f} Hz, default scenario, {n} steps "
           f"(~{args.sim_time:.0f} s simulated); {os.cpu_count()} cores"
           + "".join(f"; {side} started with {' '.join(p)}" for side, p in prefix.items() if p)
-          + f"{'; recorded' if args.record else ''}; load average "
+          + f"{'; recorded' if args.record else ''}; PM QoS CPU latency {args.cpu_latency}"
+          + "; load average "
           + " / ".join(f"{x:.2f}" for x in os.getloadavg())
           + "\n(background load may include other sessions' nice-19 work)", flush=True)
     print(LEGEND.format(budget=BUDGET * 1e3) + ("" if probe or args.no_floor else
                                                  "\n(no C compiler: no .c rows)"))
     results = {"idle": {}, "busy": {}}
+    settings = {"on": [True], "off": [False], "both": [False, True]}[args.cpu_latency]
     for kind, count in (("idle", args.idle), ("busy", args.busy)):
         if not count:
             continue
         print(f"\n{kind}{' (one extra busy core)' if kind == 'busy' else ''}, "
               f"{ticks} ticks per row:\n{HEAD}", flush=True)
-        for _ in range(count):
+        for i in range(count):
             for what in rows:
-                r = row(kind, lambda: make[what](kind == "busy"))
-                results[kind].setdefault(what, []).append(r)
-                print(ROW.format(**r), flush=True)
+                for qos in settings if i % 2 == 0 else settings[::-1]:
+                    busy = kind == "busy"
+                    fn = ((lambda: make[what](busy, qos)) if what == "product"
+                          else (lambda: make[what](busy)))
+                    r = row(kind, fn, qos, hold=qos and what != "product")
+                    key = what if len(settings) == 1 else f"{what} qos {r['qos']}"
+                    results[kind].setdefault(key, []).append(r)
+                    print(ROW.format(**r), flush=True)
     print()
     for kind, by_row in results.items():
         for what, rs in by_row.items():
@@ -448,7 +474,7 @@ def main():
                     f"{max(r['overrun_max'] for r in rs):.2f} ms; p50 {med('p50'):.3f} ms, p99 "
                     f"{med('p99'):.3f} ms, worst max {max(r['max'] for r in rs):.2f} ms; steal "
                     f"{med('steal'):.2f} %, psi {med('psi'):.1f} %")
-            if what == "product":
+            if what.startswith("product"):
                 falls = sum(r["status"] != "completed" for r in rs)
                 text += (f"; {len(rs) - falls} of {len(rs)} completed; touch-downs too late "
                          f"{sum(r['td_late'] for r in rs)}, missing "

@@ -270,3 +270,70 @@ def test_slack_gc_collects_young_garbage_and_the_older_generations_by_their_coun
     gens = seen[1:]
     assert gens.count(2) >= 1 and 8 <= gens.count(1) + gens.count(2) <= 11 and \
         gens.count(0) >= 85, gens
+
+
+def test_cpu_latency_request_is_held_while_open_refused_with_a_reason_and_released(tmp_path):
+    """transport.cpu_latency_us: the PM QoS request (CpuLatency) writes its bound to the
+    device and keeps the file open, never into a child process; close() and the end of a
+    `with` (an exception included) release it; a device that cannot be opened or written is
+    a refusal with its reason, never an error; < 0 asks for nothing."""
+    import os
+    import struct
+    import subprocess
+    import sys
+    from tslip_vp.core.params import ParameterError
+    from tslip_vp.ros.common import check_cpu_latency
+    from tslip_vp.ros.realtime import CpuLatency
+
+    def is_open(fd):
+        try:
+            os.fstat(fd)
+            return True
+        except OSError:
+            return False
+
+    # a stand-in device (a regular file): what is written, how it is held
+    dev = tmp_path / "cpu_dma_latency"
+    dev.write_bytes(b"")
+    cl = CpuLatency(25, str(dev))
+    assert cl.held and cl.error == "" and "request of 25 us held" in cl.text()
+    assert dev.read_bytes() == struct.pack("i", 25)
+    assert os.readlink(f"/proc/self/fd/{cl.fd}") == str(dev)
+    # a child (even one told to keep its fds) never holds it after this process ends
+    child = subprocess.run([sys.executable, "-c", f"import os; os.fstat({cl.fd})"],
+                           close_fds=False, capture_output=True)
+    assert child.returncode != 0, "the request's file went into a child process"
+    fd = cl.fd
+    cl.close()
+    assert not cl.held and not is_open(fd)
+    cl.close()                                  # idempotent
+    with pytest.raises(RuntimeError):
+        with CpuLatency(0, str(dev)) as cl:
+            fd = cl.fd
+            assert is_open(fd)
+            raise RuntimeError("the run failed")
+    assert not cl.held and not is_open(fd)
+
+    # refused: no device, or one that takes no write; said why, nothing held
+    for bad, why in ((tmp_path / "missing", "cannot open"), ("/proc/version", "")):
+        before = set(os.listdir("/proc/self/fd"))
+        cl = CpuLatency(0, str(bad))
+        assert not cl.held and str(bad) in cl.error and why in cl.error, cl.error
+        assert "no PM QoS request of 0 us" in cl.text() and cl.error in cl.text()
+        assert set(os.listdir("/proc/self/fd")) <= before, "a refused request left a file open"
+    off = CpuLatency(-1, str(dev))
+    assert not off.held and off.error == "" and "no PM QoS request" in off.text()
+
+    # the real device where this process may write it: while held, the kernel's bound (the
+    # smallest of every request) is at most ours
+    if os.access(CpuLatency.DEVICE, os.W_OK):
+        with CpuLatency(123) as cl:
+            assert cl.held, cl.text()
+            with open(CpuLatency.DEVICE, "rb") as f:
+                assert struct.unpack("i", f.read(4))[0] <= 123
+
+    for v in (0, 50, -1):
+        check_cpu_latency({"transport.cpu_latency_us": v})
+    for v in (True, 0.5, "0", 2**31):
+        with pytest.raises(ParameterError, match="transport.cpu_latency_us"):
+            check_cpu_latency({"transport.cpu_latency_us": v})

@@ -338,7 +338,8 @@ def _check_descriptors(clients):
             # a change of these could never take effect: each is read once, at start
             fixed = {"transport.discovery_timeout", "transport.history_depth",
                      "transport.expect_recorder", "transport.recorder_window",
-                     "transport.recorder_timeout", "transport.dds_filters"}
+                     "transport.recorder_timeout", "transport.dds_filters",
+                     "transport.cpu_latency_us"}
             assert d.read_only == ((role == "plant" and name in fixed)
                                    or (role == "controller" and name.startswith("transport."))), \
                 (role, name)

@@ -56,6 +56,7 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
         finally:
             rec.stop()
         log = sim.log("plant")
+        ctrl_log = sim.log("controller")
     print(f"realtime 1 kHz: {final.status}, {final.ticks} ticks in {final.wall_time:.2f} s; hip "
           f"{final.hip_torques_late} late, {final.hip_torques_missing} missing; touch-downs "
           f"{final.touchdowns_too_late} too late, {final.touchdowns_missing} missing; "
@@ -75,6 +76,16 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     assert 0 < final.latency_p50 <= final.latency_p99 <= final.latency_max
     assert (f"hip torques: {final.hip_torques_late} late, {final.hip_torques_missing} missing"
             in log) and "latency p50" in log
+    # transport.cpu_latency_us (default 0): both nodes hold a PM QoS request for the realtime
+    # run where the device may be written (root), else they say why not; the plant's summary
+    # line says which
+    import os
+    from tslip_vp.ros.realtime import CpuLatency
+    said = ("CPU latency: PM QoS request of 0 us held" if os.access(CpuLatency.DEVICE, os.W_OK)
+            else "CPU latency: no PM QoS request of 0 us (cannot open")
+    summary = [line for line in log.splitlines() if "plant: completed after" in line]
+    assert len(summary) == 1 and said in summary[0], (said, log[-3000:])
+    assert said in ctrl_log, (said, ctrl_log[-3000:])
 
     got = _read(bag, sim.ns)
     states = {m.tick: m for m in got["state"]}

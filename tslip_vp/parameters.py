@@ -27,6 +27,7 @@ PLANT_TRANSPORT = {
     "transport.recorder_window": 1000,
     "transport.recorder_timeout": 2.0,
     "transport.dds_filters": False,
+    "transport.cpu_latency_us": 0,
 }
 CONTROLLER_TRANSPORT = {
     # command topics that must have this many subscribers before the first answer is
@@ -36,6 +37,7 @@ CONTROLLER_TRANSPORT = {
     "transport.discovery_timeout": 30.0,
     "transport.plant_timeout": 10.0,
     "transport.dds_filters": False,
+    "transport.cpu_latency_us": 0,
 }
 
 DESCRIPTIONS = {
@@ -179,6 +181,14 @@ ROLE_DESCRIPTIONS = {
         "DDS (content filters), at a CPU cost per sample (false: dropped by the controller's "
         "own checks) "
         "[true/false]; fixed at start",
+    ("plant", "transport.cpu_latency_us"):
+        "realtime: hold a PM QoS CPU latency request of this many microseconds for the run "
+        "(/dev/cpu_dma_latency: idle CPUs wake within it; needs root; refused: logged, the run "
+        "goes on) [us], integer, < 0: none; fixed at start",
+    ("controller", "transport.cpu_latency_us"):
+        "in a realtime run (its plant's status says so): hold a PM QoS CPU latency request "
+        "of this many microseconds until exit (/dev/cpu_dma_latency; needs root; refused: "
+        "logged) [us], integer, < 0: none; fixed at start",
     ("controller", "transport.plant_timeout"):
         "give up (exit 2) when its plant has been silent this long [s], > 0 (a plant that "
         "leaves the graph ends the controller sooner); fixed at start",
@@ -194,7 +204,8 @@ RANGES = {
 # Values read once at start: a change could never take effect.
 READ_ONLY = {("plant", n) for n in ("transport.discovery_timeout", "transport.history_depth",
                                     "transport.expect_recorder", "transport.recorder_window",
-                                    "transport.recorder_timeout", "transport.dds_filters")} | {
+                                    "transport.recorder_timeout", "transport.dds_filters",
+                                    "transport.cpu_latency_us")} | {
     ("controller", n) for n in CONTROLLER_TRANSPORT}
 
 # -- the recorder, player and markers nodes: {name: (default, description)} ------------------

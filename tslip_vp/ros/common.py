@@ -183,6 +183,14 @@ def check_run_id(t: Dict[str, Any], zero: str) -> None:
                              f"(0: {zero})")
 
 
+def check_cpu_latency(t: Dict[str, Any]) -> None:
+    """transport.cpu_latency_us is an integer (microseconds; < 0: no PM QoS request)."""
+    v = t["transport.cpu_latency_us"]
+    if isinstance(v, bool) or not isinstance(v, int) or v > 2**31 - 1:
+        raise ParameterError(f"parameter 'transport.cpu_latency_us' = {v!r} must be an integer "
+                             "number of microseconds (< 0: no PM QoS request)")
+
+
 def check_flag(t: Dict[str, Any], name: str) -> None:
     if not isinstance(t[name], bool):
         raise ParameterError(f"parameter '{name}' = {t[name]!r} must be true or false")

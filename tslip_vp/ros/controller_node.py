@@ -39,6 +39,9 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
   transport.dds_filters        true: other runs' states and contact events are also kept off
                                their readers inside DDS (content filters: CPU per sample in the
                                plant); default false: checked here
+  transport.cpu_latency_us     [us] in a realtime run (its plant's status says so): a PM QoS
+                               CPU latency request held until exit (/dev/cpu_dma_latency, needs
+                               root; refused: logged); < 0: none (default 0)
 
 Exit status: 0 the episode ended (or Ctrl-C / SIGTERM), 2 invalid parameter, no plant,
 plant lost or silent.
@@ -66,12 +69,14 @@ from ..parameters import CONTROLLER_TRANSPORT
 from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
+from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, check_run_id,
+                     check_seconds,
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
 from .convert import contact_to_apex, state_to_obs
 from .filters import RUN, U64_MAX, matched_events, new_matches, set_filter
+from .realtime import CpuLatency
 from .wire import HipWire, StateWire, TouchdownWire
 
 # transport.* defaults and every description: tslip_vp/parameters.py
@@ -85,6 +90,7 @@ def check_transport(node) -> Dict[str, object]:
     check_run_id(t, "the run of the first State of tick 0")
     check_seconds(t, ("transport.discovery_timeout", "transport.plant_timeout"))
     check_flag(t, "transport.dds_filters")
+    check_cpu_latency(t)
     return t
 
 
@@ -128,6 +134,7 @@ class ControllerNode(Node):
         self.t_created = time.monotonic()
         self._heard, self._heard_tick = self.t_created, -1
         self._plant_warming = False              # its plant said it loads its kernel
+        self.cpu_latency = None                  # a realtime run's PM QoS request, until exit
         self._next_peer_check = 0.0
         self.failure = ""                        # why it gave up (exit 2)
         self.last_step = -1
@@ -325,6 +332,10 @@ class ControllerNode(Node):
             self._plant_warming = msg.reason == T.WARMING_UP
         if msg.run_id != self.run_id or not self.run_id:
             return                               # another run's (a latched one, maybe)
+        if msg.mode == "realtime" and self.cpu_latency is None and not msg.final:
+            cl = self.cpu_latency = CpuLatency(self.transport["transport.cpu_latency_us"])
+            (self.get_logger().info if cl.held or cl.us < 0 else self.get_logger().warning)(
+                cl.text())
         if msg.code == EpisodeStatus.WAITING and self._first and self.matched and \
                 msg.ticks == self._first_tick and self.last_tick == self._first_tick:
             # lost on the way however (e.g. a flood of the run's other controllers
@@ -418,6 +429,8 @@ def _main(args=None) -> int:
         wait_all_acked((node.pub_hip, node.pub_td), 1.0)
         return 0
     finally:
+        if node is not None and node.cpu_latency is not None:
+            node.cpu_latency.close()
         if node is not None:
             node.loop.destroy()
         if node is not None:

@@ -43,6 +43,9 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.dds_filters        true: strangers' commands are also kept off the command readers
                                inside DDS (content filters), at a CPU cost per tick on both
                                sides (default false: refused by the plant's own checks)
+  transport.cpu_latency_us     [us] realtime: a PM QoS CPU latency request held for the run
+                               (/dev/cpu_dma_latency, needs root; refused: logged, the run goes
+                               on; the summary line says which); < 0: none (default 0)
 
 Run identity (CONTRACT.md): the plant binds to the controller whose valid touch-down
 command for tick 0 of this run arrives first; every other command (another run_id or
@@ -77,9 +80,10 @@ from ..core.params import ParameterError
 from ..parameters import PLANT_TRANSPORT
 from . import topics as T
 from . import cdr
-from .realtime import Pacer, RealtimeRules, SlackGC, realtime_text
+from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, realtime_text
 from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, check_flag, check_run_id, check_seconds,
+from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, check_run_id,
+                     check_seconds,
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
@@ -132,6 +136,7 @@ def check_transport(t: Dict[str, object]) -> None:
     check_flag(t, "transport.expect_recorder")
     check_run_id(t, "a random one")
     check_flag(t, "transport.dds_filters")
+    check_cpu_latency(t)
     ma = t["transport.max_ahead"]
     if isinstance(ma, bool) or not isinstance(ma, int) or ma < 0:
         raise ParameterError(f"parameter 'transport.max_ahead' = {ma!r} must be an integer >= 0 "
@@ -192,6 +197,7 @@ class PlantNode(Node):
         check_transport(self.transport)
         self.mode = self.transport["transport.mode"]
         self.rate = self.scenario.sim.control_rate
+        self.cpu_latency: Optional[CpuLatency] = None     # realtime: held for the run
 
         stream = T.stream_qos(self.transport["transport.history_depth"])
         self.pub_clock = self.create_publisher(Clock, T.CLOCK, stream)
@@ -824,7 +830,8 @@ class PlantNode(Node):
                 f"{self.cpu_time:.2f} s cpu ({self.mode}"
                 f"{', %.0f ticks/s' % (p.k / wall) if wall > 0 else ''}); commands: "
                 f"{self.n_received} received, {self.n_refused} refused, {self.n_foreign} "
-                f"of strangers; {realtime_text(self._counts())}")
+                f"of strangers; {realtime_text(self._counts())}"
+                f"{'; ' + self.cpu_latency.text() if self.cpu_latency is not None else ''}")
         (self.get_logger().info if status == "completed" else self.get_logger().error)(text)
 
     def wall_time(self) -> float:
@@ -948,6 +955,9 @@ def run(node: PlantNode, stop: StopFlag) -> int:
         # the wall clock starts once the controller has answered tick 0 (touch-down command
         # for step 0 and hip torque): its start-up is not counted as late commands
         rt = node.rt
+        # idle CPUs that wake a sleeping tick within the bound (CpuLatency), until exit
+        cl = node.cpu_latency = CpuLatency(node.transport["transport.cpu_latency_us"])
+        (log.info if cl.held or cl.us < 0 else log.warning)(cl.text())
         while not node.finished and not stop and node.conflict is None \
                 and not (rt.ready() and 0 in rt.hip):
             loop.spin_once(0.05)
@@ -1015,9 +1025,13 @@ def _main(args=None) -> int:
             rclpy.logging.get_logger("plant").fatal(str(e))
             return 2
         code = run(node, stop)
+        if node.cpu_latency is not None:
+            node.cpu_latency.close()     # the run is over (the kernel drops it on exit anyway)
         node.flush()
         return code
     finally:
+        if node is not None and node.cpu_latency is not None:
+            node.cpu_latency.close()
         if node is not None:
             node.loop.destroy()
         if node is not None:

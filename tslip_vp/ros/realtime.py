@@ -26,12 +26,17 @@ the node only converts messages, publishes and waits.
   bounded memory however long the run. Tick 0 is not in it: the plant waits for its
   answer (the controller builds itself from that state) before the wall clock starts.
 - Python's cyclic garbage collector runs between ticks (SlackGC), not inside one.
+- CPU wake-up latency: while the run lasts the node holds a PM QoS request
+  (CpuLatency, /dev/cpu_dma_latency): the CPUs do not enter idle states slower to
+  leave than that, so a sleeping tick wakes on time.
 """
 from __future__ import annotations
 
 import dataclasses
 import gc
 import math
+import os
+import struct
 from typing import Dict, List, NamedTuple, Optional
 
 from ..core import layout as L
@@ -138,6 +143,66 @@ class SlackGC:
         if c0 < self.threshold:
             return
         gc.collect(2 if c1 + 1 >= self.t1 and c2 + 1 >= self.t2 else 1 if c1 + 1 >= self.t1 else 0)
+
+
+class CpuLatency:
+    """A PM QoS CPU latency request (Linux /dev/cpu_dma_latency) held while this is open.
+
+    Writing a latency bound (a 32-bit int, microseconds) to the device and keeping the file
+    open asks the kernel that no CPU enters an idle state slower to leave than that; the
+    request ends when the file is closed, by close() or by the kernel when the process
+    ends (a crash or SIGKILL included: nothing is left behind). The file is opened
+    close-on-exec, so a child process never keeps the request after this one ends. On this
+    VM (cpuidle haltpoll, guest_halt_poll_ns 0) a bound of 0 us keeps idle vCPUs polling
+    instead of halting: a woken thread starts without waiting for its vCPU to be resumed
+    (CONTRACT.md "Realtime" gives the measured effect). The cost: idle CPUs spin, for the
+    whole machine, while the request is held. `us` < 0: no request. Opening the device
+    needs root (or write permission on it); refused, the reason is in `error`."""
+
+    DEVICE = "/dev/cpu_dma_latency"
+
+    def __init__(self, us: int, device: str = DEVICE):
+        self.us, self.device = int(us), device
+        self.fd: Optional[int] = None
+        self.error = ""
+        if self.us < 0:
+            return
+        try:
+            fd = os.open(device, os.O_RDWR | os.O_CLOEXEC)
+        except OSError as e:
+            self.error = f"cannot open {device}: {e.strerror or e}"
+            return
+        try:
+            os.write(fd, struct.pack("i", self.us))
+        except (OSError, struct.error) as e:
+            os.close(fd)
+            self.error = f"cannot write {self.us} to {device}: {getattr(e, 'strerror', None) or e}"
+            return
+        self.fd = fd
+
+    @property
+    def held(self) -> bool:
+        return self.fd is not None
+
+    def text(self) -> str:
+        """What this request is, for a log or summary line."""
+        if self.us < 0:
+            return "CPU latency: no PM QoS request (transport.cpu_latency_us < 0)"
+        if self.held:
+            return f"CPU latency: PM QoS request of {self.us} us held ({self.device})"
+        return (f"CPU latency: no PM QoS request of {self.us} us ({self.error}; it needs root or "
+                f"write access to {self.device}): idle CPUs may be slow to wake a tick")
+
+    def close(self):
+        if self.fd is not None:
+            fd, self.fd = self.fd, None
+            os.close(fd)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 class RealtimeRules:
