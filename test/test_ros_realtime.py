@@ -132,6 +132,15 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
             held += 1
             assert i > 0 and used == summaries[i - 1].theta_td, (i, used, own)
     assert final.touchdowns_missing == held
+    # the step's status goes out in a period's slack after its apex tick (the plant's
+    # status_in_slack), within STATUS_DEFER ticks, once per step, in order
+    from tslip_vp.ros.plant_node import STATUS_DEFER
+    apex_tick = {s: min(k for k, m in states.items() if m.step == s) for s in range(1, 6)}
+    running = [m for m in got["episode_status"] if m.status == "running" and m.ticks > 0]
+    assert sorted(m.steps for m in running) == [m.steps for m in running]
+    for s in range(1, 6):
+        (m,) = [m for m in running if m.steps == s]
+        assert 0 <= m.ticks - apex_tick[s] <= STATUS_DEFER, (s, m.ticks, apex_tick[s])
     too_late = [r for r in got["command_refusals"] if r.cause == r.TOO_LATE]
     assert final.touchdowns_too_late == len(too_late) <= held
     # every command the plant counted: the hip torques above and the touch-down commands of

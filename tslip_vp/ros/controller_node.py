@@ -307,15 +307,20 @@ class ControllerNode(Node):
                 self._first, self._first_tick = [(self.pub_td, self._touchdown(
                     self.ctrl.command, tick, stamp))], tick
                 self._send(*self._first[0])
-            elif step > self.last_step:
+            td = None
+            if step > self.last_step:
                 a = self.apex.pop(step, None)
                 if a is None:
                     return                   # the APEX event of this step is not here yet
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
-                self._send(self.pub_td, self._touchdown(cmd, tick, stamp))
+                td = self._touchdown(cmd, tick, stamp)
             hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
+            # the hip torque first: it is due at the next deadline, the touch-down command
+            # any time of the flight (realtime); computed in the same order as ever
             self._send(self.pub_hip, hip)
+            if td is not None:
+                self._send(self.pub_td, td)
             if tick == self._first_tick and len(self._first) == 1:
                 self._first.append((self.pub_hip, hip))
             q.popleft()

@@ -108,6 +108,9 @@ PEER_CHECK = 0.25         # [s] a silent controller: look in the graph this ofte
 FLUSH_TIMEOUT = 1.0       # [s] at the end: wait at most this long for acknowledgements, in all
 SETTLE_TIMEOUT = 0.5      # [s] before tick 0: wait at most this long to hear from another plant
                           # whose status writer is matched but whose status has not arrived
+STATUS_SLACK = 0.5e-3     # [s] realtime: a step's status goes out only with this much of the
+                          # period left (its write costs ~0.3-0.4 ms: FIGURES.md, rt4/rt5) ...
+STATUS_DEFER = 50         # [ticks] ... and waits at most this long for a slack that has it
 STRANGER_FLOOD = 1000     # refused strangers' commands during a command timeout: a flood
 PER_SUB = 64              # messages taken from one subscription before the next one's turn
 AUDIT_PERIOD = 0.05       # [s] the strangers' commands are taken this often,
@@ -357,6 +360,7 @@ class PlantNode(Node):
         self._wait_logged = False
         self._hip_wall = 0.0           # realtime: wall time of the last valid hip torque
         self._silent_logged = False
+        self.status_due = -1           # realtime: the tick since which a step's status is due
         self._state_wire, self._clock_wire = StateWire(self.run_id, self.rate), ClockWire(self.rate)
         self._contact_wire = ContactWire(self.run_id, self.rate)
         self._summary_wire = SummaryWire(self.run_id, self.rate)
@@ -447,7 +451,10 @@ class PlantNode(Node):
         elif self.steps_done >= self.scenario.n_steps:
             self.finish("completed", "")
         elif apex:                     # the latched status stays current: once per step
-            self._publish_status("running", "")
+            if self.mode == "realtime":
+                self.status_due = k        # in the slack of a period (status_in_slack)
+            else:
+                self._publish_status("running", "")
 
     def _recorder_lost(self, sentence: str):
         self.get_logger().warning(sentence)
@@ -776,6 +783,22 @@ class PlantNode(Node):
             self._publish_status("waiting", "no hip torque command: zero hip torque")
         self._publish_tick(self.rt.tick())
 
+    def status_in_slack(self, pacer: Pacer):
+        """Realtime: the step's status, due since its apex tick, goes out once the controller
+        has answered the current state and STATUS_SLACK of the period is left: its write then
+        delays neither the plant's next state nor the controller's answer (nor do its readers'
+        deserializations, the controller's among them). Until then it waits on the readers
+        (the answer is taken as at a deadline); a later period is tried if this one has no
+        such slack, and after STATUS_DEFER ticks it goes out whatever is left."""
+        k, rt, loop = self.plant.k, self.rt, self.loop
+        left = pacer.wait(time.monotonic())
+        while rt.hip_newest < k and left > STATUS_SLACK and not self.finished:
+            loop.spin_once(left - STATUS_SLACK)
+            left = pacer.wait(time.monotonic())
+        if (left > STATUS_SLACK and rt.hip_newest >= k) or k - self.status_due >= STATUS_DEFER:
+            self.status_due = -1
+            self._publish_status("running", "")
+
     # -- waiting and the end --------------------------------------------------------
     def waiting_for(self) -> str:
         p, k = self.plant, self.plant.k
@@ -987,6 +1010,8 @@ def run(node: PlantNode, stop: StopFlag) -> int:
             loop.serve()
             node.audit(time.monotonic())
             slack_gc()
+            if node.status_due >= 0 and not node.finished:
+                node.status_in_slack(pacer)
     if node.conflict is not None and not node.finished:
         return give_way(node)
     if stop and not node.finished:
