@@ -56,6 +56,7 @@ class ApexLaws:
         leg_damping: the robot's level damping c (the model's), commanded on level ground."""
         self.cp = cp
         self.leg_damping = leg_damping
+        self._gains_u, self._gains_k = None, None      # _gains' last u and its gains
         self._changes = deque([0.0] * cp.slope_window, maxlen=cp.slope_window)
         self._last_change = 0.0             # dy of the apex before (slope_estimate 'consecutive')
         self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame,
@@ -93,18 +94,23 @@ class ApexLaws:
         self._last_change = dy
         return step
 
-    def _gains(self) -> dict:
+    def _gains(self, slope: float) -> dict:
         """The apex laws' gains at the slope estimate: each plus its slope gain times u(s)
-        (k_r kept >= 0); on level ground, after a single drop, the gains themselves."""
-        cp, u = self.cp, slope_fraction(self.slope)
+        (k_r kept >= 0); on level ground, after a single drop, the gains themselves. Kept
+        for the last u (most apexes have the one before's: on level ground u = 0)."""
+        cp, u = self.cp, slope_fraction(slope)
+        if u == self._gains_u:          # u >= 0, never -0.0 or NaN (slope_fraction)
+            return self._gains_k
         k = {n: getattr(cp, n) + g * u for n, g in zip(LAW_GAINS, cp.slope_gains)}
         k["k_r"] = max(0.0, k["k_r"])
+        self._gains_u, self._gains_k = u, k
         return k
 
-    def _damping(self, dy: float = 0.0) -> float:
-        """c + the slope's damping at the running estimate + the drop's at dy, the change the
-        step offsets answer at this apex (this step only), clipped at 0."""
-        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, self.slope)
+    def _damping(self, dy: float = 0.0, slope: Optional[float] = None) -> float:
+        """c + the slope's damping at the running estimate (slope, if given) + the drop's at
+        dy, the change the step offsets answer at this apex (this step only), clipped at 0."""
+        s = self.slope if slope is None else slope
+        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, s)
                    + offset_value(self.cp.leg_damping_drop_offset, dy))
 
     def perceived_drop(self, a: ApexInfo) -> float:
@@ -126,8 +132,9 @@ class ApexLaws:
     def on_apex(self, a: ApexInfo) -> Command:
         cp, c = self.cp, self.command
         dy = self._split(self.perceived_drop(a))     # the change the step offsets answer
+        slope = self.slope
         mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
-        k = self._gains()
+        k = self._gains(slope)
         self._theta_td = (self._theta_td
                           + k["k_y"] * self._height_change(a)
                           + k["k_xdot0"] * (cp.xdot_des - a.x_dot)
@@ -135,7 +142,7 @@ class ApexLaws:
                           + k["k_theta"] * abs(cp.theta_des - a.theta)
                           + k["k_theta_bar"] * (cp.theta_des - mean_bar))
         theta_td = (self._theta_td + offset_value(cp.theta_td_offset, dy)
-                    + offset_value(cp.theta_td_slope_offset, self.slope))
+                    + offset_value(cp.theta_td_slope_offset, slope))
 
         # the offsets are exactly zero where the ground does not change
         d_rate = abs(a.theta_dot_takeoff - self._theta_dot0)
@@ -154,5 +161,6 @@ class ApexLaws:
 
         self._ground_before_prev = self._prev.ground
         self._prev = a
-        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame, self._damping(dy))
+        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame,
+                               self._damping(dy, slope))
         return self.command

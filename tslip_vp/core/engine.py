@@ -58,10 +58,11 @@ class Event:
         return self.type in (L.EV_FALL, L.EV_DAMPING)
 
 
-def apex_info_from_obs(obs, mean_step, mean_stance, thd_to) -> ApexInfo:
+def apex_info_from_obs(obs, mean_step, mean_stance, thd_to, ground: bool = True) -> ApexInfo:
+    """ground False: as a plant without ground sensing reports it (ground NaN)."""
     o = obs.tolist()
-    return ApexInfo(int(o[L.O_STEP]), o[L.O_Y], o[L.O_XD], o[L.O_TH], o[L.O_THD], o[L.O_GROUND],
-                    mean_step, mean_stance, thd_to)
+    return ApexInfo(int(o[L.O_STEP]), o[L.O_Y], o[L.O_XD], o[L.O_TH], o[L.O_THD],
+                    o[L.O_GROUND] if ground else math.nan, mean_step, mean_stance, thd_to)
 
 
 class Block:
@@ -156,10 +157,11 @@ class Plant:
         return self.status != "running"
 
     def validate_command(self, c: Command):
-        for name in ("theta_td", "r_vp", "theta_vp"):
-            v = getattr(c, name)
-            if not math.isfinite(v):
-                raise CommandRefused(f"touch-down command {name} = {v!r} is not finite")
+        if not (math.isfinite(c.theta_td) and math.isfinite(c.r_vp) and math.isfinite(c.theta_vp)):
+            for name in ("theta_td", "r_vp", "theta_vp"):
+                v = getattr(c, name)
+                if not math.isfinite(v):
+                    raise CommandRefused(f"touch-down command {name} = {v!r} is not finite")
         if not 0.0 < c.theta_td < math.pi:
             raise CommandRefused(f"touch-down command theta_td = {c.theta_td!r} is outside (0, pi)")
         if c.r_vp == 0.0:
@@ -275,9 +277,8 @@ class Plant:
         reports it: without ground sensing, no ground)."""
         R = self.R
         info = apex_info_from_obs(self.A, float(R[0, R_MEAN_THETA_STEP]),
-                                  float(R[0, R_MEAN_THETA_STANCE]), float(self.Q[L.THD_TO]))
-        if not self.sim.ground_sensing:
-            info = dataclasses.replace(info, ground=math.nan)
+                                  float(R[0, R_MEAN_THETA_STANCE]), float(self.Q[L.THD_TO]),
+                                  self.sim.ground_sensing)
         return info
 
     def events(self, n: int, apex: int) -> List[Event]:
