@@ -118,7 +118,8 @@ def case_details(name: str, cases_dir: str = str(CASES_DIR), known: Optional[dic
         steps = [r.as_dict() for r in results]
         _same_run(case, steps, known["steps"][:len(steps)])
         steps, status = known["steps"], known["status"]
-        results = [StepResult(**d) for d in steps]
+        # the steps with ticks (the first ones: steps[i] is step i) and the last one
+        results = [StepResult(**d) for d in steps[:first] + steps[max(first, len(steps) - 1):]]
     else:
         eng.record(None)
         results += eng.run(sc.n_steps - first - last)
