@@ -44,6 +44,14 @@ def test_speeds_outside_the_schedule_are_refused(speed):
         _schedule().gain_set("vp_b", speed)
 
 
+@pytest.mark.parametrize("speed", [9.0, math.inf])
+def test_a_run_outside_the_schedule_is_refused_before_any_gait_is_solved(speed):
+    """controller() (what on_schedule and `--schedule` call) refuses the speed itself: no gait
+    solve at a speed the schedule never served, no solver traceback for a careless scenario."""
+    with pytest.raises(S.ScheduleError, match="covers vp_b at 2-5 m/s"):
+        _schedule().controller("vp_b", speed)
+
+
 def test_file_round_trip_is_exact(tmp_path):
     s = _schedule()
     path = S.save_schedule(s, tmp_path / "s.yaml", header="# test\n")

@@ -40,6 +40,7 @@ from ..core.engine import Scenario
 from ..core.params import (LAW_GAINS, ApexState, ControllerParams, ModelParams, ParameterError,
                            SimParams)
 from ..core.terrain import Terrain
+from .fixed_point import NoGait
 from .library import GAITS_FILE, gait_key, gait_record, level_gait, load_library
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -146,8 +147,12 @@ class Schedule:
         """The controller for a run at `speed` on `gait` (a library record; default: the
         library's or the solved gait at that speed)."""
         from .cases import on_gait
-        gait = gait if gait is not None else gait_at(vp, speed)
-        return on_gait(self.gains(vp, speed), gait)
+        gains = self.gains(vp, speed)       # first: a speed outside the schedule is refused
+        try:
+            gait = gait if gait is not None else gait_at(vp, speed)
+        except NoGait as e:
+            raise ScheduleError(f"no level gait to run the schedule on at {speed:g} m/s: {e}")
+        return on_gait(gains, gait)
 
     def with_set(self, vp: str, new: GainSet) -> "Schedule":
         """This schedule with `new` in place of the set at its speed (or added)."""
