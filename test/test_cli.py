@@ -151,3 +151,19 @@ def test_schedule_slope_refuses_vp_a_before_any_work(tmp_path, capsys):
     assert cli.main(["schedule", "slope", "--vp", "vp_a", "--out", str(tmp_path / "o")]) == 2
     assert "vp_a has no slope laws" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--drop", "10", "--steps", "2"], "the run ends before its step_down at apex 3"),
+    (["--downhill", "nan"], "'drop_per_step' = nan is not finite"),
+    (["--drop", "10", "--step", "-2"], "is not an integer >= 0"),
+])
+def test_schedule_scenario_refuses_a_careless_request_in_one_line(tmp_path, capsys, args, words):
+    out = tmp_path / "s.yaml"
+    try:
+        rc = cli.main(["schedule", "scenario", "--speed", "3", *args, "--write", str(out)])
+    except SystemExit as e:        # argparse's refusal of an argument
+        rc = e.code
+    assert rc == 2 and not out.exists()
+    err = capsys.readouterr().err
+    assert words in err and "Traceback" not in err

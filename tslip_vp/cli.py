@@ -499,6 +499,9 @@ def _cmd_schedule(args) -> int:
         else:
             terrain = Terrain()
         n = args.steps or args.step + RECOVER_WITHIN + HOLD_FOR
+        if terrain.kind != "level" and n <= args.step:
+            raise S.ScheduleError(f"--steps {n}: the run ends before its {terrain.kind} at "
+                                  f"apex {args.step}")
         sc = S.scenario(args.vp[0], args.speed, terrain, n, S.load_schedule(args.schedule))
         path = write_scenario(sc, args.write, header=(
             f"# {args.vp[0].upper()} at {args.speed:g} m/s, {terrain.kind}; gains: the schedule "
@@ -524,6 +527,7 @@ DEFAULT_HEADER = """\
 def _add_schedule_command(sub):
     # nothing heavy is imported here: every command builds this parser
     from pathlib import Path
+    from .rclyaml import nonneg_int, positive_int
     root = Path(__file__).resolve().parent.parent
     p = sub.add_parser("schedule", help="the gain schedule: tune it over terrain distributions, "
                        "validate it on held-out terrains, write a scenario for any speed")
@@ -589,8 +593,8 @@ def _add_schedule_command(sub):
     q.add_argument("--speed", type=float, required=True, help="m/s")
     q.add_argument("--drop", type=float, help="a single drop of this many cm at --step")
     q.add_argument("--downhill", type=float, help="cm per step from --step on")
-    q.add_argument("--step", type=int, default=3, help="apex of the (first) drop (default 3)")
-    q.add_argument("--steps", type=int, help="n_steps (default: the drop's step + 550)")
+    q.add_argument("--step", type=nonneg_int, default=3, help="apex of the (first) drop (default 3)")
+    q.add_argument("--steps", type=positive_int, help="n_steps (default: the drop's step + 550)")
     q.add_argument("--write", required=True, metavar="FILE")
     p.set_defaults(func=_cmd_schedule)
 
@@ -655,7 +659,12 @@ def main(argv=None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
-    return args.func(args)
+    from .core.params import ParameterError
+    try:
+        return args.func(args)
+    except ParameterError as e:     # an argument no parameter may take: one line, no traceback
+        print(f"tslip-vp {args.command}: {e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -143,10 +143,15 @@ def read_yaml(path) -> Any:
 
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1, read as rcl reads a number (1e3 is a double)."""
+def positive_int(text: str, lo: int = 1) -> int:
+    """argparse type: an integer >= 1 (>= lo), read as rcl reads a number (1e3 is a double)."""
     import argparse
     v = rcl_scalar(text)
-    if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer >= 1")
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer >= {lo}")
     return v
+
+
+def nonneg_int(text: str) -> int:
+    """argparse type: an integer >= 0."""
+    return positive_int(text, lo=0)
