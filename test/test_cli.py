@@ -167,3 +167,11 @@ def test_schedule_scenario_refuses_a_careless_request_in_one_line(tmp_path, caps
     assert rc == 2 and not out.exists()
     err = capsys.readouterr().err
     assert words in err and "Traceback" not in err
+
+
+def test_robustness_at_a_speed_without_a_gait_is_refused_in_one_line(tmp_path, capsys):
+    # the case files' gains at 9 m/s: no level gait exists there to run them on
+    assert cli.main(["robustness", "--quick", "--vp", "vp_a", "--speeds", "9",
+                     "--out", str(tmp_path / "r"), "--workers", "1", "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert "no level vp_a gait at 9 m/s" in err and "Traceback" not in err

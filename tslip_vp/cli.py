@@ -659,10 +659,14 @@ def main(argv=None) -> int:
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
-    from .core.params import ParameterError
     try:
         return args.func(args)
-    except ParameterError as e:     # an argument no parameter may take: one line, no traceback
+    except Exception as e:
+        # an argument no parameter may take, a speed no gait exists at: one line, no traceback
+        from .core.params import ParameterError
+        from .gait.fixed_point import NoGait
+        if not isinstance(e, (ParameterError, NoGait)):
+            raise
         print(f"tslip-vp {args.command}: {e}", file=sys.stderr)
         return 2
 

@@ -151,7 +151,7 @@ class Schedule:
         try:
             gait = gait if gait is not None else gait_at(vp, speed)
         except NoGait as e:
-            raise ScheduleError(f"no level gait to run the schedule on at {speed:g} m/s: {e}")
+            raise ScheduleError(f"{e}: the schedule has no gait to run on") from e
         return on_gait(gains, gait)
 
     def with_set(self, vp: str, new: GainSet) -> "Schedule":
@@ -285,7 +285,10 @@ def gait_at(vp: str, speed: float, lib: Optional[dict] = None, progress=None) ->
         return lib[key]
     if key not in _GAITS:
         t0 = time.time()
-        g, cond = level_gait(vp, speed, SimParams(), guess=neighbour_guess(lib, vp, speed))
+        try:
+            g, cond = level_gait(vp, speed, SimParams(), guess=neighbour_guess(lib, vp, speed))
+        except NoGait as e:
+            raise NoGait(f"no level {vp} gait at {speed:g} m/s ({e})") from e
         _GAITS[key] = gait_record(g, cond)
         if progress is not None:
             progress(f"solved the level gait {key}: c = {g.model.c:.0f}, duty "
