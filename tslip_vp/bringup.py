@@ -408,13 +408,13 @@ def run_args(args) -> int:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    p = argparse.ArgumentParser(prog="bringup", description=__doc__.splitlines()[0])
-    add_arguments(p)
+    """`ros2 run tslip_vp bringup ARGS` is `./tslip-vp run ARGS` (one parser, --schedule too)."""
+    from .cli import main as cli_main
     # ignore --ros-args ... as `ros2 run` may pass them
     argv = list(sys.argv[1:] if argv is None else argv)
     if "--ros-args" in argv:
         argv = argv[:argv.index("--ros-args")]
-    return run_args(p.parse_args(argv))
+    return cli_main(["run", *argv])
 
 
 if __name__ == "__main__":
