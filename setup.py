@@ -30,7 +30,7 @@ setup(
             'recorder = tslip_vp.ros.entry:recorder',
             'player = tslip_vp.ros.entry:player',
             'markers = tslip_vp.ros.entry:markers',
-            'bringup = tslip_vp.bringup:main',
+            'bringup = tslip_vp.cli:bringup_main',
             'tslip-vp = tslip_vp.cli:main',
         ],
     },

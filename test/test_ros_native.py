@@ -159,6 +159,10 @@ def test_help_prints_usage_and_exits_0_without_ros(tmp_path, exe):
         assert "topics" in text and "exit status" in text
         if exe == "plant":
             assert "model.k" in text and "[N/m]" in text and "= 20000.0" in text
+    if exe == "bringup":            # `ros2 run tslip_vp bringup` is `./tslip-vp run`
+        run = subprocess.run([sys.executable, "-m", "tslip_vp.cli", "run", "--help"],
+                             capture_output=True, text=True, timeout=60, env=e)
+        assert p.stdout.split("\n", 1)[1] == run.stdout.split("\n", 1)[1] and "--schedule" in p.stdout
     # the same executable without --help does load rcl (the check above can fail)
     if exe == "plant":
         p = subprocess.run([str(_lib() / exe)], capture_output=True, text=True, timeout=60, env=e)

@@ -405,17 +405,3 @@ def run_args(args) -> int:
     return bringup(args.scenario, namespace=args.namespace, transport_mode=args.transport,
                    steps=args.steps, domain_id=args.domain_id, every=args.every, csv=args.csv,
                    record=args.record, timeout=args.timeout, quiet=args.quiet, gif=args.gif)
-
-
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    """`ros2 run tslip_vp bringup ARGS` is `./tslip-vp run ARGS` (one parser, --schedule too)."""
-    from .cli import main as cli_main
-    # ignore --ros-args ... as `ros2 run` may pass them
-    argv = list(sys.argv[1:] if argv is None else argv)
-    if "--ros-args" in argv:
-        argv = argv[:argv.index("--ros-args")]
-    return cli_main(["run", *argv])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -671,5 +671,14 @@ def main(argv=None) -> int:
         return 2
 
 
+def bringup_main(argv=None) -> int:
+    """`ros2 run tslip_vp bringup ARGS` is `./tslip-vp run ARGS` (one parser, --schedule too);
+    the --ros-args that `ros2 run` may pass are ignored."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if "--ros-args" in argv:
+        argv = argv[:argv.index("--ros-args")]
+    return main(["run", *argv])
+
+
 if __name__ == "__main__":
     sys.exit(main())

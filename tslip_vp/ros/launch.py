@@ -29,7 +29,7 @@ import yaml
 PACKAGE = "tslip_vp"
 MODULES = {"plant": "tslip_vp.ros.plant_node", "controller": "tslip_vp.ros.controller_node",
            "recorder": "tslip_vp.ros.recorder_node", "markers": "tslip_vp.ros.markers_node",
-           "player": "tslip_vp.ros.player_node", "bringup": "tslip_vp.bringup"}
+           "player": "tslip_vp.ros.player_node"}
 
 
 # Who subscribes what, of the topics a node waits for subscribers on before it starts
