@@ -178,8 +178,24 @@ class Sim:
 
     def wait_exit(self, proc, timeout: float = 30.0) -> int:
         rc = proc.wait(timeout)
-        assert rc is not None, f"{proc.name} did not exit in {timeout} s"
+        assert rc is not None, f"{proc.name} did not exit in {timeout} s\n" + self.where(proc)
         return rc
+
+    def where(self, proc) -> str:
+        """The log of a node that is still running, with every thread's traceback (the nodes
+        dump them on SIGUSR1: ros/common.py init_rclpy) once the dump has stopped growing."""
+        err = self.tmp / f"{self.ns.strip('/')}.{proc.name}.err"
+        size = lambda: err.stat().st_size if err.exists() else 0
+        before, last = size(), -1
+        os.kill(proc.pid, signal.SIGUSR1)
+        deadline = time.monotonic() + 5.0
+        while time.monotonic() < deadline and proc.poll() is None:
+            now = size()
+            if now == last and "most recent call first" in err.read_text()[before:]:
+                break
+            last = now
+            proc.wait(0.1)
+        return f"--- {proc.name} (log, then its threads):\n{err.read_text()[-8000:]}"
 
     def close(self):
         from tslip_vp.ros.launch import stop_all

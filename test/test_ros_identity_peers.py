@@ -89,6 +89,11 @@ def test_signals_are_named_in_the_final_status(tmp_path):
         with Sim(tmp_path, path, f"sig{int(sig)}") as sim:
             mon = sim.mon
             assert mon.wait_for(lambda: len(mon.states) > 100, 60), sim.log("plant")
+            if sig == signal.SIGINT:
+                # a node asked where it is (SIGUSR1) says so in its log, and runs on
+                where = sim.where(sim.controller)
+                assert "most recent call first" in where and "_main" in where, where
+                assert sim.controller.poll() is None
             sim.plant.send_signal(sig)
             final = sim.wait_final(20)
             assert final.cause == cause and f"interrupted by {sig.name}" in final.reason, \

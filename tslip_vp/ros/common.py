@@ -287,8 +287,10 @@ def init_rclpy(args=None):
     import faulthandler
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    # a crash in native code (rcl, Fast DDS) leaves the Python traceback in the node's log
+    # a crash in native code (rcl, Fast DDS) leaves the Python traceback in the node's log;
+    # `kill -USR1 PID` writes every thread's traceback there too (a node that seems hung)
     faulthandler.enable()
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     die_with_parent()
     use_dds_profile()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
