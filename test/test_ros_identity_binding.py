@@ -5,8 +5,10 @@ A controller holds its answers until its command writers are matched, but a matc
 does not say whose readers they are: another node's, the plant's strangers' reader of
 transport.dds_filters, or a reader Fast DDS re-created when its first content filter was
 set. The plant's own reader may match only after the answers went out and, the topics being
-volatile, never get them (seen in CI: test_ros_identity_floods[valid-True] ended "no valid
-command within transport.command_timeout ... the touch-down command for step 0 (tick 0)").
+volatile, never get them. (The CI failure of test_ros_identity_floods[valid-True], "no valid
+command within transport.command_timeout ... the touch-down command for step 0 (tick 0)",
+had another cause: the controller's state reader replaced by its first filter, State 0 lost
+before any answer; test_ros_identity_filters.py.)
 """
 import subprocess
 import time

@@ -15,6 +15,13 @@ WAIT_FOR_PEER = {"transport.wait_for": ["state:3", "contact:2", "step_summary:1"
                                         "command_refusals:1"]}
 
 
+def _logs(sim) -> str:
+    """The plant's and the controller's logs, for a failure's message (the plant's refusals
+    of a flood are rate-limited: a few dozen lines)."""
+    return (f"\n--- plant:\n{sim.log('plant')[-6000:]}\n--- controller:\n"
+            f"{sim.log('controller')[-6000:]}")
+
+
 def _refusals(mon):
     with mon.cond:
         return list(mon.refusals)
@@ -38,7 +45,7 @@ def test_a_strangers_future_tick_command_is_refused_and_the_run_is_untouched(tmp
         try:
             peer.wait_ready()
             final = sim.wait_final(120)
-            assert final.status == "completed", (final.reason, sim.log("plant"))
+            assert final.status == "completed", (final.reason, _logs(sim))
             assert_bit_equal(sim, ref)
             got = _refusals(sim.mon)
             mine = [r for r in got if r.tick in (target, target + 1)]
@@ -76,7 +83,9 @@ def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_pat
         try:
             peer.wait_ready()
             mon = sim.mon
-            assert mon.wait_for(lambda: len(mon.states) > 300, 60), sim.log("plant")
+            # (or the end, if it came first: a plant that gave up says why at once)
+            mon.wait_for(lambda: len(mon.states) > 300 or mon.final is not None, 60)
+            assert len(mon.states) > 300, (mon.final and mon.final.reason, _logs(sim))
             rss0 = rss_kib(sim.plant.pid)
             # the last reading before the plant exits (the flood lasts until then): a reading
             # taken once the monitor has seen the end may find no plant on a loaded machine
@@ -87,7 +96,7 @@ def test_a_flood_of_10k_commands_per_second_leaves_the_run_bit_identical(tmp_pat
             # the plant refuses (and rate-limits) from its start, before tick 0 too: the flood
             # begins while it waits for its peers (final.wall_time counts from tick 0)
             life = watch.last_time - final.start_time
-            assert final.status == "completed", (final.reason, sim.log("plant")[-3000:])
+            assert final.status == "completed", (final.reason, _logs(sim))
             assert_bit_equal(sim, ref)
             got = _refusals(mon)
             assert final.commands_foreign > 1000, final.commands_foreign

@@ -36,9 +36,10 @@ Parameters: the `/**` (model.*, of which it uses d_hip) and `controller`
   transport.plant_timeout      [s] give up (exit 2) when its plant has been silent this long
                                (default 10); a plant that leaves the graph (killed: its
                                participant lease, 2 s) ends the controller sooner
-  transport.dds_filters        true: other runs' states and contact events are also kept off
-                               their readers inside DDS (content filters: CPU per sample in the
-                               plant); default false: checked here
+  transport.dds_filters        true: with transport.run_id given, other runs' states and contact
+                               events are also kept off their readers inside DDS (content
+                               filters, set when the readers are created: CPU per sample in
+                               the plant); default false: checked here
   transport.cpu_latency_us     [us] in a realtime run (its plant's status says so): a PM QoS
                                CPU latency request held until exit (/dev/cpu_dma_latency, needs
                                root; refused: logged); < 0: none (default 0)
@@ -75,7 +76,7 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, 
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
 from .convert import contact_to_apex, state_to_obs
-from .filters import RUN, U64_MAX, matched_events, new_matches, set_filter
+from .filters import RUN, matched_events, new_matches, subscribe_filtered
 from .realtime import CpuLatency
 from .wire import HipWire, StateWire, TouchdownWire
 
@@ -111,24 +112,25 @@ class ControllerNode(Node):
         self._put = {pub: bytes_publisher(pub) for pub in (self.pub_hip, self.pub_td)}
         self.wait_for = self._parse_wait_for(self.get_parameter("transport.wait_for").value)
         self.loop = TakeLoop(self, per_sub=PER_SUB)
-        self.sub_state = self.loop.subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
-                                             raw=True)
-        self.sub_contact = self.loop.subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
-                                               self._on_contact, raw=False)
-        self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS,
-                                              T.STATUS_QOS, self._on_status, raw=False)
+        # the plant run it answers: given, or that of the first State of tick 0. Checked
+        # here on every message; given, also inside DDS (filters.py) on its statuses, and
+        # with transport.dds_filters on its states and contact events too
+        self.run_id = self.transport["transport.run_id"]
+        dds = self.transport["transport.dds_filters"]
+        self.sub_state = self._subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
+                                         True, dds)
+        self.sub_contact = self._subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
+                                           self._on_contact, False, dds)
+        self.sub_status = self._subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
+                                          self._on_status, False, True)
         # the codec follows the installed .msg files and must match the type support in use
         cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state])
         self._state_wire, self._hip_wire, self._td_wire = StateWire(), HipWire(), TouchdownWire()
         self.n_undecodable = 0
         self.ctrl = None
         self.controller_id = T.new_id()
-        # the plant run it answers: given, or that of the first State of tick 0; its
-        # statuses filtered in DDS too (filters.py), its states and contact events checked here
-        self.run_id = self.transport["transport.run_id"]
         self._hip_wire.set_ids(self.run_id, self.controller_id)
         self._td_wire.set_ids(self.run_id, self.controller_id)
-        self._filter_run(first=True)
         self.last_tick, self.n_foreign = -1, 0   # the last state of its run; others' ignored
         self._plant_gids = set()                 # the plant's state writers in the graph
         self.t_created = time.monotonic()
@@ -255,24 +257,26 @@ class ControllerNode(Node):
         self.queue.append((tick, obs, stamp))
         self._drain()
 
-    def _filter_run(self, first: bool = False):
-        # `state` and `contact` only with transport.dds_filters: a filter costs the plant a
-        # deserialization of every sample it writes there (State: about +100 us per tick;
-        # ContactEvent: ~0.3 ms measured, before the State of its tick, in a realtime
-        # period of 1 ms), and the run_id check here is an integer compare
-        ids = (self.run_id, self.run_id) if self.run_id else (1, U64_MAX)
-        subs = [self.sub_status]
-        if self.transport["transport.dds_filters"]:
-            subs[:0] = [self.sub_state, self.sub_contact]
-        for sub in subs:
-            if not set_filter(sub.handle, RUN, ids) and first:
-                break                         # no content filtering here: the checks remain
+    def _subscribe(self, msg_type, topic: str, qos, handler, raw: bool, filtered: bool):
+        """A reader of the loop; if `filtered` and the run is given, one that passes only
+        that run's messages, from its creation on (filters.subscribe_filtered; where the RMW
+        has no content filtering, an ordinary one: the checks here remain). A run found at
+        its first State is checked here only: a filter changed later, while the plant
+        publishes, is what Fast DDS 2.14 crashes on (CONTRACT.md, "Run identity").
+        `state` and `contact` are filtered only with transport.dds_filters: a filter costs
+        the plant a deserialization of every sample it writes there (State: about +100 us
+        per tick; ContactEvent: ~0.3 ms measured, before the State of its tick, in a
+        realtime period of 1 ms), and the run_id check here is an integer compare."""
+        if not (filtered and self.run_id):
+            return self.loop.subscribe(msg_type, topic, qos, handler, raw=raw)
+        return subscribe_filtered(
+            self, lambda t, name, q: self.loop.subscribe(t, name, q, handler, raw=raw),
+            msg_type, topic, qos, RUN, (self.run_id, self.run_id))[0]
 
     def _bind(self, run_id: int):
         self.run_id = run_id
         self._hip_wire.set_ids(run_id, self.controller_id)
         self._td_wire.set_ids(run_id, self.controller_id)
-        self._filter_run()
         self.get_logger().info(f"answering the plant run {run_id} (controller_id "
                                f"{self.controller_id})")
 
@@ -350,9 +354,14 @@ class ControllerNode(Node):
             self.finished = True
             self.final = msg
             cpu = time.process_time() - self.cpu_start if self.ctrl is not None else 0.0
+            # whether it ever had a State of its run, and its last: a plant that waited for
+            # the answers to State 0 says which side lost what
+            got = (f"last State received: tick {self.last_tick}" if self.ctrl is not None
+                   else "no State of its run received")
             self.get_logger().info(f"episode ended: {msg.status}"
                                    f"{': ' + msg.reason if msg.reason else ''} "
-                                   f"({msg.steps} steps, {msg.ticks} ticks, {cpu:.2f} s cpu)")
+                                   f"({msg.steps} steps, {msg.ticks} ticks, {cpu:.2f} s cpu; "
+                                   f"{got})")
 
     def destroy_node(self):
         for ev in self._matches:

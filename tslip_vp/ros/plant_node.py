@@ -40,9 +40,10 @@ initial.*) sections of a scenario file, plus transport.*:
   transport.recorder_window    [ticks] how far State may run ahead of it (default 1000)
   transport.recorder_timeout   [s] no progress this long: the recorder is lost, said in the log
                                and in a status, and the run goes on unrecorded (default 2.0)
-  transport.dds_filters        true: strangers' commands are also kept off the command readers
-                               inside DDS (content filters), at a CPU cost per tick on both
-                               sides (default false: refused by the plant's own checks)
+  transport.dds_filters        true: other runs' and identity-less commands are also kept off
+                               the command readers inside DDS (content filters, set when the
+                               readers are created and never changed), at a CPU cost per tick
+                               on both sides (default false: refused by the plant's own checks)
   transport.cpu_latency_us     [us] realtime: a PM QoS CPU latency request held for the run
                                (/dev/cpu_dma_latency, needs root; refused: logged, the run goes
                                on; the summary line says which); < 0: none (default 0)
@@ -89,7 +90,8 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, 
                      shared_defaults, shutdown_rclpy, start_error)
 from .convert import tick_stamp, touchdown_to_command
 from .wire import ClockWire, ContactWire, HipWire, StateWire, SummaryWire, TouchdownWire
-from .filters import IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter
+from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter,
+                      subscribe_filtered)
 
 # transport.* defaults and every description: tslip_vp/parameters.py
 TRANSPORT_DEFAULTS = PLANT_TRANSPORT
@@ -212,10 +214,27 @@ class PlantNode(Node):
         self._put_clock, self._put_state = bytes_publisher(self.pub_clock), \
             bytes_publisher(self.pub_state)
         self.loop = TakeLoop(self, per_sub=PER_SUB)
-        self.sub_hip = self.loop.subscribe(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS,
-                                           self._on_hip, raw=True)
-        self.sub_td = self.loop.subscribe(TouchdownCommand, T.TOUCHDOWN, T.COMMAND_QOS,
-                                          self._on_touchdown, raw=True)
+        # the run's identity is checked here, on every command (two integer compares after
+        # the decode). With transport.dds_filters also inside DDS (filters.py): these readers
+        # then pass only the run's commands (of any controller: the bound one is told apart
+        # here), and other runs' and identity-less ones arrive apart, on subscriptions the
+        # plant drains at its own pace. Each reader gets its filter when it is created and
+        # keeps it: no reader a writer matched is replaced later (its first samples would be
+        # lost), and no filter changes while commands flow (Fast DDS 2.14 then crashes the
+        # writer evaluating it, or the reader; CONTRACT.md, "Run identity"). Off by default:
+        # a filter costs every matched writer a deserialization per sample, about +100 us
+        # CPU per tick on each side of the pair (CONTRACT.md, "Performance"); without, a
+        # flood of strangers' commands costs this process their takes (PER_SUB keeps it
+        # from holding up the other topic).
+        self.run_id = self.transport["transport.run_id"] or T.new_id()
+        self.controller_id = UNBOUND
+        ids = self._filter_ids()
+        dds = bool(self.transport["transport.dds_filters"])
+        self.sub_hip, hip_filtered = self._subscribe_commands(HipTorqueCommand, T.HIP_TORQUE,
+                                                              self._on_hip, dds, ids)
+        self.sub_td, td_filtered = self._subscribe_commands(TouchdownCommand, T.TOUCHDOWN,
+                                                            self._on_touchdown, dds, ids)
+        self.filtered = hip_filtered and td_filtered
         self.recorder_gate = None
         if self.transport["transport.expect_recorder"] and self.mode == "lockstep":
             self.recorder_gate = RecorderGate(
@@ -227,27 +246,13 @@ class PlantNode(Node):
         cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.pub_contact,
                                   self.pub_summary, self.sub_hip, self.sub_td])
         self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
-        # the run's identity is checked here, on every command (two integer compares after
-        # the decode). With transport.dds_filters also inside DDS (filters.py): these readers
-        # then pass only the run's (bound) controller, and the strangers' commands arrive
-        # apart, on subscriptions the plant drains at its own pace (set with the run's
-        # identity from the start: no filter a writer may still hold ever turns the run's own
-        # controller away). Off by default: a filter costs every matched writer a
-        # deserialization per sample, about +100 us CPU per tick on each side of the pair
-        # (CONTRACT.md, "Performance"); without, a flood of strangers' commands costs this
-        # process their takes (PER_SUB keeps it from holding up the other topic).
-        self.run_id = self.transport["transport.run_id"] or T.new_id()
-        self.controller_id = UNBOUND
-        ids = self._identity()
-        self.filtered = bool(self.transport["transport.dds_filters"]) and \
-            set_filter(self.sub_hip.handle, IDENTITY, ids) and \
-            set_filter(self.sub_td.handle, IDENTITY, ids)
         self.audit_subs = []
         if self.filtered:
             for msg_type, topic in ((HipTorqueCommand, T.HIP_TORQUE),
                                     (TouchdownCommand, T.TOUCHDOWN)):
-                sub = HiddenSubscription(self, msg_type, topic, T.COMMAND_QOS)
-                if not set_filter(sub.handle, NOT_IDENTITY, ids):
+                sub = HiddenSubscription(self, msg_type, topic, T.COMMAND_QOS,
+                                         NOT_IDENTITY, ids)
+                if not sub.filtered:
                     sub.destroy()
                     continue
                 self.audit_subs.append(sub)
@@ -332,7 +337,7 @@ class PlantNode(Node):
     def _new_episode(self):
         sc = self.scenario
         # kept across rebuilds before tick 0 (a parameter change does not make a new run)
-        ids_before = self._identity()
+        ids_before = self._filter_ids()
         self.run_id = self.transport["transport.run_id"] or self.run_id
         self.plant = Plant.from_scenario(sc)
         self.hip: Dict[int, float] = {}            # tick -> valid torque
@@ -347,8 +352,8 @@ class PlantNode(Node):
         self._suppressed = self._log_suppressed = 0
         self._foreign_at_wait = 0
         self.final_cause = EpisodeStatus.CAUSE_NONE
-        if ids_before != self._identity():
-            self._apply_filters()
+        if ids_before != self._filter_ids():
+            self._apply_filters()          # a new run_id before tick 0 (a parameter change)
         self.steps_done = 0
         self.started = False
         self.finished = False
@@ -651,14 +656,25 @@ class PlantNode(Node):
             return CommandRefusal.INVALID, str(e)
         return 0, ""
 
-    def _identity(self) -> tuple:
-        c = self.controller_id
-        return (self.run_id, c, c) if c != UNBOUND else (self.run_id, 1, U64_MAX)
+    def _subscribe_commands(self, msg_type, topic: str, handler, filtered: bool, ids):
+        """A command reader of the loop: (subscription, whether an IDENTITY filter for ids
+        is in effect on it, from its creation on)."""
+        if not filtered:
+            return self.loop.subscribe(msg_type, topic, T.COMMAND_QOS, handler, raw=True), False
+        return subscribe_filtered(
+            self, lambda t, name, qos: self.loop.subscribe(t, name, qos, handler, raw=True),
+            msg_type, topic, T.COMMAND_QOS, IDENTITY, ids)
+
+    def _filter_ids(self) -> tuple:
+        # every controller of the run: binding changes no filter (see __init__)
+        return (self.run_id, 1, U64_MAX)
 
     def _apply_filters(self):
+        """The run_id changed before tick 0: the filters follow (their only change after
+        creation, before any controller is bound)."""
         if not self.filtered:
             return
-        ids = self._identity()
+        ids = self._filter_ids()
         for sub in (self.sub_hip, self.sub_td):
             set_filter(sub.handle, IDENTITY, ids)
         for sub in self.audit_subs:
@@ -678,15 +694,14 @@ class PlantNode(Node):
             command, wire, topic = ((CommandRefusal.HIP_TORQUE, self._hip_wire, T.HIP_TORQUE)
                                     if hip else
                                     (CommandRefusal.TOUCHDOWN, self._td_wire, T.TOUCHDOWN))
-            run, bound = self.run_id, self.controller_id
+            run = self.run_id
             for raw in data:
                 m = self._decode(wire, raw, topic)
                 if m is None:
                     continue
-                if m.run_id == run and (m.controller_id == bound or bound == UNBOUND
-                                        and m.controller_id):
-                    continue      # the run's: the other subscription has it too (a filter
-                                  # was being changed when it was sent)
+                if m.run_id == run and m.controller_id:
+                    continue      # the run's: the other subscription has it too (sent while
+                                  # the filters followed a new run_id)
                 step = self.plant.step if hip else m.step
                 self._refuse(command, CommandRefusal.STRANGER, m.tick, step,
                              self._stranger_reason(m.run_id, m.controller_id), m.controller_id)
@@ -700,7 +715,6 @@ class PlantNode(Node):
     def _bind(self, controller_id: int):
         """Bind the run to this controller: from now on only its commands count."""
         self.controller_id = controller_id
-        self._apply_filters()
         self._controller_gids = self._writer_gids(T.HIP_TORQUE)
         held = self._pending_hip.pop(controller_id, [])
         others, self._pending_hip = self._pending_hip, {}
