@@ -241,18 +241,20 @@ def assert_bit_equal(sim: Sim, ref: Reference):
     final = sim.mon.final
     mon = sim.mon
     # the final status is published after the last state: all are in once the counts match
+    # (contact events too: their reader is another one, taken in any order with the others')
     assert mon.wait_for(lambda: len(mon.states) >= final.ticks + 1
-                        and len(mon.summaries) >= len(ref.results), 10.0), \
+                        and len(mon.summaries) >= len(ref.results)
+                        and len(mon.contacts) >= len(ref.contacts), 10.0), \
         (f"the monitor has {len(mon.states)} states of {final.ticks + 1} "
          f"{_missing_ticks(mon.states, final.ticks)}, {len(mon.summaries)} step summaries of "
-         f"{len(ref.results)} ({mon.foreign} of other runs); "
-         f"executor: {sim.spin.error or 'spinning'}")
+         f"{len(ref.results)}, {len(mon.contacts)} contact events of {len(ref.contacts)} "
+         f"({mon.foreign} of other runs); executor: {sim.spin.error or 'spinning'}")
     states, contacts, results = collected(sim)
     assert [s[0] for s in states] == list(range(len(states))), "states missing or out of order"
     assert len(states) == len(ref.states), (len(states), len(ref.states))
     for k, (a, b) in enumerate(zip(states, ref.states)):
         assert bits(a) == bits(b), f"state of tick {k} differs:\nDDS  {a}\ncore {b}"
-    assert len(contacts) == len(ref.contacts)
+    assert len(contacts) == len(ref.contacts), (len(contacts), len(ref.contacts))
     for a, b in zip(contacts, ref.contacts):
         assert bits(a) == bits(b), f"contact event differs:\nDDS  {a}\ncore {b}"
     assert len(results) == len(ref.results)

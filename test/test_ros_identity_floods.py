@@ -17,7 +17,10 @@ WAIT_FOR_PEER = {"transport.wait_for": ["state:3", "contact:2", "step_summary:1"
 
 def _logs(sim) -> str:
     """The plant's and the controller's logs, for a failure's message (the plant's refusals
-    of a flood are rate-limited: a few dozen lines)."""
+    of a flood are rate-limited: a few dozen lines), once both have exited (each ends on
+    the final status; its last line says how) or 10 s have passed."""
+    for proc in (sim.plant, sim.controller):
+        proc.wait(10)
     return (f"\n--- plant:\n{sim.log('plant')[-6000:]}\n--- controller:\n"
             f"{sim.log('controller')[-6000:]}")
 
