@@ -160,10 +160,11 @@ def _cmd_reproduce(args) -> int:
     t0 = time.time()
     figures = None
     if not args.no_figures and (args.scheduler or (args.workers or os.cpu_count() or 1) > 1):
-        # the figures' process, forked before this one loads the kernel: it imports
-        # matplotlib meanwhile and draws while the schedule's runs go on
+        # the figures' processes, forked before this one loads the kernel: they import
+        # matplotlib meanwhile (once: the second is forked from the first) and draw while
+        # the runs go on (two: no figure waits for another)
         from .gait.parallel import Background
-        figures = Background(_figure_process)
+        figures = Background(_figure_process, processes=2)
     try:
         return _reproduce(args, t0, figures)
     finally:

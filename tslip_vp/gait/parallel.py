@@ -97,19 +97,23 @@ class _Done:
 
 
 class Background:
-    """One helper process, forked at once: it runs `init` (e.g. an import of matplotlib)
-    while this process goes on, then fn(*args) of each `submit`, in order. For work that
-    needs other modules than the pool's (the figures: matplotlib, not the kernel), forked
-    before this process loads those (a light fork, a core that is idle at start-up busy).
-    No thread: `submit` sends on a pipe, `result` receives in submission order."""
+    """Helper processes, forked at once: the first runs `init` (e.g. an import of
+    matplotlib) while this process goes on, then forks the others (`processes` in all,
+    each with what init loaded); they run fn(*args) of each `submit`, a job on the one with
+    the fewest waiting. For work that needs other modules than the pool's (the figures:
+    matplotlib, not the kernel), forked before this process loads those (a light fork, a
+    core that is idle at start-up busy). No thread: `submit` sends on a pipe, `result`
+    receives a process's results in the order of its jobs."""
 
-    def __init__(self, init: Optional[Callable[[], None]] = None):
+    def __init__(self, init: Optional[Callable[[], None]] = None, processes: int = 1):
         ctx = mp.get_context("fork")
-        self._conn, child = ctx.Pipe()
-        self._proc = ctx.Process(target=_serve, args=(child, init), daemon=True)
+        pipes = [ctx.Pipe() for _ in range(max(1, processes))]
+        self._conns = [ours for ours, _ in pipes]
+        self._proc = ctx.Process(target=_serve_all, args=(pipes, init), daemon=True)
         self._proc.start()
-        child.close()
-        self._waiting: deque = deque()
+        for _, theirs in pipes:
+            theirs.close()
+        self._waiting = [deque() for _ in pipes]
 
     def __enter__(self) -> "Background":
         return self
@@ -118,52 +122,75 @@ class Background:
         self.close()
 
     def submit(self, fn: Callable, *args) -> "_Later":
-        self._conn.send((fn, args))
-        later = _Later(self)
-        self._waiting.append(later)
+        i = min(range(len(self._conns)), key=lambda j: len(self._waiting[j]))
+        self._conns[i].send((fn, args))
+        later = _Later(self, i)
+        self._waiting[i].append(later)
         return later
 
-    def _receive(self):
-        ok, value = self._conn.recv()
-        later = self._waiting.popleft()
-        later._set(ok, value)
+    def _receive(self, i: int):
+        ok, value = self._conns[i].recv()
+        self._waiting[i].popleft()._set(ok, value)
 
     def close(self):
         if self._proc is None:
             return
-        try:
-            self._conn.send(None)
-        except OSError:            # the helper has gone (its error was received)
-            pass
-        self._conn.close()
+        for conn in self._conns:
+            try:
+                conn.send(None)
+            except OSError:        # that helper has gone (its error was received)
+                pass
+            conn.close()
         self._proc.join()
         self._proc = None
 
 
 class _Later:
-    def __init__(self, owner: Background):
-        self._owner, self._done = owner, False
+    def __init__(self, owner: Background, i: int):
+        self._owner, self._i, self._done = owner, i, False
 
     def _set(self, ok: bool, value):
         self._ok, self._value, self._done = ok, value, True
 
     def result(self):
         while not self._done:
-            self._owner._receive()
+            self._owner._receive(self._i)
         if not self._ok:
             raise self._value
         return self._value
 
 
-def _serve(conn, init):
+def _serve_all(pipes, init):
+    """The first helper: init, then a fork per further pipe; each serves its own pipe."""
+    for ours, _ in pipes:           # this process's copies of the parent's ends: closed, so
+        ours.close()                # that a parent gone is an end of input here
     failed = None
     try:
         if init is not None:
             init()
-    except BaseException as e:            # every job gets it
+    except BaseException as e:      # every job gets it
         failed = e
+    mine = 0
+    for k in range(1, len(pipes)):
+        if os.fork() == 0:
+            mine = k
+            break
+    for k, (_, theirs) in enumerate(pipes):
+        if k != mine:
+            theirs.close()
+    try:
+        _serve(pipes[mine][1], failed)
+    finally:
+        if mine:
+            os._exit(0)             # a forked helper: no interpreter shutdown of the parent's
+
+
+def _serve(conn, failed):
     while True:
-        job = conn.recv()
+        try:
+            job = conn.recv()
+        except EOFError:            # the parent has gone
+            return
         if job is None:
             return
         fn, args = job
