@@ -97,6 +97,59 @@ def test_codec_equals_rclpy_serialization_on_random_messages(type_name):
         _check_one(c, tuple(_value(rng, leaf) for leaf in c.leaves))
 
 
+FIXED = HOT + OTHERS + ["sensor_msgs/msg/Imu", "geometry_msgs/msg/PoseWithCovarianceStamped",
+                         "std_msgs/msg/Byte", "std_msgs/msg/Char", "std_msgs/msg/Bool",
+                         "std_msgs/msg/Int16"]
+
+
+def _fixed_values(fx, t):
+    """The leaf values of a Fixed layout's struct tuple."""
+    out = []
+    for leaf, p in zip(fx.codec.leaves, fx.pos):
+        out.append(t[p:p + leaf.n] if leaf.kind == "array" else
+                   t[p][:-1].decode() if leaf.kind == "string" else t[p])
+    return tuple(out)
+
+
+@pytest.mark.parametrize("type_name", FIXED)
+def test_fixed_layout_equals_the_codec_on_random_messages(type_name):
+    """cdr.Fixed (the per-tick path: one struct for the messages with given strings) packs
+    and unpacks every message of its layout as the general codec does, and refuses (None)
+    every other layout, so the caller falls back to the general unpack."""
+    c = cdr.codec(type_name)
+    rng = random.Random("fixed " + type_name)
+    strings = [i for i, leaf in enumerate(c.leaves) if leaf.kind == "string"]
+    for _ in range(20):
+        v = tuple(_value(rng, leaf) for leaf in c.leaves)
+        fx = c.fixed(v)
+        for _ in range(5):          # other values, the same strings
+            w = list(_value(rng, leaf) for leaf in c.leaves)
+            for i in strings:
+                w[i] = v[i]
+            data = c.pack(w)
+            assert fx.struct.pack(*fx.args(w)) == data
+            assert _bits(_fixed_values(fx, fx.unpack(data))) == _bits(c.unpack(data))
+        data = c.pack(v)
+        assert fx.unpack(data[:-1]) is None and fx.unpack(data + b"\x00") is None
+        assert fx.unpack(b"\x00\x00" + data[2:]) is None        # not little-endian CDR
+        for i in strings:           # a string of the same length, another one: not this layout
+            other = list(v)
+            n = len(v[i].encode())
+            other[i] = "a" * n if v[i] != "a" * n else "b" * n
+            if n:
+                assert fx.unpack(c.pack(other)) is None
+                with pytest.raises(cdr.CodecError, match="strings differ"):
+                    fx.args(other)
+    if any(leaf.kind == "sequence" for leaf in c.leaves):
+        raise AssertionError("a type with a sequence has no fixed layout")
+
+
+def test_fixed_layout_refuses_sequences():
+    c = cdr.codec("sensor_msgs/msg/LaserScan")
+    with pytest.raises(cdr.CodecError, match="no fixed layout"):
+        c.fixed(c.from_msg(c.msg_class()))
+
+
 def test_hot_messages_default_and_nan_payloads_survive_both_ways():
     c = cdr.codec("tslip_vp_msgs/msg/State")
     nan = struct.unpack("<d", struct.pack("<Q", 0xFFF0_0000_DEAD_BEEF))[0]

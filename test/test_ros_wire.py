@@ -46,6 +46,10 @@ def test_state_bytes_equal_the_message_path_and_decode_bit_exact():
         ref = state_to_obs(deserialize_message(data, State))
         assert obs.view(np.uint64).tolist() == ref.view(np.uint64).tolist()
         assert obs.view(np.uint64).tolist() == rows[k].view(np.uint64).tolist()
+        m.header.frame_id = "odom"        # another layout: decoded the general way, alike
+        again = w.decode(cdr.codec(State).encode(m))
+        assert again[:3] == (run_id, tick, stamp)
+        assert again[3].view(np.uint64).tolist() == obs.view(np.uint64).tolist()
 
 
 def test_command_and_clock_bytes_equal_the_message_path():
@@ -60,6 +64,9 @@ def test_command_and_clock_bytes_equal_the_message_path():
         data = h.encode(k, (stamp.sec, stamp.nanosec), -12.25)
         assert _same_but_padding(data, hip_torque_msg(k, -12.25, stamp, 7, 2**62 + 3))
         assert h.decode(data) == (7, 2**62 + 3, k, -12.25)
+        m = hip_torque_msg(k, -12.25, stamp, 7, 2**62 + 3)
+        m.header.frame_id = "base"        # another layout: decoded the general way, alike
+        assert h.decode(bytes(serialize_message(m))) == (7, 2**62 + 3, k, -12.25)
         c = Command(step=k % 50, theta_td=1.17, r_vp=-0.3, theta_vp=0.02, vp_frame=1,
                     leg_damping=10.5)
         t = TouchdownWire(7, 9)

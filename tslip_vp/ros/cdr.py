@@ -357,6 +357,11 @@ class Codec:
         self.from_msg = env["from_msg"]
         self._to_msg = env["to_msg"]
 
+    def fixed(self, values: Sequence) -> "Fixed":
+        """The layout of the messages whose strings are those of `values` (checked against
+        pack on them: CodecError if they differ)."""
+        return Fixed(self, values)
+
     def to_msg(self, values: Sequence, msg=None):
         """A message object holding the values (a new one unless msg is given)."""
         return self._to_msg(values, msg if msg is not None else self.msg_class())
@@ -366,6 +371,82 @@ class Codec:
 
     def decode(self, data: bytes):
         return self.to_msg(self.unpack(data))
+
+
+class Fixed:
+    """A codec's messages with given strings as one struct, encapsulation included.
+
+    With its strings fixed (a node's frame_id), every offset of a message is fixed: one
+    Struct.pack of a prepared argument list, or one unpack_from, instead of the general
+    pack/unpack (State: ~7 us -> ~1.5 us per tick). Arguments are the struct's: the
+    encapsulation first, then each leaf's (an array's elements one by one, a string as its
+    length with the NUL and its bytes with the NUL); `pos[leaf]` is a leaf's first one.
+    unpack(data) is None unless data has exactly this layout (length, strings): then the
+    general unpack is the way, and where it is not None it gives the general unpack's values.
+    Sequences are not supported (their lengths vary)."""
+
+    def __init__(self, codec: Codec, values: Sequence):
+        fmt, off, pos, args = "<4s", 0, [], [ENCAPSULATION]
+        self._strings = []            # (position of the bytes argument, expected bytes)
+
+        def item(code, align, count):
+            nonlocal fmt, off
+            pad = -off % align
+            fmt += "x" * pad + (f"{count}{code}" if count > 1 else code)
+            off += pad + align * count
+
+        for leaf, v in zip(codec.leaves, values):
+            pos.append(len(args) + (1 if leaf.kind == "string" else 0))
+            if leaf.kind == "scalar":
+                item(leaf.code, leaf.size, 1)
+                args.append(v)
+            elif leaf.kind == "array":
+                item(leaf.code, leaf.size, leaf.n)
+                args.extend(v)
+            elif leaf.kind == "string":
+                b = v.encode() + b"\x00"
+                item("I", 4, 1)
+                fmt += f"{len(b)}s"
+                off += len(b)
+                self._strings.append((len(args) + 1, b))
+                args.extend((len(b), b))
+            else:
+                raise CodecError(f"{codec.type_name}.{leaf.path}: a sequence has no fixed layout")
+        if codec.plain:      # rmw_fastrtps sizes fixed-size types to a multiple of 4 (as pack)
+            fmt += "x" * (-(4 + off) % 4)
+        self.codec, self.struct, self.pos = codec, struct.Struct(fmt), pos
+        self.size = self.struct.size
+        self._template = args
+        if self.struct.pack(*args) != codec.pack(values):
+            raise CodecError(f"{codec.type_name}: the fixed layout does not pack as the codec")
+
+    def args(self, values: Sequence = None) -> list:
+        """The struct's argument list of these values (their strings must be the layout's;
+        default: those it was made from)."""
+        if values is None:
+            return list(self._template)
+        out = [ENCAPSULATION]
+        for leaf, v in zip(self.codec.leaves, values):
+            if leaf.kind == "array":
+                out.extend(v)
+            elif leaf.kind == "string":
+                b = v.encode() + b"\x00"
+                out.extend((len(b), b))
+            else:
+                out.append(v)
+        if [out[p] for p, _ in self._strings] != [b for _, b in self._strings]:
+            raise CodecError(f"{self.codec.type_name}: strings differ from the fixed layout's")
+        return out
+
+    def unpack(self, data: bytes):
+        """The struct's values of data, or None if data is not of this layout."""
+        if len(data) != self.size or data[:2] != b"\x00\x01":
+            return None
+        t = self.struct.unpack(data)
+        for p, b in self._strings:
+            if t[p] != b or t[p - 1] != len(b):
+                return None
+        return t
 
 
 def type_name_of(msg_class) -> str:

@@ -79,6 +79,19 @@ class StateWire:
         of[L.O_STEP], of[L.O_PHASE] = self._i_step, self._i_phase
         self._obs_leaves = (operator.itemgetter(*(of[o] for o in range(L.N_O)))
                             if sorted(of) == list(range(L.N_O)) else None)
+        # the per-tick path: the frame_id is fixed, so is the layout (cdr.Fixed)
+        fx = self._fx = lay.codec.fixed(self._v)
+        self._a, self._pack = fx.args(), fx.struct.pack
+        p = fx.pos
+        self._p_sec, self._p_nsec, self._p_tick = p[self._i_sec], p[self._i_nsec], p[self._i_tick]
+        self._p_step, self._p_phase, self._p_run = p[self._i_step], p[self._i_phase], p[self._i_run]
+        fleaves = [p[leaf] for leaf in leaves]
+        self._p_floats = (slice(fleaves[0], fleaves[-1] + 1)
+                          if fleaves == list(range(fleaves[0], fleaves[0] + len(fleaves))) else None)
+        self._p_fleaves = fleaves
+        ofp = {o: p[leaf] for o, leaf in of.items()}
+        self._obs_args = (operator.itemgetter(*(ofp[o] for o in range(L.N_O)))
+                          if self._obs_leaves is not None else None)
         self.run_id = run_id
 
     @property
@@ -87,24 +100,30 @@ class StateWire:
 
     @run_id.setter
     def run_id(self, value: int):
-        self._v[self._i_run] = value
+        self._v[self._i_run] = self._a[self._p_run] = value
 
-    def encode(self, obs, tick: int) -> bytes:
-        v = self._v
+    def encode(self, obs, tick: int, stamp: tuple = None) -> bytes:
+        """State `tick` of an observation (array or list); stamp: tick_time(tick, rate) if
+        the caller has it already."""
+        a = self._a
         o = obs.tolist() if isinstance(obs, np.ndarray) else obs
-        v[self._i_sec], v[self._i_nsec] = tick_time(tick, self.rate)
-        v[self._i_tick] = tick
-        v[self._i_step] = int(o[L.O_STEP])
-        v[self._i_phase] = int(o[L.O_PHASE])
-        if self._slice is not None:
-            v[self._slice] = self._get(o)
+        a[self._p_sec], a[self._p_nsec] = stamp or tick_time(tick, self.rate)
+        a[self._p_tick] = tick
+        a[self._p_step] = int(o[L.O_STEP])
+        a[self._p_phase] = int(o[L.O_PHASE])
+        if self._p_floats is not None:
+            a[self._p_floats] = self._get(o)
         else:
-            for leaf, value in zip(self._leaves, self._get(o)):
-                v[leaf] = value
-        return self._lay.pack(v)
+            for p, value in zip(self._p_fleaves, self._get(o)):
+                a[p] = value
+        return self._pack(*a)
 
     def decode(self, data: bytes):
         """(run_id, tick, (sec, nanosec), obs) of a State's bytes."""
+        t = self._fx.unpack(data) if self._obs_args is not None else None
+        if t is not None:           # the plant's own frame_id: the fixed layout
+            return (t[self._p_run], t[self._p_tick], (t[self._p_sec], t[self._p_nsec]),
+                    np.array(self._obs_args(t), dtype=float))
         v = self._lay.unpack(data)
         if self._obs_leaves is not None:      # every observation entry is a State field
             return (v[self._i_run], v[self._i_tick], (v[self._i_sec], v[self._i_nsec]),
@@ -127,10 +146,12 @@ class ClockWire:
         lay = _Layout("rosgraph_msgs/msg/Clock", ("clock.sec", "clock.nanosec"))
         if lay.i != {"clock.sec": 0, "clock.nanosec": 1} or len(lay.template) != 2:
             raise cdr.CodecError("rosgraph_msgs/msg/Clock is not (clock.sec, clock.nanosec)")
-        self._pack = lay.pack
+        self._pack = lay.codec.fixed(lay.template).struct.pack
 
-    def encode(self, tick: int) -> bytes:
-        return self._pack(tick_time(tick, self.rate))
+    def encode(self, tick: int, stamp: tuple = None) -> bytes:
+        """stamp: tick_time(tick, rate) if the caller has it already."""
+        sec, nsec = stamp or tick_time(tick, self.rate)
+        return self._pack(cdr.ENCAPSULATION, sec, nsec)
 
 
 class HipWire:
@@ -145,21 +166,36 @@ class HipWire:
         self._i_sec, self._i_nsec = i["header.stamp.sec"], i["header.stamp.nanosec"]
         self._i_run, self._i_ctrl, self._i_tick, self._i_tau = (i["run_id"], i["controller_id"],
                                                                 i["tick"], i["torque"])
+        # the per-tick path: the layout of an empty frame_id (what HipWire sends; cdr.Fixed)
+        fx = self._fx = lay.codec.fixed(self._v)
+        self._a, self._pack, p = fx.args(), fx.struct.pack, fx.pos
+        self._p_sec, self._p_nsec, self._p_tick, self._p_tau = (
+            p[self._i_sec], p[self._i_nsec], p[self._i_tick], p[self._i_tau])
+        self._p_run, self._p_ctrl = p[self._i_run], p[self._i_ctrl]
+        self._fields = operator.itemgetter(self._p_run, self._p_ctrl, self._p_tick, self._p_tau)
         self.set_ids(run_id, controller_id)
 
     def set_ids(self, run_id: int, controller_id: int):
         self._v[self._i_run], self._v[self._i_ctrl] = run_id, controller_id
+        self._a[self._p_run], self._a[self._p_ctrl] = run_id, controller_id
 
     def encode(self, tick: int, stamp: tuple, torque: float) -> bytes:
-        v = self._v
-        v[self._i_sec], v[self._i_nsec] = stamp
-        v[self._i_tick] = tick
-        v[self._i_tau] = torque
-        return self._lay.pack(v)
+        a = self._a
+        a[self._p_sec], a[self._p_nsec] = stamp
+        a[self._p_tick] = tick
+        a[self._p_tau] = torque
+        return self._pack(*a)
 
     def decode(self, data: bytes) -> Hip:
+        return Hip._make(self.fields(data))
+
+    def fields(self, data: bytes) -> tuple:
+        """(run_id, controller_id, tick, torque) of a HipTorqueCommand's bytes."""
+        t = self._fx.unpack(data)
+        if t is not None:
+            return self._fields(t)
         v = self._lay.unpack(data)
-        return Hip(v[self._i_run], v[self._i_ctrl], v[self._i_tick], v[self._i_tau])
+        return v[self._i_run], v[self._i_ctrl], v[self._i_tick], v[self._i_tau]
 
 
 class TouchdownWire:
