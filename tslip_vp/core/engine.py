@@ -102,6 +102,9 @@ class Plant:
         self.S, self.P, self.Q, self.E = b.S[row], b.P[row], b.Q[row], b.E[row]
         self.A, self.R, self._I = b.A[row], b.R[row], b.I[row]
         self.W = b.W
+        # the same memory as Python numbers: the per-tick reads and writes of the plant node
+        # (tick index, phase flags) without a numpy scalar each
+        self._Sv, self._Iv = memoryview(self.S), memoryview(self._I)
         self.P[:] = pack_params(model, sim)
         self._obs = np.zeros(L.N_O)
         S = self.S
@@ -131,11 +134,11 @@ class Plant:
     @property
     def k(self) -> int:
         """Tick index: S[T] == k * period in sampled mode."""
-        return int(self._I[L.I_TICKS])
+        return self._Iv[L.I_TICKS]
 
     @k.setter
     def k(self, value: int):
-        self._I[L.I_TICKS] = value
+        self._Iv[L.I_TICKS] = value
 
     # -- commands ---------------------------------------------------------
     def _set_command(self, c: Command):
@@ -146,11 +149,11 @@ class Plant:
     @property
     def awaiting_command(self) -> bool:
         """True from an apex until the touch-down command for the new step is applied."""
-        return self.S[L.AWAIT] > 0.5
+        return self._Sv[L.AWAIT] > 0.5
 
     @property
     def step(self) -> int:
-        return int(self.S[L.STEP])
+        return int(self._Sv[L.STEP])
 
     @property
     def done(self) -> bool:
@@ -213,6 +216,14 @@ class Plant:
         K.observe(self.S, self.P, self._obs)
         return self.blind(self._obs.copy())
 
+    def observation_values(self) -> list:
+        """observation() as a list of floats, no array made (the plant node's per-tick path)."""
+        K.observe(self.S, self.P, self._obs)
+        o = self._obs.tolist()
+        if not self.sim.ground_sensing:          # blind(), on the list
+            o[L.O_GROUND] = math.nan
+        return o
+
     def tick(self, tau: float) -> List[Event]:
         """Integrate tick k -> k+1 with the hip torque held at tau (sampled mode)."""
         if self.done:
@@ -222,7 +233,7 @@ class Plant:
         self.validate_torque(tau)
         k = self.k + 1
         n = K.tick(self.S, self.P, self.Q, self.E, self.W, k * self.sim.period, tau)
-        self._I[L.I_TICKS] = k
+        self._Iv[L.I_TICKS] = k
         if not n:
             return []            # most ticks: no event, nothing to close (close_steps of 0)
         self.E[:min(n, L.MAX_EVENTS), L.E_TICK] = k

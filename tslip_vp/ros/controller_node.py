@@ -254,6 +254,9 @@ class ControllerNode(Node):
                 return
             self._bind(run_id)
         self.last_tick = tick
+        if not self.queue and self.ctrl is not None and obs[L.O_STEP] == self.last_step:
+            self._answer(tick, obs, stamp)   # a state of the current step, none waiting
+            return
         self.queue.append((tick, obs, stamp))
         self._drain()
 
@@ -319,15 +322,19 @@ class ControllerNode(Node):
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
                 td = self._touchdown(cmd, tick, stamp)
-            hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
             # the hip torque first: it is due at the next deadline, the touch-down command
             # any time of the flight (realtime); computed in the same order as ever
-            self._send(self.pub_hip, hip)
+            self._answer(tick, obs, stamp)
             if td is not None:
                 self._send(self.pub_td, td)
-            if tick == self._first_tick and len(self._first) == 1:
-                self._first.append((self.pub_hip, hip))
             q.popleft()
+
+    def _answer(self, tick, obs, stamp):
+        """The hip torque for State `tick`."""
+        hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
+        self._send(self.pub_hip, hip)
+        if tick == self._first_tick and len(self._first) == 1:
+            self._first.append((self.pub_hip, hip))
 
     def _touchdown(self, cmd, tick, stamp) -> bytes:
         return self._td_wire.encode(cmd, tick, stamp)

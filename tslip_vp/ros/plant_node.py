@@ -88,7 +88,7 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, 
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
-from .convert import tick_stamp, touchdown_to_command
+from .convert import tick_stamp, tick_time, touchdown_to_command
 from .wire import ClockWire, ContactWire, HipWire, StateWire, SummaryWire, TouchdownWire
 from .filters import (IDENTITY, NOT_IDENTITY, U64_MAX, HiddenSubscription, set_filter,
                       subscribe_filtered)
@@ -115,6 +115,7 @@ STATUS_SLACK = 0.5e-3     # [s] realtime: a step's status goes out only with thi
 STATUS_DEFER = 50         # [ticks] ... and waits at most this long for a slack that has it
 STRANGER_FLOOD = 1000     # refused strangers' commands during a command timeout: a flood
 PER_SUB = 64              # messages taken from one subscription before the next one's turn
+CHECK_PERIOD = 0.01       # [s] lockstep: waits (logs, timeouts) checked this often
 AUDIT_PERIOD = 0.05       # [s] the strangers' commands are taken this often,
 AUDIT_MAX = 1000          # at most this many per topic each time (a faster flood is throttled
                           # by the reliable protocol: its writer waits for this plant)
@@ -444,8 +445,9 @@ class PlantNode(Node):
         k = p.k
         if self.recorder_gate is not None:
             self.recorder_gate.wait(k)     # the run's recorder stays lossless
-        self._put_clock(self._clock_wire.encode(k))
-        self._put_state(self._state_wire.encode(p.observation(), k))
+        stamp = tick_time(k, self.rate)
+        self._put_clock(self._clock_wire.encode(k, stamp))
+        self._put_state(self._state_wire.encode(p.observation_values(), k, stamp))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
         self._foreign_at_wait = self.n_foreign
@@ -585,6 +587,11 @@ class PlantNode(Node):
         if tick > k + self.transport["transport.max_ahead"]:
             self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.TOO_FAR_AHEAD, tick,
                          self.plant.step, self._ahead_reason(tick), self.controller_id)
+            return
+        if tick == k and not self.hip and not self.td and not self.plant.awaiting_command:
+            # the lockstep tick: its torque, nothing buffered, no touch-down command due
+            # (what _try_advance would do, without the buffers)
+            self._publish_tick(self.plant.tick(tau))
             return
         self.hip.setdefault(tick, tau)
         if tick == k:
@@ -985,9 +992,13 @@ def run(node: PlantNode, stop: StopFlag) -> int:
     gc.freeze()
     node.start()
     if node.mode == "lockstep":
+        check = 0.0
         while not node.finished and not stop and node.conflict is None:
             loop.spin_once(0.05)
-            node.check_wait(time.monotonic())
+            now = time.monotonic()
+            if now >= check:      # not after every tick: its timeouts are seconds
+                check = now + CHECK_PERIOD
+                node.check_wait(now)
     else:
         # the wall clock starts once the controller has answered tick 0 (touch-down command
         # for step 0 and hip torque): its start-up is not counted as late commands

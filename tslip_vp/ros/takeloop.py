@@ -32,6 +32,8 @@ class TakeLoop:
         self._subs: Dict[object, tuple] = {}
         self._waitset = None
         self._entries: list = []
+        self._handles: list = []           # the wait set's subscriptions, in entry order
+        self._by_pointer: dict = {}        # handle pointer -> entry
         self._executor = SingleThreadedExecutor(context=node.context)
         self._executor.add_node(node)
         self._service_period = service_period
@@ -108,16 +110,13 @@ class TakeLoop:
         # rcl_wait leaves only the ready entities in the set: it is refilled for every wait
         ws.clear_entities()
         add = ws.add_subscription
-        for e in self._entries:
-            add(e[0])
+        for h in self._handles:
+            add(h)
         ws.wait(int(timeout_s * 1e9))
         ready = ws.get_ready_entities("subscription")
         if len(ready) == 1 and budget_s is None:      # the lockstep case: one topic ready
-            p = ready[0]
-            for e in self._entries:
-                if e[1] == p:
-                    return self._take(e, self._per_sub)
-            return 0
+            e = self._by_pointer.get(ready[0])
+            return 0 if e is None else self._take(e, self._per_sub)
         todo = [e for e in self._entries if e[1] in ready]
         if budget_s is None and self._per_sub is None:
             return sum(self._take(e, None) for e in todo)
@@ -139,6 +138,8 @@ class TakeLoop:
 
     def _build_waitset(self):
         self._entries = list(self._subs.values())
+        self._handles = [e[0] for e in self._entries]
+        self._by_pointer = {e[1]: e for e in self._entries}
         self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
                                        self.node.context.handle)
         return self._waitset
