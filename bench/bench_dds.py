@@ -23,6 +23,11 @@
 All three run in the same invocation, alternating, --repeat times. Targets
 (issue 11): lockstep >= 1.2x the object ping-pong (stretch 1.5x) and >= 0.9x
 the bytes ping-pong.
+
+--cpu N runs every process of all three kinds on CPU N (taskset): a lockstep tick is
+a strict ping-pong, and on this 2-vCPU machine a wake-up across CPUs costs each side
+tens of microseconds of CPU (FIGURES.md, tick5); where the scheduler puts the two
+processes otherwise decides a run's CPU/tick as much as the nodes' own work.
 """
 from __future__ import annotations
 
@@ -320,8 +325,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
         spin.close()
 
 
-def run_lockstep(scenario_path, tmp, env):
-    f, cpu = run_pair(scenario_path, tmp, env)
+def run_lockstep(scenario_path, tmp, env, prefix=()):
+    f, cpu = run_pair(scenario_path, tmp, env, prefix=prefix)
     assert f.status == "completed", f.reason
     return f.ticks, f.wall_time, cpu
 
@@ -332,10 +337,11 @@ def _cpu_from_log(text):
     return float(m[-1]) if m else float("nan")
 
 
-def run_pingpong(scenario_path, executor, env, raw=False):
+def run_pingpong(scenario_path, executor, env, raw=False, prefix=()):
     import subprocess
     from tslip_vp.ros.launch import NodeProcess, stop_all
-    base = [sys.executable, str(Path(__file__).resolve()), "--scenario", str(scenario_path),
+    base = list(prefix) + [sys.executable, str(Path(__file__).resolve()), "--scenario",
+                           str(scenario_path),
             "--executor", executor] + (["--bytes"] if raw else []) + ["--role"]
     pong = NodeProcess("pong", base + ["pong"], env=env, stdout=subprocess.PIPE,
                        stderr=subprocess_devnull())
@@ -384,6 +390,8 @@ def main():
     ap.add_argument("--role", choices=["ping", "pong"])
     ap.add_argument("--scenario")
     ap.add_argument("--bytes", action="store_true", help="ping-pong roles: CDR bytes (raw)")
+    ap.add_argument("--cpu", type=int, help="run every process of every kind on this CPU "
+                    "(taskset -c)")
     args = ap.parse_args()
     if args.role == "ping":
         return role_ping(args)
@@ -398,13 +406,15 @@ def main():
     kinds = ("lockstep", "object ping-pong", "bytes ping-pong")
     rate = {k: [] for k in kinds}
     cpu = {k: [] for k in kinds}
+    pin = () if args.cpu is None else ("taskset", "-c", str(args.cpu))
     for i in range(args.repeat):
         line = []
         for kind in kinds:
             if kind == "lockstep":
-                t, w, c = run_lockstep(path, tmp, env)
+                t, w, c = run_lockstep(path, tmp, env, prefix=pin)
             else:
-                t, w, c = run_pingpong(path, args.executor, env, raw=kind.startswith("bytes"))
+                t, w, c = run_pingpong(path, args.executor, env, raw=kind.startswith("bytes"),
+                                       prefix=pin)
             rate[kind].append(t / w)
             cpu[kind].append({n: 1e6 * v / t for n, v in c.items()})
             line.append(f"{kind} {t} ticks in {w:.3f} s = {t / w:5.0f}/s (cpu/tick "
@@ -413,7 +423,8 @@ def main():
     med = statistics.median
     load = os.getloadavg()
     print(f"\nobject ping-pong on the {args.executor} executor, {args.steps} steps of the default scenario, "
-          f"{os.cpu_count()} cores, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}")
+          f"{os.cpu_count()} cores, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}"
+          + ("" if args.cpu is None else f"; every process on CPU {args.cpu}"))
     for kind in kinds:
         print(f"{kind:17s}: best {max(rate[kind]):6.0f}/s, median {med(rate[kind]):6.0f}/s "
               f"({1e6 / med(rate[kind]):4.0f} us/tick); cpu/tick (median): plant side "
