@@ -349,9 +349,8 @@ class ControllerNode(Node):
         if msg.run_id != self.run_id or not self.run_id:
             return                               # another run's (a latched one, maybe)
         if msg.mode == "realtime" and self.cpu_latency is None and not msg.final:
-            cl = self.cpu_latency = CpuLatency(self.transport["transport.cpu_latency_us"])
-            (self.get_logger().info if cl.held or cl.us < 0 else self.get_logger().warning)(
-                cl.text())
+            self.cpu_latency = CpuLatency(self.transport["transport.cpu_latency_us"]).log(
+                self.get_logger())
         if msg.code == EpisodeStatus.WAITING and self._first and self.matched and \
                 msg.ticks == self._first_tick and self.last_tick == self._first_tick:
             # lost on the way however (e.g. a flood of the run's other controllers

@@ -1004,8 +1004,7 @@ def run(node: PlantNode, stop: StopFlag) -> int:
         # for step 0 and hip torque): its start-up is not counted as late commands
         rt = node.rt
         # idle CPUs that wake a sleeping tick within the bound (CpuLatency), until exit
-        cl = node.cpu_latency = CpuLatency(node.transport["transport.cpu_latency_us"])
-        (log.info if cl.held or cl.us < 0 else log.warning)(cl.text())
+        node.cpu_latency = CpuLatency(node.transport["transport.cpu_latency_us"]).log(log)
         while not node.finished and not stop and node.conflict is None \
                 and not (rt.ready() and 0 in rt.hip):
             loop.spin_once(0.05)

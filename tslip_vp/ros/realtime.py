@@ -193,6 +193,11 @@ class CpuLatency:
         return (f"CPU latency: no PM QoS request of {self.us} us ({self.error}; it needs root or "
                 f"write access to {self.device}): idle CPUs may be slow to wake a tick")
 
+    def log(self, logger) -> "CpuLatency":
+        """Say text() in a node's log: a warning if a request was made and refused."""
+        (logger.info if self.held or self.us < 0 else logger.warning)(self.text())
+        return self
+
     def close(self):
         if self.fd is not None:
             fd, self.fd = self.fd, None
