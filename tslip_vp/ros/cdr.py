@@ -386,7 +386,7 @@ class Fixed:
     Sequences are not supported (their lengths vary)."""
 
     def __init__(self, codec: Codec, values: Sequence):
-        fmt, off, pos, args = "<4s", 0, [], [ENCAPSULATION]
+        fmt, off, pos, n = "<4s", 0, [], 1     # n: arguments so far (the encapsulation)
         self._strings = []            # (position of the bytes argument, expected bytes)
 
         def item(code, align, count):
@@ -396,27 +396,27 @@ class Fixed:
             off += pad + align * count
 
         for leaf, v in zip(codec.leaves, values):
-            pos.append(len(args) + (1 if leaf.kind == "string" else 0))
+            pos.append(n + (1 if leaf.kind == "string" else 0))
             if leaf.kind == "scalar":
                 item(leaf.code, leaf.size, 1)
-                args.append(v)
+                n += 1
             elif leaf.kind == "array":
                 item(leaf.code, leaf.size, leaf.n)
-                args.extend(v)
+                n += leaf.n
             elif leaf.kind == "string":
                 b = v.encode() + b"\x00"
                 item("I", 4, 1)
                 fmt += f"{len(b)}s"
                 off += len(b)
-                self._strings.append((len(args) + 1, b))
-                args.extend((len(b), b))
+                self._strings.append((n + 1, b))
+                n += 2
             else:
                 raise CodecError(f"{codec.type_name}.{leaf.path}: a sequence has no fixed layout")
         if codec.plain:      # rmw_fastrtps sizes fixed-size types to a multiple of 4 (as pack)
             fmt += "x" * (-(4 + off) % 4)
         self.codec, self.struct, self.pos = codec, struct.Struct(fmt), pos
         self.size = self.struct.size
-        self._template = args
+        self._template = args = self.args(values)
         if self.struct.pack(*args) != codec.pack(values):
             raise CodecError(f"{codec.type_name}: the fixed layout does not pack as the codec")
 
