@@ -1,6 +1,7 @@
 """Lockstep loop over DDS vs a raw two-process rclpy ping-pong of the same messages.
 
     ./tslip-vp exec python bench/bench_dds.py [--steps 20] [--repeat 3] [--executor events]
+        [--placements one,two,free] [--cpu N] [--cpus A,B]
 
 1. lockstep: the plant and controller nodes (separate processes) run the
    default scenario for --steps steps; ticks/s = ticks / wall time from tick 0
@@ -24,10 +25,17 @@ All three run in the same invocation, alternating, --repeat times. Targets
 (issue 11): lockstep >= 1.2x the object ping-pong (stretch 1.5x) and >= 0.9x
 the bytes ping-pong.
 
---cpu N runs every process of all three kinds on CPU N (taskset): a lockstep tick is
-a strict ping-pong, and on this 2-vCPU machine a wake-up across CPUs costs each side
-tens of microseconds of CPU (FIGURES.md, tick5); where the scheduler puts the two
-processes otherwise decides a run's CPU/tick as much as the nodes' own work.
+Placements (--placements, default one,two,free): a lockstep tick is a strict
+ping-pong, and on this 2-vCPU machine a wake-up across CPUs costs each side tens of
+microseconds of CPU (FIGURES.md, tick5), so where the scheduler puts the two processes
+decides a run's CPU/tick as much as their own work. Every kind is measured under each
+placement, the rows alternating (run i: each placement, each kind):
+  one   both processes on one CPU (taskset -c, --cpu, default the last one)
+  two   the plant side on one CPU, the controller side on the other (--cpus A,B)
+  free  unpinned: where the scheduler puts them
+Each row also says in how many of its samples both processes had last run on the same
+CPU (/proc/PID/stat, sampled every 20 ms while both used CPU), and the ratios are
+printed per placement.
 """
 from __future__ import annotations
 
@@ -38,6 +46,7 @@ import os
 import statistics
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -164,12 +173,13 @@ def role_ping(args):
             st["k"] = k + 1
             send(k + 1)
 
+    # max: an answer to a State 0 sent again (below) may come after later ones
     def on_hip(m):
-        got["hip"] = unpack_hip(m)[hip_tick] if raw else m.tick
+        got["hip"] = max(got["hip"], unpack_hip(m)[hip_tick] if raw else m.tick)
         maybe_next()
 
     def on_td(m):
-        got["td"] = unpack_td(m)[td_tick] if raw else m.tick
+        got["td"] = max(got["td"], unpack_td(m)[td_tick] if raw else m.tick)
         maybe_next()
 
     sub_hip = ex.subscribe(HipTorqueCommand, T.HIP_TORQUE, on_hip, T.COMMAND_QOS, raw)
@@ -179,12 +189,23 @@ def role_ping(args):
         ex.spin_once(timeout_sec=0.05)
     t0, c0 = time.monotonic(), time.process_time()
     send(0)
+    resent = 0
     while not st["done"]:
         ex.spin_once(timeout_sec=0.05)
-        if time.monotonic() - t0 > 300:
+        now = time.monotonic()
+        if st["k"] == 0 and now - t0 > 0.2:
+            # State 0 again until it is answered (the run's clocks start again): a writer
+            # that sees its reader matched may send before that (volatile) reader has
+            # matched the writer, which then never gets it (the run stalled at tick 0 until
+            # the 300 s limit, once at load 4)
+            t0, c0 = now, time.process_time()
+            send(0)
+            resent += 1
+        if now - t0 > 300:
             break
     wall, cpu = time.monotonic() - t0, time.process_time() - c0
-    print(json.dumps({"ticks": st["k"] + 1, "wall": wall, "cpu": cpu}), flush=True)
+    print(json.dumps({"ticks": st["k"] + 1, "wall": wall, "cpu": cpu, "done": st["done"],
+                      "resent": resent}), flush=True)
     ex.shutdown()
     node.destroy_node()
     rclpy.shutdown()
@@ -291,12 +312,14 @@ def role_pong(args):
 
 # -- the driver ------------------------------------------------------------------------------
 def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0, prefix=(),
-             extra=()):
+             extra=(), on_start=None):
     """Plant and controller node processes on a scenario, watched by a monitor in this
     process: (the final EpisodeStatus, {node: cpu seconds from its summary line}).
     prefix: a command put before each node's (e.g. chrt or nice), or {node: command} for one
     per node; extra: (name, command)
-    of other processes of the run (a recorder), waited for at the end too."""
+    of other processes of the run (a recorder), waited for at the end too; on_start: called
+    with the plant's and the controller's process ids once they are started, returns a
+    callable called when the run has ended (SameCpu)."""
     from tslip_vp.ros.launch import NodeProcess, executable, params_file_for, ros_args, stop_all
     from tslip_vp.ros.monitor import BackgroundSpin, EpisodeMonitor
     # tick 0 waits for the monitor's step_summary reader too: a plant that ended before it
@@ -316,7 +339,10 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
                  for n in ("plant", "controller")]
         procs += [NodeProcess(n, list(cmd), env=env, stdout=subprocess_devnull(),
                               stderr=subprocess_devnull()) for n, cmd in extra]
+        done = on_start(procs[0].pid, procs[1].pid) if on_start else None
         assert mon.wait_for(lambda: mon.final is not None, timeout), "the run did not end"
+        if done:
+            done()
         for p in procs:
             p.wait(30)
         return mon.final, {n: _cpu_from_log(logs[n].read_text()) for n in logs}
@@ -325,8 +351,8 @@ def run_pair(scenario_path, tmp, env, plant=None, controller=None, timeout=600.0
         spin.close()
 
 
-def run_lockstep(scenario_path, tmp, env, prefix=()):
-    f, cpu = run_pair(scenario_path, tmp, env, prefix=prefix)
+def run_lockstep(scenario_path, tmp, env, prefix=(), on_start=None):
+    f, cpu = run_pair(scenario_path, tmp, env, prefix=prefix, on_start=on_start)
     assert f.status == "completed", f.reason
     return f.ticks, f.wall_time, cpu
 
@@ -337,24 +363,92 @@ def _cpu_from_log(text):
     return float(m[-1]) if m else float("nan")
 
 
-def run_pingpong(scenario_path, executor, env, raw=False, prefix=()):
+def run_pingpong(scenario_path, executor, env, raw=False, prefix=(), on_start=None):
+    """prefix: a command before each side's, or {"plant": ..., "controller": ...} (the ping
+    side is the plant's, the pong side the controller's); on_start: as run_pair's."""
     import subprocess
     from tslip_vp.ros.launch import NodeProcess, stop_all
-    base = list(prefix) + [sys.executable, str(Path(__file__).resolve()), "--scenario",
-                           str(scenario_path),
+    pre = prefix if isinstance(prefix, dict) else {"plant": prefix, "controller": prefix}
+    base = [sys.executable, str(Path(__file__).resolve()), "--scenario", str(scenario_path),
             "--executor", executor] + (["--bytes"] if raw else []) + ["--role"]
-    pong = NodeProcess("pong", base + ["pong"], env=env, stdout=subprocess.PIPE,
-                       stderr=subprocess_devnull())
-    ping = NodeProcess("ping", base + ["ping"], env=env, stdout=subprocess.PIPE,
-                       stderr=subprocess_devnull())
+    pong = NodeProcess("pong", list(pre["controller"]) + base + ["pong"], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess_devnull())
+    ping = NodeProcess("ping", list(pre["plant"]) + base + ["ping"], env=env,
+                       stdout=subprocess.PIPE, stderr=subprocess_devnull())
+    done = on_start(ping.pid, pong.pid) if on_start else None
     try:
         out, _ = ping.popen.communicate(timeout=600)
+        if done:
+            done()
         r = json.loads(out.strip().splitlines()[-1])
+        assert r["done"], f"the ping-pong stalled at tick {r['ticks'] - 1} ({r['wall']:.0f} s)"
         pout, _ = pong.popen.communicate(timeout=60)
         rp = json.loads(pout.strip().splitlines()[-1])
         return r["ticks"], r["wall"], {"plant": r["cpu"], "controller": rp["cpu"]}
     finally:
         stop_all([ping, pong])
+
+
+class SameCpu:
+    """Where two processes' main threads run while they exchange: every PERIOD seconds,
+    /proc/PID/task/PID/stat's last CPU of each, counted only when both blocked and were woken
+    at least WAKES times since the previous sample (voluntary context switches: a tick wakes
+    each side once or more), so start-up, imports (preempted, not woken) and idle waits do
+    not count. share() is the fraction of those samples in which both were on the same CPU
+    (nan without any)."""
+    PERIOD, WAKES = 0.02, 10
+
+    def __init__(self, a: int, b: int):
+        self.pids, self.same, self.both = (a, b), 0, 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    @staticmethod
+    def _read(pid: int):
+        base = f"/proc/{pid}/task/{pid}/"
+        with open(base + "status") as f:
+            s = f.read()
+        i = s.index("voluntary_ctxt_switches:")
+        wakes = int(s[i + 24:s.index("\n", i)])
+        with open(base + "stat") as f:
+            s = f.read()
+        return wakes, int(s[s.rindex(")") + 2:].split()[36])     # field 39: processor
+
+    def _run(self):
+        last = None
+        while not self._stop.wait(self.PERIOD):
+            try:
+                now = [self._read(p) for p in self.pids]
+            except (OSError, ValueError, IndexError):
+                last = None              # not started yet (exec), or gone
+                continue
+            if last is not None and all(n[0] - o[0] >= self.WAKES for n, o in zip(now, last)):
+                self.both += 1
+                self.same += now[0][1] == now[1][1]
+            last = now
+
+    def stop(self):
+        self._stop.set()
+        self._thread.join()
+
+    def share(self) -> float:
+        return self.same / self.both if self.both else float("nan")
+
+
+# placement name -> what it is (bench_dds --placements)
+PLACEMENTS = {"one": "both on CPU {one}", "two": "plant side on CPU {a}, controller side on "
+              "CPU {b}", "free": "unpinned"}
+
+
+def placement_prefix(name: str, one: int, two=(0, 1)) -> dict:
+    """{"plant": command prefix, "controller": command prefix} of a placement."""
+    pin = lambda cpu: ("taskset", "-c", str(cpu))
+    if name == "one":
+        return {"plant": pin(one), "controller": pin(one)}
+    if name == "two":
+        return {"plant": pin(two[0]), "controller": pin(two[1])}
+    return {"plant": (), "controller": ()}
 
 
 _LEASE = None      # the private domain of this benchmark process
@@ -390,13 +484,24 @@ def main():
     ap.add_argument("--role", choices=["ping", "pong"])
     ap.add_argument("--scenario")
     ap.add_argument("--bytes", action="store_true", help="ping-pong roles: CDR bytes (raw)")
-    ap.add_argument("--cpu", type=int, help="run every process of every kind on this CPU "
-                    "(taskset -c)")
+    ap.add_argument("--placements", default="one,two,free",
+                    help="comma-separated, measured in turn: one (both processes on CPU "
+                    "--cpu), two (one per CPU, --cpus), free (unpinned); default %(default)s")
+    ap.add_argument("--cpu", type=int, default=(os.cpu_count() or 1) - 1,
+                    help="the CPU of placement 'one' (default the last: %(default)s)")
+    ap.add_argument("--cpus", default="0,1",
+                    help="placement 'two': the plant side's CPU, the controller side's")
     args = ap.parse_args()
     if args.role == "ping":
         return role_ping(args)
     if args.role == "pong":
         return role_pong(args)
+    placements = [x.strip() for x in args.placements.split(",") if x.strip()]
+    bad = [x for x in placements if x not in PLACEMENTS]
+    two = tuple(int(c) for c in args.cpus.split(","))
+    if bad or not placements or len(two) != 2:
+        ap.error(f"--placements takes {', '.join(PLACEMENTS)}; --cpus two CPUs")
+    where = {pl: PLACEMENTS[pl].format(one=args.cpu, a=two[0], b=two[1]) for pl in placements}
 
     import dataclasses
     from tslip_vp.config import load_scenario, write_scenario
@@ -404,39 +509,75 @@ def main():
     sc = load_scenario(REPO / "config" / "default.yaml")
     path = write_scenario(dataclasses.replace(sc, n_steps=args.steps), Path(tmp) / "bench.yaml")
     kinds = ("lockstep", "object ping-pong", "bytes ping-pong")
-    rate = {k: [] for k in kinds}
-    cpu = {k: [] for k in kinds}
-    pin = () if args.cpu is None else ("taskset", "-c", str(args.cpu))
+    rate = {(pl, k): [] for pl in placements for k in kinds}
+    cpu = {key: [] for key in rate}
+    same = {key: [] for key in rate}
     for i in range(args.repeat):
-        line = []
-        for kind in kinds:
-            if kind == "lockstep":
-                t, w, c = run_lockstep(path, tmp, env, prefix=pin)
-            else:
-                t, w, c = run_pingpong(path, args.executor, env, raw=kind.startswith("bytes"),
-                                       prefix=pin)
-            rate[kind].append(t / w)
-            cpu[kind].append({n: 1e6 * v / t for n, v in c.items()})
-            line.append(f"{kind} {t} ticks in {w:.3f} s = {t / w:5.0f}/s (cpu/tick "
-                        f"{cpu[kind][-1]['plant']:.0f} + {cpu[kind][-1]['controller']:.0f} us)")
-        print(f"run {i + 1} (load {os.getloadavg()[0]:.2f}): " + ";  ".join(line), flush=True)
+        for pl in placements:
+            pre = placement_prefix(pl, args.cpu, two)
+            line = []
+            for kind in kinds:
+                watch = []
+
+                def on_start(a, b):
+                    watch.append(SameCpu(a, b))
+                    return watch[0].stop
+                try:
+                    if kind == "lockstep":
+                        t, w, c = run_lockstep(path, tmp, env, prefix=pre, on_start=on_start)
+                    else:
+                        t, w, c = run_pingpong(path, args.executor, env,
+                                               raw=kind.startswith("bytes"), prefix=pre,
+                                               on_start=on_start)
+                finally:
+                    for x in watch:
+                        x.stop()
+                key = (pl, kind)
+                rate[key].append(t / w)
+                cpu[key].append({n: 1e6 * v / t for n, v in c.items()})
+                same[key].append(100.0 * watch[0].share())
+                line.append(f"{kind} {t} ticks in {w:.3f} s = {t / w:5.0f}/s (cpu/tick "
+                            f"{cpu[key][-1]['plant']:.0f} + {cpu[key][-1]['controller']:.0f} "
+                            f"us, same CPU {same[key][-1]:.0f} %)")
+            print(f"run {i + 1}, {pl} (load {os.getloadavg()[0]:.2f}): " + ";  ".join(line),
+                  flush=True)
     med = statistics.median
     load = os.getloadavg()
-    print(f"\nobject ping-pong on the {args.executor} executor, {args.steps} steps of the default scenario, "
-          f"{os.cpu_count()} cores, load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f}"
-          + ("" if args.cpu is None else f"; every process on CPU {args.cpu}"))
-    for kind in kinds:
-        print(f"{kind:17s}: best {max(rate[kind]):6.0f}/s, median {med(rate[kind]):6.0f}/s "
-              f"({1e6 / med(rate[kind]):4.0f} us/tick); cpu/tick (median): plant side "
-              f"{med(r['plant'] for r in cpu[kind]):4.0f} us, controller side "
-              f"{med(r['controller'] for r in cpu[kind]):4.0f} us")
-    best, mid = {k: max(v) for k, v in rate.items()}, {k: med(v) for k, v in rate.items()}
-    for base, target in (("object ping-pong", "1.2 (stretch 1.5)"), ("bytes ping-pong", "0.9")):
-        # run i's kinds ran one after the other: their ratio drifts less than rates between runs
-        paired = [a / b for a, b in zip(rate["lockstep"], rate[base])]
-        print(f"ratio lockstep / {base}: {best['lockstep'] / best[base]:.2f} (best), "
-              f"{mid['lockstep'] / mid[base]:.2f} (median), {med(paired):.2f} (median of the runs' "
-              f"own ratios {' '.join(f'{r:.2f}' for r in paired)}); target >= {target}")
+    print(f"\nobject ping-pong on the {args.executor} executor, {args.steps} steps of the "
+          f"default scenario, {os.cpu_count()} cores, load average {load[0]:.2f} / "
+          f"{load[1]:.2f} / {load[2]:.2f}; same CPU: the share of 20 ms samples, both "
+          "processes busy, in which they had last run on the same CPU")
+    table = []
+    for pl in placements:
+        print(f"\nplacement {pl} ({where[pl]}):")
+        for kind in kinds:
+            key = (pl, kind)
+            print(f"  {kind:17s}: best {max(rate[key]):6.0f}/s, median {med(rate[key]):6.0f}/s "
+                  f"({1e6 / med(rate[key]):4.0f} us/tick); cpu/tick (median): plant side "
+                  f"{med(r['plant'] for r in cpu[key]):4.0f} us, controller side "
+                  f"{med(r['controller'] for r in cpu[key]):4.0f} us; same CPU "
+                  f"{med(same[key]):3.0f} %")
+        row = [pl]
+        for base, target in (("object ping-pong", "1.2 (stretch 1.5)"),
+                             ("bytes ping-pong", "0.9")):
+            # run i's kinds ran one after the other: their ratio drifts less than the rates
+            # between runs
+            paired = [a / b for a, b in zip(rate[(pl, "lockstep")], rate[(pl, base)])]
+            print(f"  ratio lockstep / {base}: {med(paired):.2f} (median of the runs' own "
+                  f"ratios {' '.join(f'{r:.2f}' for r in paired)}), "
+                  f"{med(rate[(pl, 'lockstep')]) / med(rate[(pl, base)]):.2f} (median / "
+                  f"median); target >= {target}")
+            row.append(med(paired))
+        table.append(row)
+    print("\n| placement | lockstep / object ping-pong | lockstep / bytes ping-pong | "
+          "lockstep cpu/tick plant + controller | bytes cpu/tick plant + controller |")
+    print("|---|---|---|---|---|")
+    for pl, ro, rb in table:
+        cl, cb = cpu[(pl, "lockstep")], cpu[(pl, "bytes ping-pong")]
+        print(f"| {pl} | {ro:.2f} | {rb:.2f} | {med(r['plant'] for r in cl):.0f} + "
+              f"{med(r['controller'] for r in cl):.0f} us | {med(r['plant'] for r in cb):.0f} + "
+              f"{med(r['controller'] for r in cb):.0f} us |")
+
 
 if __name__ == "__main__":
     sys.exit(main())
