@@ -131,3 +131,20 @@ def test_type_description_installed(name):
     assert (share / f'{name}.msg').is_file()
     text = (share / f'{name}.json').read_text()
     assert re.search(r'"RIHS01_[0-9a-f]{64}"', text), f'no RIHS01 hash in {name}.json'
+
+
+def test_the_wrapper_exports_what_colcons_setup_does():
+    # ./tslip-vp sources ./setup's record of install/setup.bash's exports (no Python start
+    # per call); the environment a command gets must be the one setup.bash gives it
+    import subprocess
+    assert (REPO / 'install' / 'tslip_vp_env.bash').is_file(), 'run ./setup'
+    caller = {k: v for k, v in os.environ.items() if k != 'LD_LIBRARY_PATH'}   # a shell's
+
+    def env_of(cache):
+        out = subprocess.run([str(REPO / 'tslip-vp'), 'exec', 'env', '-0'], check=True,
+                             env=dict(caller, TSLIP_VP_ENV_CACHE=cache), capture_output=True)
+        return dict(kv.split('=', 1) for kv in out.stdout.decode().split('\0')[:-1]
+                    if not kv.startswith(('TSLIP_VP_ENV_CACHE=', '_=')))
+    cached, sourced = env_of('1'), env_of('0')
+    assert cached == sourced
+    assert str(REPO / 'install') in cached['AMENT_PREFIX_PATH'].split(':')
