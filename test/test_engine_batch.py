@@ -199,3 +199,95 @@ def test_recording_switched_off_and_on_changes_nothing_and_records_what_it_says(
     k7 = int(np.argmax(step == 7))
     want = np.concatenate([full[:k3 + 1], full[k7 + 1:]])
     assert bits(part) == bits(want)
+
+
+def law_variants():
+    """Runs whose apex laws take every branch of apex.apex_law: each ky_reference, both
+    r_vp laws and pitch windows, both slope estimates, slope gains, every offset function
+    (the schedule's, 2 % off); downhill and step-down runs; a command the plant refuses."""
+    from tslip_vp.gait.cases import case_by_name, schedule_scenario
+    from tslip_vp.gait.library import load_library
+    from tslip_vp.gait.schedule import shipped
+    lib, sched = load_library(), shipped()
+    out = {}
+    for name, steps in (("dh_vp_b_4ms_20cm", 14), ("sd_vp_a_3ms_30cm", 10)):
+        base = dataclasses.replace(schedule_scenario(case_by_name(name), lib, sched),
+                                   n_steps=steps)
+        c = base.controller
+        off = {k: tuple(1.02 * v for v in getattr(c, k)) for k in (
+            "theta_td_offset", "theta_td_slope_offset", "r_vp_offset", "theta_vp_offset",
+            "leg_damping_offset", "leg_damping_drop_offset")}
+        cp = dataclasses.replace(c, slope_gains=(0.002, 0.0004, -0.0006, 0.0008, 0.001, 0.04,
+                                                 -0.002), **off)
+        for ref in ("ground_next", "ground_last", "world", "signed"):
+            out[f"{name}_{ref}"] = dataclasses.replace(
+                base, controller=dataclasses.replace(cp, ky_reference=ref))
+        out[f"{name}_window_2"] = dataclasses.replace(
+            base, controller=dataclasses.replace(cp, slope_window=2))
+        out[f"{name}_literal_windows"] = dataclasses.replace(base, controller=dataclasses.replace(
+            cp, r_vp_law="literal", theta_bar_window="stance", theta_vp_window="step"))
+    mean = case("dh_vp_b_5ms_40cm", 14)                   # slope_estimate 'mean', window 5
+    assert mean.controller.slope_estimate == "mean" and mean.controller.slope_window == 5
+    for ref in ("ground_last", "signed"):
+        out[f"dh_mean_{ref}"] = dataclasses.replace(mean, controller=dataclasses.replace(
+            mean.controller, ky_reference=ref, leg_damping_drop_offset=(200.0, -50.0, 10.0)))
+    default = load_scenario("config/default.yaml")
+    out["refused_theta_td"] = dataclasses.replace(      # eq. 3 takes theta_td past pi
+        default, n_steps=6, controller=dataclasses.replace(default.controller, k_xdot0=-40.0,
+                                                           xdot_des=9.0))
+    return out
+
+
+def _python_laws(b, sc, obs):
+    """The scenario's own controller, given as a factory: simulate's Python loop."""
+    return Controller(sc.controller, sc.model.d_hip, obs, sc.model.c)
+
+
+def _same_batches(a, b):
+    assert list(a.n_rows) == list(b.n_rows)
+    assert bits(a.rows) == bits(b.rows)
+    assert [dataclasses.asdict(s) for s in a.summaries] == [dataclasses.asdict(s) for s in b.summaries]
+
+
+def test_the_compiled_batch_equals_the_python_loop_of_the_laws(monkeypatch):
+    """simulate's one kernel call (kernel.run_members: the laws, the command checks and the
+    terrain in the compiled loop) against its Python loop (each run's Controller between
+    kernel calls), bit for bit, on the mix and on every branch of the laws; ~3 s."""
+    from tslip_vp.core import batch as B
+    calls = []
+    compiled = B._compiled
+    monkeypatch.setattr(B, "_compiled", lambda *a: calls.append(1) or compiled(*a))
+    scs = list(SCENARIOS.values()) + list(law_variants().values())
+    fast, slow = simulate(scs), simulate(scs, controller=_python_laws)
+    assert calls == [1]                       # the first went through the kernel's loop
+    _same_batches(fast, slow)
+    status = [s.status for s in fast.summaries]
+    assert status[-1] == "error" and "theta_td" in fast.summaries[-1].reason
+    assert status.count("completed") >= 15 and {"fall", "damping_limit"} <= set(status)
+    # every run past the perturbation (its apex laws' ground terms at work)
+    assert min(s.steps for s in fast.summaries[len(SCENARIOS):-1]) >= 4
+
+
+def test_a_bounds_stop_rule_stops_the_compiled_batch_where_the_python_loop_does(monkeypatch):
+    """distribution's stop rule (off its bounds from a step on), applied in the kernel
+    (StopBounds) and called from the Python loop: the same stops, the same rows."""
+    from tslip_vp.core import batch as B
+    from tslip_vp.gait.distribution import _Stop
+    from tslip_vp.gait.robustness import RUN_FIELDS
+    names = ["sd_vp_a_2ms_10cm", "sd_vp_b_5ms_20cm", "dh_vp_b_2ms_30cm", "fall_60cm_no_gains",
+             "continuous", "c_low"]
+    scs = [SCENARIOS[n] for n in names]
+    # tight bounds around 2.0 m/s and pi/2 from step 3 (most runs are off them), loose ones
+    rule = _Stop([3, 5, 2], 2.0, math.pi / 2, margin=1)
+    calls = []
+    compiled = B._compiled
+    monkeypatch.setattr(B, "_compiled", lambda *a: calls.append(1) or compiled(*a))
+    fast = simulate(scs, fields=RUN_FIELDS, stop=rule)
+    assert calls == [1]
+    slow = simulate(scs, fields=RUN_FIELDS, stop=lambda b, rows: rule(b, rows))
+    _same_batches(fast, slow)
+    status = [s.status for s in fast.summaries]
+    assert status.count("stopped") >= 3 and "fall" in status, status
+    for j, s in enumerate(fast.summaries):
+        if s.status == "stopped":
+            assert fast.n_rows[j] - 1 >= rule.bounds(j).first

@@ -1,18 +1,32 @@
 """Apex-to-apex control laws: leg angle (eq. 3), VP radius (4a) and angle (4b).
 
 At apex i the laws turn what was measured over step i-1 into the command for
-step i. Pure Python, deterministic; the controller node and the in-process
-engine both use this class. Readings of the paper: CONVENTIONS.md.
+step i. Deterministic; one implementation, compiled (`apex_law`, on a controller's
+row of parameters and state, layout.C_*): the controller node and the in-process
+engine call it through `ApexLaws`, the batch kernel (kernel.run_members) directly,
+so every caller performs the same floating-point operations. Readings of the
+paper: CONVENTIONS.md.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections import deque
 from dataclasses import dataclass
+from math import copysign
 from typing import Optional
 
-from .params import LAW_GAINS, ControllerParams, offset_value, slope_fraction
+import numpy as np
+from numba import njit
+
+from . import layout as L
+from .layout import (
+    C_THTD0, C_RVP0, C_THVP0, C_FRAME, C_XDOT_DES, C_THETA_DES, C_LEG_C, C_K, C_SG,
+    C_OFF_THTD, C_OFF_THTD_SLOPE, C_OFF_RVP, C_OFF_THVP, C_OFF_LD, C_OFF_LD_DROP,
+    C_CONSECUTIVE, C_KYREF, C_RVP_MAGNITUDE, C_BAR_STEP, C_VP_STANCE, C_THTD, C_PREV_Y,
+    C_PREV_XD, C_PREV_GROUND, C_GROUND_BEFORE_PREV, C_THD0, C_LAST_CHANGE, C_CMD_STEP,
+    C_CMD_THTD, C_CMD_RVP, C_CMD_THVP, C_CMD_C, C_WINDOW, C_HEAD, C_CHANGES,
+    KY_GROUND_LAST, KY_WORLD, KY_SIGNED,
+)
+from .params import LAW_GAINS, ControllerParams, offset3, slope_u
 
 
 @dataclass(frozen=True)
@@ -49,28 +63,37 @@ class ApexLaws:
     values: theta_td's and theta_vp's act on this step only, r_vp's then relaxes through
     4a's average (halving every step), as in the paper. None accumulates (CONVENTIONS.md).
     The leg damping is commanded from the running estimate of the ground change per step
-    (a single drop raises it for a few steps, a downhill for as long as it lasts)."""
+    (a single drop raises it for a few steps, a downhill for as long as it lasts).
+
+    The parameters and the state live in the row `C` (layout.C_*), which `apex_law`
+    advances; this class is its Python face."""
 
     def __init__(self, cp: ControllerParams, apex0: ApexInfo, leg_damping: float):
         """apex0: the initial apex (t = 0); its pitch rate is the reference of eq. 4a.
         leg_damping: the robot's level damping c (the model's), commanded on level ground."""
         self.cp = cp
         self.leg_damping = leg_damping
-        self._gains_u, self._gains_k = None, None      # _gains' last u and its gains
-        self._changes = deque([0.0] * cp.slope_window, maxlen=cp.slope_window)
-        self._last_change = 0.0             # dy of the apex before (slope_estimate 'consecutive')
-        self.command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame,
-                               self._damping())
-        self._theta_td = cp.theta_td        # eq. 3's state: the law's value without offsets
-        self._prev = apex0
-        self._ground_before_prev = apex0.ground
-        self._theta_dot0 = apex0.theta_dot
+        self.C = law_row(cp, leg_damping, apex0)
+        self._command = Command(0, cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame,
+                                float(self.C[C_CMD_C]))
+
+    @property
+    def command(self) -> Command:
+        """The command in force: the last one the laws made (or the initial one)."""
+        return self._command
+
+    @command.setter
+    def command(self, c: Command):
+        """Put another command in force (the r_vp that eq. 4a averages from)."""
+        self._command = c
+        self.C[C_CMD_STEP], self.C[C_CMD_THTD], self.C[C_CMD_RVP], self.C[C_CMD_THVP] = (
+            c.step, c.theta_td, c.r_vp, c.theta_vp)
+        self.C[C_CMD_C] = math.nan if c.leg_damping is None else c.leg_damping
 
     def reference_ground(self, ground: float):
         """The ground of step 0, for a controller that learns it only at the first
         touch-down (ground_input 'touchdown'): the reference of the first perceived change."""
-        self._prev = dataclasses.replace(self._prev, ground=ground)
-        self._ground_before_prev = ground
+        self.C[C_PREV_GROUND] = self.C[C_GROUND_BEFORE_PREV] = ground
 
     @property
     def slope(self) -> float:
@@ -79,88 +102,148 @@ class ApexLaws:
         steps, a single drop raises it for that many steps) or of their repeated parts
         ('consecutive': a single drop leaves it at 0, a downhill ramps it up from its
         second apex)."""
-        return sum(self._changes) / len(self._changes)
-
-    def _split(self, dy: float) -> float:
-        """The part of dy the step offsets answer (the rest is the slope's)."""
-        if self.cp.slope_estimate == "consecutive":
-            last = self._last_change
-            rep = math.copysign(min(abs(dy), abs(last)), dy) if dy * last > 0.0 else 0.0
-            self._changes.append(rep)
-            step = dy - rep
-        else:
-            self._changes.append(dy)
-            step = dy
-        self._last_change = dy
-        return step
-
-    def _gains(self, slope: float) -> dict:
-        """The apex laws' gains at the slope estimate: each plus its slope gain times u(s)
-        (k_r kept >= 0); on level ground, after a single drop, the gains themselves. Kept
-        for the last u (most apexes have the one before's: on level ground u = 0)."""
-        cp, u = self.cp, slope_fraction(slope)
-        if u == self._gains_u:          # u >= 0, never -0.0 or NaN (slope_fraction)
-            return self._gains_k
-        k = {n: getattr(cp, n) + g * u for n, g in zip(LAW_GAINS, cp.slope_gains)}
-        k["k_r"] = max(0.0, k["k_r"])
-        self._gains_u, self._gains_k = u, k
-        return k
-
-    def _damping(self, dy: float = 0.0, slope: Optional[float] = None) -> float:
-        """c + the slope's damping at the running estimate (slope, if given) + the drop's at
-        dy, the change the step offsets answer at this apex (this step only), clipped at 0."""
-        s = self.slope if slope is None else slope
-        return max(0.0, self.leg_damping + offset_value(self.cp.leg_damping_offset, s)
-                   + offset_value(self.cp.leg_damping_drop_offset, dy))
+        return law_slope(self.C)
 
     def perceived_drop(self, a: ApexInfo) -> float:
         """The ground change the controller perceives at apex i: the ground of step i (in
         the APEX event) minus that of step i-1 (< 0: a drop)."""
-        return a.ground - self._prev.ground
-
-    def _height_change(self, a: ApexInfo) -> float:
-        p = self._prev
-        ref = self.cp.ky_reference
-        if ref == "world":
-            return a.y - p.y
-        if ref == "signed":          # eq. 3 literally, dy_GND signed (< 0 for a drop)
-            return (a.y - p.y) + (a.ground - p.ground)
-        if ref == "ground_last":     # height above the ground the robot last stood on
-            return (a.y - p.ground) - (p.y - self._ground_before_prev)
-        return (a.y - a.ground) - (p.y - p.ground)   # above the ground of the coming step
+        return a.ground - float(self.C[C_PREV_GROUND])
 
     def on_apex(self, a: ApexInfo) -> Command:
-        cp, c = self.cp, self.command
-        dy = self._split(self.perceived_drop(a))     # the change the step offsets answer
-        slope = self.slope
-        mean_bar = a.mean_theta_step if cp.theta_bar_window == "step" else a.mean_theta_stance
-        k = self._gains(slope)
-        self._theta_td = (self._theta_td
-                          + k["k_y"] * self._height_change(a)
-                          + k["k_xdot0"] * (cp.xdot_des - a.x_dot)
-                          + k["k_xdot"] * (a.x_dot - self._prev.x_dot)
-                          + k["k_theta"] * abs(cp.theta_des - a.theta)
-                          + k["k_theta_bar"] * (cp.theta_des - mean_bar))
-        theta_td = (self._theta_td + offset_value(cp.theta_td_offset, dy)
-                    + offset_value(cp.theta_td_slope_offset, slope))
+        theta_td, r_vp, theta_vp, c = apex_law(
+            self.C, a.step, a.y, a.x_dot, a.theta, a.ground, a.mean_theta_step,
+            a.mean_theta_stance, a.theta_dot_takeoff)
+        self._command = Command(a.step, theta_td, r_vp, theta_vp, self.cp.frame, c)
+        return self._command
 
-        # the offsets are exactly zero where the ground does not change
-        d_rate = abs(a.theta_dot_takeoff - self._theta_dot0)
-        if cp.r_vp_law == "magnitude":
-            # max(0, .) acts on the radius magnitude; the side (above/below) is kept; an
-            # offset larger than the magnitude moves the VP across the CoM, as 4a's sum would
-            mag = 0.5 * (abs(c.r_vp) + max(0.0, abs(cp.r_vp) - k["k_r"] * d_rate))
-            r_vp = math.copysign(1.0, cp.r_vp) * (mag + offset_value(cp.r_vp_offset, dy))
-        else:
-            r_vp = (0.5 * (c.r_vp + max(0.0, cp.r_vp - k["k_r"] * d_rate))
-                    + offset_value(cp.r_vp_offset, dy))
 
-        mean_vp = a.mean_theta_stance if cp.theta_vp_window == "stance" else a.mean_theta_step
-        theta_vp = (cp.theta_vp + k["k_theta_vp"] * (cp.theta_des - mean_vp)
-                    + offset_value(cp.theta_vp_offset, dy))
+def law_row(cp: ControllerParams, leg_damping: float, apex0: ApexInfo) -> np.ndarray:
+    """The row C of a controller's apex laws at its initial apex (layout.C_*)."""
+    n = cp.slope_window
+    C = np.zeros(C_CHANGES + n)
+    C[C_THTD0], C[C_RVP0], C[C_THVP0], C[C_FRAME] = cp.theta_td, cp.r_vp, cp.theta_vp, cp.frame
+    C[C_XDOT_DES], C[C_THETA_DES], C[C_LEG_C] = cp.xdot_des, cp.theta_des, leg_damping
+    C[C_K:C_K + len(LAW_GAINS)] = [getattr(cp, g) for g in LAW_GAINS]
+    C[C_SG:C_SG + len(LAW_GAINS)] = cp.slope_gains
+    for j, name in ((C_OFF_THTD, "theta_td_offset"), (C_OFF_THTD_SLOPE, "theta_td_slope_offset"),
+                    (C_OFF_RVP, "r_vp_offset"), (C_OFF_THVP, "theta_vp_offset"),
+                    (C_OFF_LD, "leg_damping_offset"), (C_OFF_LD_DROP, "leg_damping_drop_offset")):
+        C[j:j + 3] = getattr(cp, name)
+    C[C_CONSECUTIVE] = cp.slope_estimate == "consecutive"
+    C[C_KYREF] = L.KY_REFERENCES[cp.ky_reference]
+    C[C_RVP_MAGNITUDE] = cp.r_vp_law == "magnitude"
+    C[C_BAR_STEP] = cp.theta_bar_window == "step"
+    C[C_VP_STANCE] = cp.theta_vp_window == "stance"
+    C[C_THTD] = cp.theta_td
+    C[C_PREV_Y], C[C_PREV_XD], C[C_PREV_GROUND] = apex0.y, apex0.x_dot, apex0.ground
+    C[C_GROUND_BEFORE_PREV] = apex0.ground
+    C[C_THD0] = apex0.theta_dot
+    C[C_WINDOW] = n
+    C[C_CMD_STEP], C[C_CMD_THTD], C[C_CMD_RVP], C[C_CMD_THVP] = 0, cp.theta_td, cp.r_vp, cp.theta_vp
+    C[C_CMD_C] = law_damping(C, 0.0, law_slope(C))
+    return C
 
-        self._ground_before_prev = self._prev.ground
-        self._prev = a
-        self.command = Command(a.step, theta_td, r_vp, theta_vp, cp.frame,
-                               self._damping(dy, slope))
-        return self.command
+
+@njit(cache=True, error_model="numpy", inline="always", _nrt=False)
+def _offset(C, j, dy):
+    """The offset function whose coefficients are C[j:j+3], at dy."""
+    return offset3(C[j], C[j + 1], C[j + 2], dy)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def law_slope(C):
+    """ApexLaws.slope: the mean of the last slope_window changes, oldest first (as the sum
+    of a deque of them, from 0)."""
+    n = int(C[C_WINDOW])
+    h = int(C[C_HEAD])
+    s = 0.0
+    for j in range(n):
+        s += C[C_CHANGES + (h + j) % n]
+    return s / n
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def law_damping(C, dy, slope):
+    """c + the slope's damping at the running estimate + the drop's at dy, the change the
+    step offsets answer at this apex (this step only), clipped at 0."""
+    v = C[C_LEG_C] + _offset(C, C_OFF_LD, slope) + _offset(C, C_OFF_LD_DROP, dy)
+    return v if v > 0.0 else 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def apex_law(C, step, y, x_dot, theta, ground, mean_theta_step, mean_theta_stance,
+             theta_dot_takeoff):
+    """The command for step `step` from apex `step` (ApexInfo's fields; theta_dot is not
+    read): advances the laws' state in C; returns (theta_td, r_vp, theta_vp, leg damping).
+    max(0, x) and min(a, b) are written as Python's builtins evaluate them."""
+    # the perceived change, split into the part the step offsets answer and the slope's
+    d = ground - C[C_PREV_GROUND]
+    n = int(C[C_WINDOW])
+    h = int(C[C_HEAD])
+    if C[C_CONSECUTIVE] > 0.5:
+        last = C[C_LAST_CHANGE]
+        rep = 0.0
+        if d * last > 0.0:
+            a_d, a_l = abs(d), abs(last)
+            rep = copysign(a_l if a_l < a_d else a_d, d)
+        C[C_CHANGES + h] = rep
+        dy = d - rep
+    else:
+        C[C_CHANGES + h] = d
+        dy = d
+    C[C_HEAD] = (h + 1) % n
+    C[C_LAST_CHANGE] = d
+    slope = law_slope(C)
+    # the gains at the slope estimate: each plus its slope gain times u(s), k_r >= 0
+    u = slope_u(slope)
+    k_y = C[C_K] + C[C_SG] * u
+    k_xdot0 = C[C_K + 1] + C[C_SG + 1] * u
+    k_xdot = C[C_K + 2] + C[C_SG + 2] * u
+    k_theta = C[C_K + 3] + C[C_SG + 3] * u
+    k_theta_bar = C[C_K + 4] + C[C_SG + 4] * u
+    k_r = C[C_K + 5] + C[C_SG + 5] * u
+    k_r = k_r if k_r > 0.0 else 0.0
+    k_theta_vp = C[C_K + 6] + C[C_SG + 6] * u
+    # eq. 3's height change
+    ref = int(C[C_KYREF])
+    py, pg = C[C_PREV_Y], C[C_PREV_GROUND]
+    if ref == KY_WORLD:
+        dh = y - py
+    elif ref == KY_SIGNED:           # eq. 3 literally, dy_GND signed (< 0 for a drop)
+        dh = (y - py) + (ground - pg)
+    elif ref == KY_GROUND_LAST:      # height above the ground the robot last stood on
+        dh = (y - pg) - (py - C[C_GROUND_BEFORE_PREV])
+    else:                            # above the ground of the coming step
+        dh = (y - ground) - (py - pg)
+    theta_des = C[C_THETA_DES]
+    mean_bar = mean_theta_step if C[C_BAR_STEP] > 0.5 else mean_theta_stance
+    C[C_THTD] = (C[C_THTD]
+                 + k_y * dh
+                 + k_xdot0 * (C[C_XDOT_DES] - x_dot)
+                 + k_xdot * (x_dot - C[C_PREV_XD])
+                 + k_theta * abs(theta_des - theta)
+                 + k_theta_bar * (theta_des - mean_bar))
+    theta_td = C[C_THTD] + _offset(C, C_OFF_THTD, dy) + _offset(C, C_OFF_THTD_SLOPE, slope)
+
+    # the offsets are exactly zero where the ground does not change
+    d_rate = abs(theta_dot_takeoff - C[C_THD0])
+    r0 = C[C_RVP0]
+    if C[C_RVP_MAGNITUDE] > 0.5:
+        # max(0, .) acts on the radius magnitude; the side (above/below) is kept; an
+        # offset larger than the magnitude moves the VP across the CoM, as 4a's sum would
+        v = abs(r0) - k_r * d_rate
+        mag = 0.5 * (abs(C[C_CMD_RVP]) + (v if v > 0.0 else 0.0))
+        r_vp = copysign(1.0, r0) * (mag + _offset(C, C_OFF_RVP, dy))
+    else:
+        v = r0 - k_r * d_rate
+        r_vp = 0.5 * (C[C_CMD_RVP] + (v if v > 0.0 else 0.0)) + _offset(C, C_OFF_RVP, dy)
+
+    mean_vp = mean_theta_stance if C[C_VP_STANCE] > 0.5 else mean_theta_step
+    theta_vp = C[C_THVP0] + k_theta_vp * (theta_des - mean_vp) + _offset(C, C_OFF_THVP, dy)
+
+    C[C_GROUND_BEFORE_PREV] = pg
+    C[C_PREV_Y], C[C_PREV_XD], C[C_PREV_GROUND] = y, x_dot, ground
+    c = law_damping(C, dy, slope)
+    C[C_CMD_STEP], C[C_CMD_THTD], C[C_CMD_RVP], C[C_CMD_THVP], C[C_CMD_C] = (
+        step, theta_td, r_vp, theta_vp, c)
+    return theta_td, r_vp, theta_vp, c

@@ -85,6 +85,19 @@ class Block:
 _NO_REC = np.zeros((0, L.N_O))
 
 
+_COMMAND_FAULTS = {
+    K.CMD_THTD_NOT_FINITE: lambda c, p: f"touch-down command theta_td = {c.theta_td!r} is not finite",
+    K.CMD_RVP_NOT_FINITE: lambda c, p: f"touch-down command r_vp = {c.r_vp!r} is not finite",
+    K.CMD_THVP_NOT_FINITE: lambda c, p: f"touch-down command theta_vp = {c.theta_vp!r} is not finite",
+    K.CMD_THTD_RANGE: lambda c, p: f"touch-down command theta_td = {c.theta_td!r} is outside (0, pi)",
+    K.CMD_RVP_ZERO: lambda c, p: "touch-down command r_vp = 0.0 puts the VP on the CoM",
+    K.CMD_DAMPING: lambda c, p: (f"touch-down command leg_damping = {c.leg_damping!r} is not "
+                                 "a finite value >= 0"),
+    K.CMD_FRAME: lambda c, p: f"touch-down command vp_frame = {c.vp_frame!r} is unknown",
+    K.CMD_STEP: lambda c, p: f"touch-down command is for step {c.step}, the plant is at step {p.step}",
+}
+
+
 class Plant:
     """The TSLIP plant, one control tick at a time (or one step in continuous mode)."""
 
@@ -160,22 +173,13 @@ class Plant:
         return self.status != "running"
 
     def validate_command(self, c: Command):
-        if not (math.isfinite(c.theta_td) and math.isfinite(c.r_vp) and math.isfinite(c.theta_vp)):
-            for name in ("theta_td", "r_vp", "theta_vp"):
-                v = getattr(c, name)
-                if not math.isfinite(v):
-                    raise CommandRefused(f"touch-down command {name} = {v!r} is not finite")
-        if not 0.0 < c.theta_td < math.pi:
-            raise CommandRefused(f"touch-down command theta_td = {c.theta_td!r} is outside (0, pi)")
-        if c.r_vp == 0.0:
-            raise CommandRefused("touch-down command r_vp = 0.0 puts the VP on the CoM")
-        if c.leg_damping is not None and not (math.isfinite(c.leg_damping) and c.leg_damping >= 0.0):
-            raise CommandRefused(f"touch-down command leg_damping = {c.leg_damping!r} is not "
-                                 "a finite value >= 0")
-        if c.vp_frame not in (L.FRAME_BODY, L.FRAME_WORLD):
-            raise CommandRefused(f"touch-down command vp_frame = {c.vp_frame!r} is unknown")
-        if c.step != self.step:
-            raise CommandRefused(f"touch-down command is for step {c.step}, the plant is at step {self.step}")
+        """CommandRefused, saying why, for a command the plant does not apply (the batch
+        kernel's rule: kernel.command_fault)."""
+        fault = K.command_fault(float(c.theta_td), float(c.r_vp), float(c.theta_vp),
+                                0.0 if c.leg_damping is None else float(c.leg_damping),
+                                float(c.vp_frame), int(c.step), self.step)
+        if fault != K.CMD_OK:
+            raise CommandRefused(_COMMAND_FAULTS[fault](c, self))
 
     def apply_command(self, c: Command):
         """Apply the touch-down command for the step that began at the last apex."""

@@ -13,6 +13,8 @@ Entry points, all on the same code:
 - `run_batch`: each member of a batch to its next apex (or its end), with the
   sampled VP law per tick or the continuous one, and the step's result row
   (metrics.step_row). The engine is a batch of one.
+- `run_members`: each member of a batch to the end of its run, its apexes answered
+  by the apex laws (apex.apex_law) in the same loop (batch.simulate).
 Same functions, same floating-point operations in every caller (nothing is
 vectorised across ticks or members): results are bit-identical across callers.
 
@@ -41,7 +43,9 @@ from .layout import (
     R_TRIP, R_TIME,
     RUN_APEX, RUN_END, RUN_FLUSH, RUN_TORQUE, RUN_AWAIT, RUN_IDLE,
 )
-from .metrics import step_row
+from .apex import apex_law
+from .layout import C_FRAME, FRAME_BODY, FRAME_WORLD
+from .metrics import N_R, R_APEX_X_DOT, R_MEAN_THETA_STEP, R_MEAN_THETA_STANCE, step_row
 from .vp import leg_vector, vp_direction, vp_hip_torque, vp_torque_on_leg
 
 NZ = 6 + N_ACC          # stance ODE: 6 states + the step integrals
@@ -930,3 +934,105 @@ def run_batch(S, P, Q, E, W, A, I, R, rec):
                                             rec, rec.shape[0] if b == 0 else 0, I[b, I_EACH] != 0)
         I[b, I_CODE], I[b, I_TICKS], I[b, I_NEV], I[b, I_NREC] = code, k, n, n_rec
         I[b, I_APEX], I[b, I_TERMINAL] = close_steps(Sb, Pb, Qb, Eb, A[b], R[b], n)
+
+
+# --------------------------------------------------------------------------
+# whole runs: the apex laws in the loop
+# --------------------------------------------------------------------------
+# why a touch-down command is refused (engine.Plant.validate_command says it in words)
+(CMD_OK, CMD_THTD_NOT_FINITE, CMD_RVP_NOT_FINITE, CMD_THVP_NOT_FINITE, CMD_THTD_RANGE,
+ CMD_RVP_ZERO, CMD_DAMPING, CMD_FRAME, CMD_STEP) = range(9)
+# run_members: how a member ended (bits of OUT[b, 2])
+END_COMPLETED, END_STOPPED, END_REFUSED = 1, 2, 4
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def command_fault(theta_td, r_vp, theta_vp, leg_damping, frame, step, plant_step):
+    """CMD_OK, or the first reason the plant refuses this touch-down command (CMD_*);
+    leg_damping < 0 or NaN is refused (pass 0.0 for a command without one)."""
+    if not (np.isfinite(theta_td) and np.isfinite(r_vp) and np.isfinite(theta_vp)):
+        if not np.isfinite(theta_td):
+            return CMD_THTD_NOT_FINITE
+        if not np.isfinite(r_vp):
+            return CMD_RVP_NOT_FINITE
+        return CMD_THVP_NOT_FINITE
+    if not 0.0 < theta_td < np.pi:
+        return CMD_THTD_RANGE
+    if r_vp == 0.0:
+        return CMD_RVP_ZERO
+    if not (np.isfinite(leg_damping) and leg_damping >= 0.0):
+        return CMD_DAMPING
+    if not (frame == FRAME_BODY or frame == FRAME_WORLD):
+        return CMD_FRAME
+    if step != plant_step:
+        return CMD_STEP
+    return CMD_OK
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def off_bounds(x_dot, theta, speed, theta_target, speed_tol, pitch_tol):
+    """A step's apex speed or mean pitch beyond its bound (relative speed_tol of speed,
+    pitch_tol rad); NaN never is."""
+    e_v = abs(x_dot - speed) / (speed_tol * speed)
+    e_th = abs(theta - theta_target) / pitch_tol
+    return not (np.isnan(e_v) or np.isnan(e_th)) and (e_v > 1.0 or e_th > 1.0)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def run_members(S, P, Q, E, W, A, I, R, rec, C, G, N, B, ROWS, OUT):
+    """Every active member of a batch to the end of its run: what batch.simulate's loop
+    of run_batch and the members' Python (Member.after_call, command_next) does, the
+    apex laws on the member's row C[b] (apex.apex_law), in one call.
+
+    G[b, i]: the ground of step i (terrain.ground); N[b]: the steps to run; B[b]: the
+    stop rule, (first row judged or -1 for none, speed, mean pitch, speed_tol,
+    pitch_tol): the run stops after a step off those bounds (off_bounds). ROWS[b, j]:
+    result row j of run b (its steps, then its terminal one). OUT[b] = (rows, steps,
+    END_* bits). I[b] holds the member's last run_batch-style call (I_NEV, I_TERMINAL,
+    I_CODE...): a terminal event or a refused torque is the caller's to account; a
+    refused command (END_REFUSED) is left in C[b]'s command slots, not applied.
+    rec: no rows (nothing recorded)."""
+    for b in range(S.shape[0]):
+        if I[b, I_ACTIVE] == 0:
+            continue
+        Sb, Pb, Qb, Eb, Ab, Rb, Cb = S[b], P[b], Q[b], E[b], A[b], R[b], C[b]
+        n_rows = 0
+        steps = 0
+        end = 0
+        while True:
+            code, k, n, n_rec = _member_to_apex(Sb, Pb, Qb, Eb, W, I[b, I_TICKS],
+                                                I[b, I_MAXTICKS], rec, 0, False)
+            I[b, I_CODE], I[b, I_TICKS], I[b, I_NEV], I[b, I_NREC] = code, k, n, n_rec
+            apex, terminal = close_steps(Sb, Pb, Qb, Eb, Ab, Rb, n)
+            I[b, I_APEX], I[b, I_TERMINAL] = apex, terminal
+            if apex >= 0:
+                # the ground that becomes current at the apex after this one
+                Sb[GROUND_NEXT] = G[b, int(Sb[STEP]) + 1]
+                for i in range(N_R):
+                    ROWS[b, n_rows, i] = Rb[0, i]
+                n_rows += 1
+                steps += 1
+                if steps >= N[b]:
+                    end |= END_COMPLETED
+                elif (B[b, 0] >= 0 and n_rows - 1 >= B[b, 0]
+                      and off_bounds(Rb[0, R_APEX_X_DOT], Rb[0, R_MEAN_THETA_STEP],
+                                     B[b, 1], B[b, 2], B[b, 3], B[b, 4])):
+                    end |= END_STOPPED
+                else:
+                    theta_td, r_vp, theta_vp, c = apex_law(
+                        Cb, Ab[O_STEP], Ab[O_Y], Ab[O_XD], Ab[O_TH], Ab[O_GROUND],
+                        Rb[0, R_MEAN_THETA_STEP], Rb[0, R_MEAN_THETA_STANCE], Qb[THD_TO])
+                    if command_fault(theta_td, r_vp, theta_vp, c, Cb[C_FRAME], Ab[O_STEP],
+                                     Sb[STEP]) != CMD_OK:
+                        end |= END_REFUSED
+                    else:
+                        set_command(Sb, theta_td, r_vp, theta_vp, Cb[C_FRAME])
+                        Pb[P_C] = c
+            if terminal:
+                for i in range(N_R):
+                    ROWS[b, n_rows, i] = Rb[1, i]
+                n_rows += 1
+            if end != 0 or Sb[DONE] > 0.5 or code == RUN_TORQUE or code == RUN_END \
+                    or code == RUN_AWAIT:
+                break
+        OUT[b, 0], OUT[b, 1], OUT[b, 2] = n_rows, steps, end

@@ -95,3 +95,28 @@ RUN_IDLE = 5         # not active in this call
 # columns of a batch's int table I[b] (kernel.run_batch)
 I_ACTIVE, I_CODE, I_TICKS, I_NEV, I_NREC, I_MAXTICKS, I_APEX, I_TERMINAL, I_EACH = range(9)
 N_I = 9
+
+# --- apex laws: their parameters and state, C (core/apex.py) -----------------------
+# one row per controller; written by ApexLaws, advanced by apex.apex_law at every apex
+C_THTD0, C_RVP0, C_THVP0, C_FRAME, C_XDOT_DES, C_THETA_DES, C_LEG_C = range(7)
+C_K = 7                  # the 7 law gains, in the order of params.LAW_GAINS
+C_SG = 14                # their slope gains (ControllerParams.slope_gains)
+C_OFF_THTD, C_OFF_THTD_SLOPE, C_OFF_RVP, C_OFF_THVP, C_OFF_LD, C_OFF_LD_DROP = (
+    21, 24, 27, 30, 33, 36)                  # offset functions, 3 coefficients each
+C_CONSECUTIVE = 39       # slope_estimate: 1 'consecutive', 0 'mean'
+C_KYREF = 40             # ky_reference: KY_*
+C_RVP_MAGNITUDE = 41     # r_vp_law: 1 'magnitude', 0 'literal'
+C_BAR_STEP = 42          # theta_bar_window: 1 'step', 0 'stance'
+C_VP_STANCE = 43         # theta_vp_window: 1 'stance', 0 'step'
+C_THTD = 44              # eq. 3's state: the law's theta_td without the offsets
+C_PREV_Y, C_PREV_XD, C_PREV_GROUND = 45, 46, 47   # the apex before
+C_GROUND_BEFORE_PREV = 48
+C_THD0 = 49              # the initial apex's pitch rate (eq. 4a's reference)
+C_LAST_CHANGE = 50       # the perceived change of the apex before
+C_CMD_STEP, C_CMD_THTD, C_CMD_RVP, C_CMD_THVP, C_CMD_C = 51, 52, 53, 54, 55   # in force
+C_WINDOW = 56            # slope_window n
+C_HEAD = 57              # where the oldest of the last n changes is
+C_CHANGES = 58           # the last n changes (a ring of n); a row has C_CHANGES + n entries
+KY_GROUND_NEXT, KY_GROUND_LAST, KY_WORLD, KY_SIGNED = 0, 1, 2, 3
+KY_REFERENCES = {"ground_next": KY_GROUND_NEXT, "ground_last": KY_GROUND_LAST,
+                 "world": KY_WORLD, "signed": KY_SIGNED}

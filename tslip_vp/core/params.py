@@ -10,6 +10,7 @@ from dataclasses import dataclass, field, fields, asdict, replace
 from typing import Optional, Tuple
 
 import numpy as np
+from numba import njit
 
 from . import layout as L
 
@@ -130,18 +131,31 @@ def _coefficients(name, value, n: int = 3) -> Tuple[float, ...]:
     return tuple(float(v) for v in value)
 
 
+@njit(cache=True, error_model="numpy", _nrt=False)
+def slope_u(s):
+    """slope_fraction, compiled (the apex laws' own)."""
+    u = -s / OFFSET_DROP_SCALE
+    return u if u > 0.0 else 0.0         # max(0.0, u): 0.0 for -0.0 and NaN too
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def offset3(a1, a2, a3, dy):
+    """offset_value, compiled (the apex laws' own)."""
+    u = -dy / OFFSET_DROP_SCALE
+    return a1 * u + a2 * u * abs(u) + a3 * u * u * u
+
+
 def slope_fraction(s: float) -> float:
     """u of a slope estimate s (ground change per step, < 0 downhill) for the slope gains:
     -s / OFFSET_DROP_SCALE downhill (1 at 40 cm per step), 0 level or uphill."""
-    return max(0.0, -s / OFFSET_DROP_SCALE)
+    return slope_u(float(s))
 
 
 def offset_value(coefficients, dy: float) -> float:
     """An offset function at the perceived ground change dy (< 0: a drop):
     a1 u + a2 u |u| + a3 u^3 with u = -dy / OFFSET_DROP_SCALE. Odd in dy, zero at dy = 0."""
     a1, a2, a3 = coefficients
-    u = -dy / OFFSET_DROP_SCALE
-    return a1 * u + a2 * u * abs(u) + a3 * u * u * u
+    return offset3(float(a1), float(a2), float(a3), float(dy))
 
 
 @dataclass(frozen=True)

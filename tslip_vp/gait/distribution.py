@@ -21,6 +21,8 @@ from typing import Dict, List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ..core.batch import StopBounds
+from ..core.kernel import off_bounds
 from .cases import PITCH_TOL, RECOVER_WITHIN, SPEED_TOL
 
 KINDS = ("single", "double", "downhill")
@@ -186,13 +188,16 @@ class _Stop:
     def __init__(self, starts, speed, theta_target, margin):
         self.starts, self.speed, self.theta, self.margin = list(starts), speed, theta_target, margin
 
+    def bounds(self, b: int) -> StopBounds:
+        """The rule for run b, as the batch kernel applies it (batch.StopBounds)."""
+        return StopBounds(self.starts[b % len(self.starts)] + self.margin, self.speed,
+                          self.theta, SPEED_TOL, PITCH_TOL)
+
     def __call__(self, b: int, rows: np.ndarray) -> bool:
-        i = len(rows) - 1
-        if i < self.starts[b % len(self.starts)] + self.margin:
+        s = self.bounds(b)
+        if len(rows) - 1 < s.first:
             return False
-        # errors(...) > 1.0 of the latest step in Python floats (the same IEEE operations,
-        # a NaN never stops, as np.maximum's NaN > 1.0), called after every step of a run
-        x_dot, theta = rows[-1, 0].item(), rows[-1, 1].item()
-        e_v = abs(x_dot - self.speed) / (SPEED_TOL * self.speed)
-        e_th = abs(theta - self.theta) / PITCH_TOL
-        return not (math.isnan(e_v) or math.isnan(e_th)) and (e_v > 1.0 or e_th > 1.0)
+        # errors(...) > 1.0 of the latest step (the same IEEE operations, a NaN never
+        # stops, as np.maximum's NaN > 1.0), called after every step of a run
+        return off_bounds(rows[-1, 0].item(), rows[-1, 1].item(), s.speed, s.theta,
+                          s.speed_tol, s.pitch_tol)

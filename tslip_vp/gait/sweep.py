@@ -195,6 +195,9 @@ class _EachRun:
     def __call__(self, b: int, rows) -> bool:
         return self.rules[b](0, rows)
 
+    def bounds(self, b: int):
+        return self.rules[b].bounds(0)
+
 
 def with_steps(run: dict) -> dict:
     """A run of run_cases with its result rows as `steps`: StepResult.as_dict() dicts."""
