@@ -230,18 +230,20 @@ def role_paced(args):
     precise_sleep()
     pacer = Pacer(1.0 / rate, time.monotonic())
     c0, missing = time.process_time(), 0
+    flags = bytearray(args.ticks)
     for k in range(args.ticks):
         now = sleep_to_deadline(pacer)
         loop.take_all()
         pacer.started(now)
         if st["newest"] < k:
             missing += 1              # the answer to state k is not in at its deadline
+            flags[k] = 1
         st["k"] = k + 1
         send(k + 1)
     print(json.dumps({"ticks": args.ticks, "late": st["late"], "missing": missing,
                       "overruns": pacer.overruns, "overrun_max": pacer.overrun_max,
                       "p50": lat.quantile(0.5), "p99": lat.quantile(0.99), "max": lat.max,
-                      "cpu": time.process_time() - c0}), flush=True)
+                      "cpu": time.process_time() - c0, "runs": runs_text(flags)}), flush=True)
     loop.destroy()
     node.destroy_node()
     rclpy.shutdown()
@@ -310,11 +312,120 @@ def floor_run(path, ticks, env, busy: bool, prefix):
             "td_late": 0, "td_missing": 0, "overruns": r["overruns"],
             "overrun_max": 1e3 * r["overrun_max"], "p50": 1e3 * r["p50"],
             "p99": 1e3 * r["p99"], "max": 1e3 * r["max"], "cpu_plant": 1e6 * r["cpu"] / n,
-            "cpu_ctrl": 1e6 * cpu_ctrl / n}
+            "cpu_ctrl": 1e6 * cpu_ctrl / n, "runs": r["runs"]}
 
 
-def one_run(path, tmp, env, busy: bool, prefix, record: bool, qos: bool):
+def runs_of(flags) -> dict:
+    """Lengths of the runs of consecutive late ticks: {1: n singles, 2: n pairs, 3: n of 3+}
+    (a stall of a few ms makes a run of several; a slow answer a single one)."""
+    out, n = {1: 0, 2: 0, 3: 0}, 0
+    for f in list(flags) + [0]:
+        if f:
+            n += 1
+        elif n:
+            out[min(n, 3)] += 1
+            n = 0
+    return out
+
+
+def runs_text(flags) -> str:
+    r = runs_of(flags)
+    ticks = r[1] + 2 * r[2]
+    return (f"runs of late ticks: {r[1]} single, {r[2]} of 2, {r[3]} of 3 or more "
+            f"({sum(flags) - ticks} ticks)")
+
+
+SEGMENTS = (("plant", "the plant: deadline of tick k-1 -> state k written (its wake-up and tick)"),
+            ("state dds", "DDS: state k written -> received in the controller"),
+            ("ctrl wake", "the controller: state k received -> taken by its loop"),
+            ("ctrl work", "the controller: state k taken -> hip torque k written"),
+            ("hip dds", "DDS: hip torque k written -> received in the plant"))
+
+
+def decompose(directory) -> str:
+    """Why the product's hip torques were late, from its nodes' traces (TickTrace,
+    TSLIP_VP_RT_TRACE): each late one's path split into SEGMENTS, the cause the segment
+    that overran its median most, and what was near it (an apex, a collection, the step's
+    status write, an overrun, a run of late ticks)."""
+    import numpy as np
+    files = {f.name.split("-")[0]: np.load(f) for f in Path(directory).glob("*.npz")}
+    if set(files) != {"plant", "controller"}:
+        return f"  trace: incomplete ({sorted(files)} in {directory})"
+    P, C = files["plant"], files["controller"]
+    off = float(P["mono"])
+    tick = {int(r[0]): r for r in P["tick"]}
+    hip_rx = {int(t): rx for t, rx, _ in P["hip"]}
+    ans = {int(r[0]): r for r in C["hip"]}
+    status = [(a + off, b + off) for _, a, b in P["status"]]
+    gcs = [(a, b) for _, a, b in C["gc"]]
+    # a new step's first state: the one published after the tick whose events had its APEX
+    apex_ticks = {int(r[0]) + 1 for r in P["tick"] if r[6] > 0}
+    ks = sorted(tick)
+    missing = [k for k in ks if tick[k][5] > 0 and k > 1]
+    flags = [1 if tick[k][5] > 0 else 0 for k in ks]
+    seg = {}
+    for k in ks:
+        if k - 1 not in tick or k not in ans or k not in hip_rx:
+            continue
+        _, src, rx, taken, sent, _ = ans[k]
+        seg[k] = (src - (tick[k - 1][1] + off), rx - src, taken - rx, sent - taken,
+                  hip_rx[k] - sent)
+    med = np.median(np.array(list(seg.values())), axis=0) if seg else np.zeros(5)
+    p99 = np.percentile(np.array(list(seg.values())), 99, axis=0) if seg else np.zeros(5)
+    causes, near = {}, {"apex": 0, "collection": 0, "status": 0, "overrun": 0, "run3": 0}
+    run_len, r = {}, 0
+    for k in ks:
+        r = r + 1 if tick[k][5] > 0 else 0
+        run_len[k] = r
+    for k in ks[::-1]:             # the length of the run a tick is in
+        if tick[k][5] > 0 and k + 1 in run_len and tick[k + 1][5] > 0:
+            run_len[k] = run_len[k + 1]
+    period = float(np.median(np.diff(P["tick"][:, 1])))
+    for k in missing:
+        if k not in seg:
+            causes["never arrived" if k not in hip_rx else "no answer traced"] = \
+                causes.get("never arrived" if k not in hip_rx else "no answer traced", 0) + 1
+            continue
+        excess = np.array(seg[k]) - med
+        name = SEGMENTS[int(np.argmax(excess))][0]
+        causes[name] = causes.get(name, 0) + 1
+        lo, hi = ans[k][1], hip_rx[k]
+        near["apex"] += k in apex_ticks
+        near["collection"] += any(a < ans[k][4] and b > ans[k][3] for a, b in gcs)
+        near["status"] += any(a < hi and b > lo for a, b in status)
+        near["overrun"] += any(j in tick and tick[j][2] - tick[j][1] > period
+                               for j in range(k - 5, k + 2))
+        near["run3"] += run_len.get(k, 0) >= 3
+    n = max(1, len(ks))
+    lines = [f"  trace: {len(missing)} late of {len(ks)} ticks ({100.0 * len(missing) / n:.3f} %); "
+             + runs_text(flags),
+             "  per tick (all answered ticks), median / p99 ms: "
+             + "; ".join(f"{name} {1e3 * m:.3f} / {1e3 * q:.3f}"
+                         for (name, _), m, q in zip(SEGMENTS, med, p99)),
+             "  late ones by cause (the segment most over its median): "
+             + (", ".join(f"{c} {v}" for c, v in sorted(causes.items(), key=lambda x: -x[1]))
+                or "none"),
+             "  late ones near: " + ", ".join(f"{v} {w}" for w, v in (
+                 (near["apex"], "at a new step's first state"),
+                 (near["collection"], "with a collection in the controller's answer"),
+                 (near["status"], "with the step's status written on their path"),
+                 (near["overrun"], "within 5 ticks of a plant overrun"),
+                 (near["run3"], "in runs of 3+"))),
+             f"  collections in the controller: {len(gcs)}, longest "
+             f"{1e3 * max((b - a for a, b in gcs), default=0.0):.3f} ms; status writes: "
+             f"{len(status)}, median {1e3 * float(np.median([b - a for a, b in status] or [0])):.3f}"
+             f" ms, max {1e3 * max((b - a for a, b in status), default=0.0):.3f} ms"]
+    return "\n".join(lines)
+
+
+def one_run(path, tmp, env, busy: bool, prefix, record: bool, qos: bool, trace=None):
     from bench_dds import run_pair
+    if trace is not None:
+        from tslip_vp.ros.realtime import TickTrace
+        if trace:
+            os.makedirs(trace, exist_ok=True)
+        trace_dir = tempfile.mkdtemp(prefix="trace_", dir=trace or tmp)
+        env = dict(env, **{TickTrace.ENV: trace_dir})
     hog = busy_process() if busy else None
     us = 0 if qos else -1      # the nodes' own PM QoS request (or none)
     plant = {"transport.mode": "realtime", "transport.cpu_latency_us": us}
@@ -333,6 +444,9 @@ def one_run(path, tmp, env, busy: bool, prefix, record: bool, qos: bool):
             hog.kill()
             hog.wait()
     ticks = max(1, f.ticks)
+    if trace is not None:
+        print(decompose(trace_dir) + (f"\n  trace kept in {trace_dir}" if trace else ""),
+              flush=True)
     if record:      # what the bag holds of the run (the recorder must keep up, lossless)
         from tslip_vp.bag.reader import open_bag
         counts = {t.name.rsplit("/", 1)[-1]: t.count for t in open_bag(bag).topics.values()}
@@ -398,6 +512,9 @@ def main():
     ap.add_argument("--controller-prefix", help="the controller side's own (default: --prefix)")
     ap.add_argument("--record", action="store_true", help="record every run (the recorder node)")
     ap.add_argument("--no-floor", action="store_true", help="the product's runs only")
+    ap.add_argument("--trace", nargs="?", const="", metavar="DIR",
+                    help="per-tick traces of the product's nodes: why its answers were late "
+                         "(kept under DIR if given)")
     ap.add_argument("--cpu-latency", choices=["on", "off", "both"], default="on",
                     help="a PM QoS CPU latency request of 0 us over each row (both: each row "
                          "without and with, alternating)")
@@ -437,7 +554,8 @@ def main():
         "timer.py": lambda busy: probe_run("timer.py", me + ["--role", "timer", "--ticks", ticks],
                                            ticks, busy, prefix),
         "floor": lambda busy: floor_run(floor_path, ticks, env, busy, prefix),
-        "product": lambda busy, qos: one_run(path, tmp, env, busy, prefix, args.record, qos),
+        "product": lambda busy, qos: one_run(path, tmp, env, busy, prefix, args.record, qos,
+                                                   args.trace),
     }
     print(f"realtime at {sc.sim.control_rate:.0f} Hz, default scenario, {n} steps "
           f"(~{args.sim_time:.0f} s simulated); {os.cpu_count()} cores"
@@ -465,6 +583,8 @@ def main():
                     key = what if len(settings) == 1 else f"{what} qos {r['qos']}"
                     results[kind].setdefault(key, []).append(r)
                     print(ROW.format(**r), flush=True)
+                    if r.get("runs"):
+                        print(f"  {what}: {r['runs']}", flush=True)
     print()
     for kind, by_row in results.items():
         for what, rs in by_row.items():

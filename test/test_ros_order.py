@@ -46,7 +46,11 @@ def _cdr(msg) -> bytes:
     return serialize_message(msg)
 
 
-def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(ros):
+def test_controller_answers_an_apex_states_hip_torque_at_once_its_touchdown_with_its_event(ros):
+    """At an apex (a new step's first state, in flight) the hip torque goes out at once, as a
+    realtime plant needs it by the next deadline (in flight it is 0, whatever the apex laws
+    give); the touch-down command waits for the step's APEX event. Either order of state and
+    event gives the same answers, each sent once."""
     from tslip_vp.config import load_scenario
     from tslip_vp.core import layout as L
     from tslip_vp.core.engine import Engine
@@ -69,14 +73,16 @@ def test_controller_answers_an_apex_state_only_with_its_apex_event_either_order(
         k = apex.tick
         st = obs_to_state(rows[k], k, rate)
         ce = event_to_contact(apex, rate)
+        assert st.phase == 0                # an apex is in flight
         if contact_first:
-            node._on_contact(ce)
-            assert len(tds) == 1            # nothing yet: no state for it
+            node._on_contact(_cdr(ce))
+            assert len(tds) == 1 and len(hips) == 1   # nothing yet: no state for it
             node._on_state(_cdr(st))
         else:
             node._on_state(_cdr(st))
-            assert len(tds) == 1 and len(hips) == 1   # the apex state waits for its event
-            node._on_contact(ce)
+            # the hip torque at once; the touch-down command waits for the event
+            assert len(tds) == 1 and [m.tick for m in hips] == [0, k]
+            node._on_contact(_cdr(ce))
         assert [m.tick for m in tds] == [0, k] and tds[1].step == apex.apex.step
         assert [m.tick for m in hips] == [0, k]
         answers.append((tds[1].theta_td, tds[1].r_vp, tds[1].theta_vp, hips[1].torque))

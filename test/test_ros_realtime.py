@@ -40,7 +40,11 @@ def _read(bag, ns):
     return out
 
 
-def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tmp_path):
+def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tmp_path,
+                                                                            monkeypatch):
+    from tslip_vp.ros.realtime import TickTrace
+    trace = tmp_path / "trace"          # both nodes' per-tick records (TickTrace), checked below
+    monkeypatch.setenv(TickTrace.ENV, str(trace))
     path = scenario(tmp_path, "rt", n_steps=6, terrain=LEVEL, sim={"control_rate": RATE})
     plant = {"transport.mode": "realtime", "transport.hold_timeout": HOLD,
              # the controller, the recorder and this test's monitor
@@ -147,6 +151,26 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     # the 6 steps (the one for the apex that ended the run came after the end)
     assert final.commands_received == hip_received + 6
     assert math.isfinite(final.latency_max)
+
+    # the per-tick records (bench_realtime --trace decomposes them) say what the counts say
+    import numpy as np
+    (pf,), (cf,) = trace.glob("plant-*.npz"), trace.glob("controller-*.npz")
+    P, C = np.load(pf), np.load(cf)
+    ticks = P["tick"]
+    assert ticks[:, 0].tolist() == list(range(n))        # every tick integrated once, in order
+    assert int(ticks[:, 5].sum()) == final.hip_torques_missing
+    assert int(ticks[:, 6].sum()) == final.steps            # the apexes' ticks
+    assert (np.diff(ticks[:, 1]) > 0).all() and (ticks[:, 2] >= ticks[:, 1]).all()
+    missing = set(ticks[ticks[:, 5] > 0, 0].astype(int))
+    got_hip = P["hip"][:, 0].astype(int)
+    assert len(got_hip) == hip_received
+    assert sum(k in missing for k in got_hip) == final.hip_torques_late
+    answered = C["hip"]
+    assert set(range(1, n + 1)) <= set(answered[:, 0].astype(int))
+    # each answer's path in time order: written, received, taken, answered (one clock)
+    src, rx, taken, sent = answered[answered[:, 1] > 0, 1:5].T
+    assert (src <= rx).all() and (rx <= taken).all() and (taken <= sent).all()
+    assert len(P["status"]) >= 5
 
 
 def test_takeloop_serve_answers_parameter_services_and_feeds_the_sim_clock():

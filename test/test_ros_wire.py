@@ -87,7 +87,8 @@ def test_contact_and_summary_bytes_equal_the_message_path():
     from tslip_vp.config import load_scenario
     from tslip_vp.core import layout as L
     from tslip_vp.core.engine import Engine
-    from tslip_vp.ros.convert import event_to_contact, result_to_summary, tick_stamp
+    from tslip_vp.ros.convert import (contact_to_apex, event_to_contact, result_to_summary,
+                                      state_to_obs, tick_stamp)
     from tslip_vp.ros.wire import ContactWire, SummaryWire
     events = []
     sc = dataclasses.replace(load_scenario(DEFAULT), n_steps=3)
@@ -101,7 +102,20 @@ def test_contact_and_summary_bytes_equal_the_message_path():
     cw, sw = ContactWire(run_id, rate), SummaryWire(run_id, rate)
     n_summaries = 0
     for ev in events:
-        assert _same_but_padding(cw.encode(ev), event_to_contact(ev, rate, run_id)), ev.type
+        m = event_to_contact(ev, rate, run_id)
+        assert _same_but_padding(cw.encode(ev), m), ev.type
+        # decoded (the controller's path), from ours and from rclpy's bytes: what it reads
+        # of the message, float bits included (the apex laws' inputs, the touch-down state)
+        for got in (cw.decode(cw.encode(ev)), cw.decode(serialize_message(m))):
+            assert (got.run_id, got.type, got.reason, got.step, got.tick) == \
+                (m.run_id, m.type, m.reason, m.step, m.tick)
+            assert np.array([got.time, got.mean_theta_step, got.mean_theta_stance,
+                             got.theta_dot_takeoff]).tobytes() == np.array(
+                [m.time, m.mean_theta_step, m.mean_theta_stance, m.theta_dot_takeoff]).tobytes()
+            assert state_to_obs(got.state).tobytes() == state_to_obs(m.state).tobytes()
+            assert got.state.tick == m.state.tick
+            if m.type == m.APEX:
+                assert repr(contact_to_apex(got)) == repr(contact_to_apex(m))
         if ev.step_result is not None:
             n_summaries += 1
             m = result_to_summary(ev.step_result, tick_stamp(Time(), ev.tick, rate), run_id)

@@ -352,6 +352,13 @@ class Controller:
         c = self.laws.command
         return float(sampled_hip_torque(obs, c.r_vp, c.theta_vp, c.vp_frame, self.d_hip))
 
+    @staticmethod
+    def torque_needs_apex(obs: np.ndarray) -> bool:
+        """Whether hip_torque(obs) depends on the command the apex laws give next: only in
+        stance; in flight the VP law's torque is 0 (vp.sampled_hip_torque), so a node may
+        answer a new step's first state (its apex, in flight) before it has run on_apex."""
+        return obs[L.O_PHASE] >= 0.5
+
     @property
     def wants_touchdowns(self) -> bool:
         """Whether on_touchdown uses the touch-downs (the engine skips them otherwise)."""

@@ -6,14 +6,15 @@ the controller from that state (the initial apex) and also sends the configured
 touch-down command for step 0 (sent again while a command reader that matched after them
 may be the plant's, until a State of a later tick arrives: the binding handshake,
 CONTRACT.md); at an apex tick (a state whose step index
-increased) it first applies the apex laws to the APEX ContactEvent of that step
-and sends the TouchdownCommand, then the hip torque with the new VP. State and
-contact topics arrive in any order: states are queued and answered in tick
-order, each apex state once its APEX event is there. It exits when the plant's
+increased) it answers the hip torque at once (in flight it is 0, whatever the apex
+laws give: Controller.torque_needs_apex), then applies the apex laws to the APEX
+ContactEvent of that step and sends the TouchdownCommand. State and contact topics
+arrive in any order: states are queued and answered in tick order, each apex
+state's touch-down command once its APEX event is there. It exits when the plant's
 final EpisodeStatus arrives (or on Ctrl-C / SIGTERM).
 
-The per-tick traffic is CDR bytes (tslip_vp.ros.wire): states are taken raw and
-decoded by the generated codec, hip torques and touch-down commands published as
+The per-tick traffic is CDR bytes (tslip_vp.ros.wire): states and contact events are
+taken raw and decoded by the generated codec, hip torques and touch-down commands published as
 bytes; every other node sees ordinary messages. One wait set takes everything ready
 at once (takeloop.TakeLoop); services and parameters are served between waits.
 
@@ -77,13 +78,22 @@ from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, 
                      param_values, shared_defaults, shutdown_rclpy, start_error)
 from .convert import contact_to_apex, state_to_obs
 from .filters import RUN, matched_events, new_matches, subscribe_filtered
-from .realtime import CpuLatency
-from .wire import HipWire, StateWire, TouchdownWire
+from .realtime import CpuLatency, TickTrace
+from .wire import ContactWire, HipWire, StateWire, TouchdownWire
 
 # transport.* defaults and every description: tslip_vp/parameters.py
 TRANSPORT_DEFAULTS = CONTROLLER_TRANSPORT
 PER_SUB = 64            # messages taken from one subscription before the next one's turn
 PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often whether it left
+
+
+# the realtime trace's tables (TickTrace; time.time() throughout): per hip torque sent (the
+# State's source and reception times, its take, the answer out, its step), per
+# touch-down command sent, per contact event taken, per garbage collection (start, end)
+CONTROLLER_TRACE = {"hip": ("tick", "source", "received", "taken", "sent", "step"),
+                    "touchdown": ("tick", "sent"),
+                    "contact": ("type", "tick", "received", "taken", "done"),
+                    "gc": ("generation", "start", "end")}
 
 
 def check_transport(node) -> Dict[str, object]:
@@ -120,12 +130,13 @@ class ControllerNode(Node):
         self.sub_state = self._subscribe(State, T.STATE, T.STREAM_QOS, self._on_state,
                                          True, dds)
         self.sub_contact = self._subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
-                                           self._on_contact, False, dds)
+                                           self._on_contact, True, dds)
         self.sub_status = self._subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
                                           self._on_status, False, True)
         # the codec follows the installed .msg files and must match the type support in use
-        cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state])
+        cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state, self.sub_contact])
         self._state_wire, self._hip_wire, self._td_wire = StateWire(), HipWire(), TouchdownWire()
+        self._contact_wire = ContactWire()
         self.n_undecodable = 0
         self.ctrl = None
         self.controller_id = T.new_id()
@@ -141,6 +152,7 @@ class ControllerNode(Node):
         self.failure = ""                        # why it gave up (exit 2)
         self.last_step = -1
         self.queue = deque()                     # (tick, obs, stamp) in arrival (= tick) order
+        self._answered = -1                      # a new step's state answered before its apex
         self.apex: Dict[int, ApexInfo] = {}      # step -> APEX event not yet used
         self.outbox = []                         # answers held until the plant is matched
         self.matched = False
@@ -150,6 +162,7 @@ class ControllerNode(Node):
         self._matches = matched_events((self.pub_hip, self.pub_td))
         self.finished = False
         self.final = None
+        self.trace = None                        # realtime, TSLIP_VP_RT_TRACE: start_trace
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
     def _parse_wait_for(self, items):
@@ -239,9 +252,25 @@ class ControllerNode(Node):
         for pub, msg in self._first:
             publish_waiting(pub, msg)
 
+    def start_trace(self):
+        """A realtime run with TSLIP_VP_RT_TRACE set: record every answer (TickTrace)."""
+        self.trace = TickTrace.from_env("controller", CONTROLLER_TRACE)
+        if self.trace is None:
+            return
+        self._traced: Dict[int, tuple] = {}      # tick -> (source, received, taken) of its State
+        self._gc_start = 0.0
+
+        def on_gc(phase, info, trace=self.trace):
+            if phase == "start":
+                self._gc_start = time.time()
+            else:
+                trace.add("gc", info["generation"], self._gc_start, time.time())
+        gc.callbacks.append(on_gc)
+
     def _on_state(self, data: bytes, info=None):
         if self.finished:
             return
+        taken = time.time() if self.trace is not None else 0.0
         try:
             run_id, tick, stamp, obs = self._state_wire.decode(data)
         except cdr.CodecError as e:
@@ -254,6 +283,11 @@ class ControllerNode(Node):
                 return
             self._bind(run_id)
         self.last_tick = tick
+        if taken and info:
+            if len(self._traced) > 1000:
+                self._traced.clear()
+            self._traced[tick] = (info["source_timestamp"] * 1e-9,
+                                  info["received_timestamp"] * 1e-9, taken)
         if not self.queue and self.ctrl is not None and obs[L.O_STEP] == self.last_step:
             self._answer(tick, obs, stamp)   # a state of the current step, none waiting
             return
@@ -287,9 +321,26 @@ class ControllerNode(Node):
         name = self.sub_state.topic_name
         return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
 
-    def _on_contact(self, msg: ContactEvent, info=None):
-        if self.finished or msg.run_id != self.run_id:
+    def _on_contact(self, data: bytes, info=None):
+        if self.trace is None or not info:
+            self._contact(data)
             return
+        taken = time.time()
+        msg = self._contact(data)
+        if msg is not None:
+            self.trace.add("contact", msg.type, msg.tick, info["received_timestamp"] * 1e-9,
+                           taken, time.time())
+
+    def _contact(self, data: bytes):
+        try:
+            msg = self._contact_wire.decode(data)
+        except cdr.CodecError as e:
+            self.n_undecodable += 1
+            self.get_logger().error(f"a ContactEvent that does not decode: {e}",
+                                    throttle_duration_sec=1.0)
+            return None
+        if self.finished or msg.run_id != self.run_id:
+            return msg
         if msg.type == ContactEvent.APEX:
             self.apex[msg.step] = contact_to_apex(msg)
             self._drain()
@@ -297,6 +348,7 @@ class ControllerNode(Node):
             # the touch-down's state (kinematics: the foot where it met the ground), for a
             # controller without a ground input (ground_input 'touchdown')
             self.ctrl.on_touchdown(state_to_obs(msg.state))
+        return msg
 
     def _drain(self):
         q = self.queue
@@ -316,23 +368,34 @@ class ControllerNode(Node):
                 self._send(*self._first[0])
             td = None
             if step > self.last_step:
+                # a new step's first state (its apex) is in flight, where the hip torque does
+                # not depend on the apex laws (Controller.torque_needs_apex): it is answered
+                # at once, due at the next deadline, while the touch-down command may come
+                # any time of the flight, once the step's APEX event is here
+                if tick != self._answered and not self.ctrl.torque_needs_apex(obs):
+                    self._answer(tick, obs, stamp)
+                    self._answered = tick
                 a = self.apex.pop(step, None)
                 if a is None:
                     return                   # the APEX event of this step is not here yet
                 cmd = self.ctrl.on_apex(a)
                 self.last_step = step
                 td = self._touchdown(cmd, tick, stamp)
-            # the hip torque first: it is due at the next deadline, the touch-down command
-            # any time of the flight (realtime); computed in the same order as ever
-            self._answer(tick, obs, stamp)
+            if tick != self._answered:
+                self._answer(tick, obs, stamp)
             if td is not None:
                 self._send(self.pub_td, td)
+                if self.trace is not None:
+                    self.trace.add("touchdown", tick, time.time())
             q.popleft()
 
     def _answer(self, tick, obs, stamp):
         """The hip torque for State `tick`."""
         hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
         self._send(self.pub_hip, hip)
+        if self.trace is not None:
+            src, rx, taken = self._traced.pop(tick, (0.0, 0.0, 0.0))
+            self.trace.add("hip", tick, src, rx, taken, time.time(), float(obs[L.O_STEP]))
         if tick == self._first_tick and len(self._first) == 1:
             self._first.append((self.pub_hip, hip))
 
@@ -351,6 +414,7 @@ class ControllerNode(Node):
         if msg.mode == "realtime" and self.cpu_latency is None and not msg.final:
             self.cpu_latency = CpuLatency(self.transport["transport.cpu_latency_us"]).log(
                 self.get_logger())
+            self.start_trace()
         if msg.code == EpisodeStatus.WAITING and self._first and self.matched and \
                 msg.ticks == self._first_tick and self.last_tick == self._first_tick:
             # lost on the way however (e.g. a flood of the run's other controllers
@@ -447,6 +511,8 @@ def _main(args=None) -> int:
         # the last answers reach every reader (a recorder) before the writers go (at most
         # 1 s in all: a dead reader never acknowledges)
         wait_all_acked((node.pub_hip, node.pub_td), 1.0)
+        if node.trace is not None:
+            node.trace.write()
         return 0
     finally:
         if node is not None and node.cpu_latency is not None:

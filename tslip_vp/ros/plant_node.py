@@ -81,7 +81,7 @@ from ..core.params import ParameterError
 from ..parameters import PLANT_TRANSPORT
 from . import topics as T
 from . import cdr
-from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, realtime_text
+from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, TickTrace, realtime_text
 from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, check_run_id,
                      check_seconds,
@@ -119,6 +119,12 @@ CHECK_PERIOD = 0.01       # [s] lockstep: waits (logs, timeouts) checked this of
 AUDIT_PERIOD = 0.05       # [s] the strangers' commands are taken this often,
 AUDIT_MAX = 1000          # at most this many per topic each time (a faster flood is throttled
                           # by the reliable protocol: its writer waits for this plant)
+# the realtime trace's tables (TickTrace): per tick integrated (monotonic times: its deadline,
+# the wake-up, the commands taken, the next state out, the slack's collector; flags), per hip
+# torque taken (DDS's reception time, the take) and per status written (its write)
+PLANT_TRACE = {"tick": ("tick", "deadline", "wake", "taken", "sent", "missing", "apex", "gc"),
+               "hip": ("tick", "received", "taken"),
+               "status": ("tick", "start", "end")}
 # may change while an episode runs; everything else is fixed for the episode
 RUNTIME_PARAMETERS = {"transport.command_timeout", "transport.wait_log", "transport.hold_timeout"}
 
@@ -204,6 +210,9 @@ class PlantNode(Node):
         self.mode = self.transport["transport.mode"]
         self.rate = self.scenario.sim.control_rate
         self.cpu_latency: Optional[CpuLatency] = None     # realtime: held for the run
+        # realtime: a per-tick record for diagnosis (TSLIP_VP_RT_TRACE; bench_realtime --trace)
+        self.trace = TickTrace.from_env("plant", PLANT_TRACE) \
+            if self.transport["transport.mode"] == "realtime" else None
 
         stream = T.stream_qos(self.transport["transport.history_depth"])
         self.pub_clock = self.create_publisher(Clock, T.CLOCK, stream)
@@ -569,6 +578,8 @@ class PlantNode(Node):
         k = self.plant.k
         if self.mode == "realtime":
             r = self.rt.on_hip(tick, tau, time.time() if wall is None else wall)
+            if self.trace is not None:
+                self.trace.add("hip", tick, 0.0 if wall is None else wall, time.time())
             if r is None:
                 self._hip_wall, self._silent_logged = time.monotonic(), False
             else:
@@ -925,7 +936,12 @@ class PlantNode(Node):
         m.overruns, m.overrun_max = c["overruns"], c["overrun_max"]
         m.latency_p50, m.latency_p99, m.latency_max = (c["latency_p50"], c["latency_p99"],
                                                        c["latency_max"])
+        if self.trace is None:
+            self.pub_status.publish(m)
+            return
+        t0 = time.monotonic()
         self.pub_status.publish(m)
+        self.trace.add("status", self.plant.k, t0, time.monotonic())
 
     def flush(self, timeout: float = FLUSH_TIMEOUT):
         """Wait (at most `timeout` in all) until the last messages are acknowledged.
@@ -1013,6 +1029,7 @@ def run(node: PlantNode, stop: StopFlag) -> int:
         # (one wake-up per tick; the latency is measured from DDS's reception time)
         precise_sleep()
         slack_gc = SlackGC()
+        trace = node.trace
         pacer = node.pacer = Pacer(1.0 / node.rate, time.monotonic())
         node.t_start = pacer.deadline            # wall_time counts the paced ticks
         while not node.finished and not stop and node.conflict is None:
@@ -1021,19 +1038,30 @@ def run(node: PlantNode, stop: StopFlag) -> int:
             if wait > 0.0:
                 time.sleep(wait)
                 continue
+            deadline = pacer.deadline
             # at the deadline only the commands (each take costs, even of nothing) ...
             loop.take(node.sub_hip)
             loop.take(node.sub_td)
             if node.finished:
                 break
             pacer.started(now)
+            if trace is not None:
+                k, missing, steps, taken = (node.plant.k, rt.hip_missing, node.steps_done,
+                                            time.monotonic())
             node.realtime_tick()
             # ... the state is out: the other topics (another plant's status), services, the
             # strangers' audit and the garbage collector take the rest of the period
             loop.take_all()
             loop.serve()
             node.audit(time.monotonic())
-            slack_gc()
+            if trace is not None:
+                t_gc = time.monotonic()
+                slack_gc()
+                trace.add("tick", k, deadline, now, taken, node._tick_wall,
+                          rt.hip_missing - missing, node.steps_done - steps,
+                          time.monotonic() - t_gc)
+            else:
+                slack_gc()
             if node.status_due >= 0 and not node.finished:
                 node.status_in_slack(pacer)
     if node.conflict is not None and not node.finished:
@@ -1074,6 +1102,8 @@ def _main(args=None) -> int:
             rclpy.logging.get_logger("plant").fatal(str(e))
             return 2
         code = run(node, stop)
+        if node.trace is not None:
+            node.trace.write()
         if node.cpu_latency is not None:
             node.cpu_latency.close()     # the run is over (the kernel drops it on exit anyway)
         node.flush()

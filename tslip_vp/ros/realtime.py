@@ -32,11 +32,13 @@ the node only converts messages, publishes and waits.
 """
 from __future__ import annotations
 
+import array
 import dataclasses
 import gc
 import math
 import os
 import struct
+import time
 from typing import Dict, List, NamedTuple, Optional
 
 from ..core import layout as L
@@ -208,6 +210,46 @@ class CpuLatency:
 
     def __exit__(self, *exc):
         self.close()
+
+
+class TickTrace:
+    """A per-tick record of a realtime run, for finding out why answers were late
+    (bench/bench_realtime.py --trace decomposes it): with the environment variable
+    TSLIP_VP_RT_TRACE=DIR a node appends a row of floats per event to named tables, in
+    `array('d')`s (~1 us a row, 8 bytes a value; at most `limit` values
+    in all: a forgotten variable cannot fill the memory of a long run), and writes them to
+    DIR/<node>-<pid>.npz at exit. Times are time.time() (the clock of DDS's timestamps);
+    `mono` is time.time() - time.monotonic() at creation. Not set: no trace, no cost
+    (callers hold None)."""
+
+    ENV = "TSLIP_VP_RT_TRACE"
+
+    def __init__(self, directory: str, node: str, tables: Dict[str, tuple],
+                 limit: int = 50_000_000):
+        self.path = os.path.join(directory, f"{node}-{os.getpid()}.npz")
+        self.fields = dict(tables)
+        self.rows = {name: array.array("d") for name in tables}
+        self.limit, self.n = limit, 0
+        self.mono = time.time() - time.monotonic()
+
+    @classmethod
+    def from_env(cls, node: str, tables: Dict[str, tuple]) -> Optional["TickTrace"]:
+        d = os.environ.get(cls.ENV)
+        return cls(d, node, tables) if d else None
+
+    def add(self, table: str, *values):
+        if self.n < self.limit:
+            self.n += len(values)
+            self.rows[table].extend(values)
+
+    def write(self):
+        import numpy as np
+        os.makedirs(os.path.dirname(self.path) or ".", exist_ok=True)
+        out = {"mono": np.array(self.mono)}
+        for name, fields in self.fields.items():
+            out[name] = np.frombuffer(self.rows[name], dtype=float).reshape(-1, len(fields))
+            out[name + "_fields"] = np.array(fields)
+        np.savez(self.path, **out)
 
 
 class RealtimeRules:
