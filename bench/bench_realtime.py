@@ -5,6 +5,8 @@ extra busy core, each run beside what the machine itself allows.
                                                    [--prefix "chrt -f 10"] [--record]
                                                    [--rows timer.c,pipe.c,timer.py,floor,product]
                                                    [--no-floor] [--cpu-latency on|off|both]
+                                                   [--also-prefix "taskset -c 1 chrt -f 10"]
+                                                   [--trace [DIR]]
 
 A run is a set of rows, one after the other under the same load and --prefix, each for as
 many 1 kHz ticks as --sim-time (the decomposition of the product's late hip torques):
@@ -31,6 +33,14 @@ and the load average at its start. A "busy" run keeps one extra process spinning
 for each row. --prefix puts a command before each process's (a scheduling priority, e.g.
 "chrt -f 10"; CPU affinity, "taskset -c 1"; needs the right to use it). --record runs the
 recorder node beside the product (every topic to a bag, as `./tslip-vp run --record` does).
+--also-prefix runs every row again under another prefix (column P), alternating the order
+run by run: e.g. both nodes on one CPU beside the default placement, in one invocation.
+--trace records both nodes' per-tick traces (tslip_vp.ros.realtime.TickTrace) in the product's
+rows and prints what made each late hip torque late: its path from the plant's deadline to
+the plant's reception split into segments (the plant's tick, the state's DDS delivery, the
+controller's wake-up and work, the hip torque's delivery), the segment most over its median,
+and what was near (a new step's first state, a collection, the step's status write, an
+overrun, a run of 3+ late ticks); the floor row prints its runs of late ticks beside it.
 Fast DDS's transports follow the environment (e.g. FASTDDS_BUILTIN_TRANSPORTS=UDPv4).
 --cpu-latency: "on" (default, as the nodes do in realtime) holds a PM QoS CPU latency request
 of 0 us (tslip_vp.ros.realtime.CpuLatency) for each row: the bench holds it for the timer,
@@ -465,12 +475,12 @@ def one_run(path, tmp, env, busy: bool, prefix, record: bool, qos: bool, trace=N
     }
 
 
-ROW = ("{status:9s} {qos:3s} {steps:5d} {ticks:7d} {wall:7.2f} {hip_late:7.3f} {hip_missing:7.3f} "
+ROW = ("{status:9s} {qos:3s} {pfx:1d} {steps:5d} {ticks:7d} {wall:7.2f} {hip_late:7.3f} {hip_missing:7.3f} "
        "{td_late:5d} {td_missing:5d} {overruns:6d} {overrun_max:8.2f} {p50:6.3f} {p99:7.3f} "
        "{max:8.2f} {cpu_plant:6.0f} {cpu_ctrl:6.0f} {steal:6.2f} {psi:6.1f}  {load:5.2f}")
-HEAD = ("row       qos steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
+HEAD = ("row       qos P steps   ticks  wall s  late %  miss %  tdlt  tdms  ovrun  ovmax ms  p50 ms "
         " p99 ms   max ms  cpu/t  cpu/t steal%   psi%  load\n"
-        "                                     (hip torques)    (touch-downs)                (latency)"
+        "                                       (hip torques)    (touch-downs)                (latency)"
         "                 plant  ctrl us")
 LEGEND = """rows, each under the same load and prefix (--no-floor: the product alone):
   timer.c   a C loop sleeping to each 1 ms deadline (clock_nanosleep), nothing else; late: a
@@ -510,6 +520,11 @@ def main():
     ap.add_argument("--prefix", default="", help="command before each node's, e.g. 'chrt -f 10'")
     ap.add_argument("--plant-prefix", help="the plant side's own prefix (default: --prefix)")
     ap.add_argument("--controller-prefix", help="the controller side's own (default: --prefix)")
+    ap.add_argument("--also-prefix", action="append", default=[], metavar="PREFIX",
+                    help="run every row again with this prefix for both sides (repeatable; "
+                         "column P: 0 --prefix, 1.. these), the order alternating per run: "
+                         "placements side by side in one invocation, e.g. "
+                         "'taskset -c 1 chrt -f 10'")
     ap.add_argument("--record", action="store_true", help="record every run (the recorder node)")
     ap.add_argument("--no-floor", action="store_true", help="the product's runs only")
     ap.add_argument("--trace", nargs="?", const="", metavar="DIR",
@@ -542,6 +557,8 @@ def main():
     prefix = {"plant": shlex.split(args.prefix if args.plant_prefix is None else args.plant_prefix),
               "controller": shlex.split(args.prefix if args.controller_prefix is None
                                         else args.controller_prefix)}
+    prefixes = [prefix] + [{"plant": shlex.split(p), "controller": shlex.split(p)}
+                           for p in args.also_prefix]
     rows = ["product"] if args.no_floor else args.rows.split(",")
     probe = probe_binary(tmp) if {"timer.c", "pipe.c"} & set(rows) else None
     if probe is None:
@@ -549,17 +566,19 @@ def main():
     us = str(int(round(BUDGET * 1e6)))
     me = [sys.executable, str(Path(__file__).resolve())]
     make = {
-        "timer.c": lambda busy: probe_run("timer.c", [probe, "timer", ticks, us], ticks, busy, prefix),
-        "pipe.c": lambda busy: probe_run("pipe.c", [probe, "pipe", ticks, us], ticks, busy, prefix),
-        "timer.py": lambda busy: probe_run("timer.py", me + ["--role", "timer", "--ticks", ticks],
-                                           ticks, busy, prefix),
-        "floor": lambda busy: floor_run(floor_path, ticks, env, busy, prefix),
-        "product": lambda busy, qos: one_run(path, tmp, env, busy, prefix, args.record, qos,
-                                                   args.trace),
+        "timer.c": lambda busy, pf: probe_run("timer.c", [probe, "timer", ticks, us], ticks, busy,
+                                              pf),
+        "pipe.c": lambda busy, pf: probe_run("pipe.c", [probe, "pipe", ticks, us], ticks, busy, pf),
+        "timer.py": lambda busy, pf: probe_run("timer.py", me + ["--role", "timer", "--ticks",
+                                                                 ticks], ticks, busy, pf),
+        "floor": lambda busy, pf: floor_run(floor_path, ticks, env, busy, pf),
+        "product": lambda busy, pf, qos: one_run(path, tmp, env, busy, pf, args.record, qos,
+                                                 args.trace),
     }
     print(f"realtime at {sc.sim.control_rate:.0f} Hz, default scenario, {n} steps "
           f"(~{args.sim_time:.0f} s simulated); {os.cpu_count()} cores"
           + "".join(f"; {side} started with {' '.join(p)}" for side, p in prefix.items() if p)
+          + "".join(f"; P {i}: both started with {p}" for i, p in enumerate(args.also_prefix, 1))
           + f"{'; recorded' if args.record else ''}; PM QoS CPU latency {args.cpu_latency}"
           + "; load average "
           + " / ".join(f"{x:.2f}" for x in os.getloadavg())
@@ -575,12 +594,16 @@ def main():
               f"{ticks} ticks per row:\n{HEAD}", flush=True)
         for i in range(count):
             for what in rows:
-                for qos in settings if i % 2 == 0 else settings[::-1]:
-                    busy = kind == "busy"
-                    fn = ((lambda: make[what](busy, qos)) if what == "product"
-                          else (lambda: make[what](busy)))
+                for j, qos in [(j, q) for j in range(len(prefixes))
+                               for q in (settings if i % 2 == 0 else settings[::-1])][
+                        ::1 if i % 2 == 0 else -1]:
+                    busy, pf = kind == "busy", prefixes[j]
+                    fn = ((lambda: make[what](busy, pf, qos)) if what == "product"
+                          else (lambda: make[what](busy, pf)))
                     r = row(kind, fn, qos, hold=qos and what != "product")
+                    r["pfx"] = j
                     key = what if len(settings) == 1 else f"{what} qos {r['qos']}"
+                    key += f" P {j}" if len(prefixes) > 1 else ""
                     results[kind].setdefault(key, []).append(r)
                     print(ROW.format(**r), flush=True)
                     if r.get("runs"):
