@@ -15,6 +15,14 @@ it is killed, or for --duration seconds):
             identity, then stay.
   viewer    subscribe to state, contact and clock (RELIABLE, KEEP_ALL) and spin.
   stuck     subscribe to state, contact and clock (RELIABLE, KEEP_ALL) and never spin.
+  churn     content-filtered readers (the filter set at creation, as rclcpp's
+            ContentFilterOptions do) of state, contact, step_summary, episode_status,
+            hip_torque and touchdown: one of each stays, a second one of each is created and
+            destroyed again and again (--duration), as a user's filtered viewers that come
+            and go would. Fast DDS 2.14 changes a writer's table of its readers' filters on
+            such a discovery without a lock while the writer publishes (eProsima/Fast-DDS
+            #4878). Says "churned N" on stderr after the first round and every 600, on stdout
+            at the end.
 
 It uses plain rclpy with Fast DDS's defaults (not the suite's DDS profile), as a user's
 tool would: a killed one stays in the graph for Fast DDS's default 20 s lease.
@@ -31,7 +39,7 @@ import time
 
 def main() -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("mode", choices=["flood", "stranger", "viewer", "stuck"])
+    ap.add_argument("mode", choices=["flood", "stranger", "viewer", "stuck", "churn"])
     ap.add_argument("--namespace", default="")
     ap.add_argument("--rate", type=float, default=10000.0)
     ap.add_argument("--kind", choices=["valid", "nan", "far"], default="valid")
@@ -77,6 +85,33 @@ def main() -> int:
         else:
             while time.monotonic() < end:
                 rclpy.spin_once(node, timeout_sec=0.1)
+        return 0
+
+    if a.mode == "churn":
+        from tslip_vp.ros.filters import RUN, U64_MAX, subscribe_filtered
+        from tslip_vp_msgs.msg import EpisodeStatus, StepSummary, TouchdownCommand
+        types = ((State, "state"), (ContactEvent, "contact"), (StepSummary, "step_summary"),
+                 (EpisodeStatus, "episode_status"), (HipTorqueCommand, "hip_torque"),
+                 (TouchdownCommand, "touchdown"))
+
+        def filtered(t, name):
+            sub, ok = subscribe_filtered(
+                node, lambda t_, n_, q_: node.create_subscription(t_, n_, lambda m: None, q_),
+                t, name, keep_all, RUN, [1, U64_MAX])
+            assert ok, "no content filtering in this RMW"
+            return sub
+        stay = [filtered(t, n) for t, n in types]
+        wait(lambda: all(s.get_publisher_count() > 0 for s in stay), "plant and controller")
+        print("ready", flush=True)
+        n = 0
+        while time.monotonic() < end:
+            for t, name in types:
+                node.destroy_subscription(filtered(t, name))
+                n += 1
+                if n == len(types) or n % 600 == 0:
+                    sys.stderr.write(f"dds_peer: churned {n}\n")
+            rclpy.spin_once(node, timeout_sec=0.0)
+        print(f"churned {n}", flush=True)
         return 0
 
     pub = node.create_publisher(HipTorqueCommand, "hip_torque", keep_all)

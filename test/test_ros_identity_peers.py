@@ -34,6 +34,42 @@ def test_a_killed_viewer_does_not_slow_the_end(tmp_path):
             viewer.close()
 
 
+def test_a_strangers_filtered_readers_that_come_and_go_crash_no_node(tmp_path):
+    """A user's content-filtered readers (the filter set at creation, as rclcpp's
+    ContentFilterOptions do) of every topic the nodes write, created and destroyed again and
+    again while the run goes. Fast DDS 2.14 changes a writer's table of its readers' filters
+    on each such discovery without a lock while the writer evaluates it (eProsima/Fast-DDS
+    #4878): the plant crashed in publish (-11) in the first runs of this. Every writer of
+    the nodes offers a finite liveliness lease (fastdds_profile.xml), with which Fast DDS
+    does no writer-side filtering: the run completes, bit-identical, and both nodes exit 0."""
+    from rclpy.duration import Infinite
+    path = scenario(tmp_path, "churn", n_steps=8, terrain=LEVEL)
+    ref = reference(path)
+    with Sim(tmp_path, path, "churn",
+             plant_params={"transport.wait_for": ["state:3", "contact:3",
+                                                  "step_summary:2"]}) as sim:
+        churn = Peer("churn", sim.ns, tmp=tmp_path).wait_ready()
+        try:
+            # the cause, whatever the luck of one run: no writer of theirs filters
+            offered = {}
+            for topic in ("state", "contact", "clock", "step_summary", "episode_status",
+                          "command_refusals", "hip_torque", "touchdown"):
+                for info in sim.mon.get_publishers_info_by_topic(f"{sim.ns}/{topic}"):
+                    if info.node_name in ("plant", "controller"):
+                        offered[(info.node_name, topic)] = \
+                            info.qos_profile.liveliness_lease_duration
+            assert len(offered) == 8, sorted(offered)
+            infinite = sorted(k for k, lease in offered.items() if lease == Infinite)
+            assert not infinite, f"writers with an infinite liveliness lease: {infinite}"
+            final = sim.wait_final(120)
+            assert (final.status, sim.wait_exit(sim.plant), sim.wait_exit(sim.controller)) \
+                == ("completed", 0, 0), (final.reason, sim.log("plant")[-3000:])
+            assert_bit_equal(sim, ref)
+            assert "churned" in churn.err_path.read_text(), "the readers did not come and go"
+        finally:
+            churn.close()
+
+
 def test_a_killed_controller_ends_the_episode_as_controller_lost(tmp_path):
     from tslip_vp_msgs.msg import EpisodeStatus
     path = scenario(tmp_path, "ctrl_lost", n_steps=50, terrain=LEVEL)

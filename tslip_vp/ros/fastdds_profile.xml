@@ -16,6 +16,22 @@
     </rtps>
   </participant>
   <data_writer profile_name="tslip_vp_writer" is_default_profile="true">
+    <!-- a finite liveliness lease turns off Fast DDS 2.14's writer-side content filtering:
+         a writer's table of its readers' filters is changed by discovery without a lock
+         while the writer evaluates it (eProsima/Fast-DDS#4878), so any node whose
+         content-filtered reader of our topics came or went could crash the plant or the
+         controller in publish (RACES.md, ci6). A filtered reader then evaluates its filter
+         itself, in its own process. Long (1 h, AUTOMATIC: the participant asserts it every
+         30 min, and every sample does): readers requesting the default infinite lease match
+         and never track it, as before; one requesting a lease shorter than 1 h matches no
+         writer of ours, as before (an offered lease must not exceed the requested one) -->
+    <qos>
+      <liveliness>
+        <kind>AUTOMATIC</kind>
+        <lease_duration><sec>3600</sec><nanosec>0</nanosec></lease_duration>
+        <announcement_period><sec>1800</sec><nanosec>0</nanosec></announcement_period>
+      </liveliness>
+    </qos>
     <!-- a reliable writer asks for acknowledgements (and repairs a lost sample) every 0.1 s
          (default: 3 s), so the end-of-episode flush is short. A sample just sent is not sent
          again on a negative acknowledgement for 10 ms (default 0): with 0 every write wakes
