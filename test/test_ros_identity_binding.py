@@ -172,7 +172,12 @@ def test_a_controller_waits_for_its_plant_while_the_plant_warms_up(tmp_path):
     plant's next status."""
     from tslip_vp.ros.topics import WARMING_UP
     from tslip_vp_msgs.msg import EpisodeStatus as S
-    timeout = 1.0
+    # longer than discovery itself, which the timeout counts (from the controller's start): this
+    # process's participant (Fast DDS's defaults) announces itself every 3 s, and the controller
+    # saw the fake's status writer in its graph only 1.9 s after its start (its latched status
+    # came 0.04 s later; 0.001-2.9 s in 9 runs): at 1 s, 4 of 5 runs failed on main (load 5.5).
+    # A real plant announces itself every 0.5 s (fastdds_profile.xml)
+    timeout = 5.0
     with _FakePlant(tmp_path, "warming", **{"transport.discovery_timeout": timeout}) as fake:
         fake.publish_status(S.STARTING, WARMING_UP)
         fake.start_controller()

@@ -50,15 +50,19 @@ def test_a_strangers_filtered_readers_that_come_and_go_crash_no_node(tmp_path):
                                                   "step_summary:2"]}) as sim:
         churn = Peer("churn", sim.ns, tmp=tmp_path).wait_ready()
         try:
-            # the cause, whatever the luck of one run: no writer of theirs filters
+            # the cause, whatever the luck of one run: no writer of theirs filters (once the
+            # monitor's graph has all eight: discovery reaches each participant in its time)
             offered = {}
-            for topic in ("state", "contact", "clock", "step_summary", "episode_status",
-                          "command_refusals", "hip_torque", "touchdown"):
-                for info in sim.mon.get_publishers_info_by_topic(f"{sim.ns}/{topic}"):
-                    if info.node_name in ("plant", "controller"):
-                        offered[(info.node_name, topic)] = \
-                            info.qos_profile.liveliness_lease_duration
-            assert len(offered) == 8, sorted(offered)
+
+            def writers():
+                for topic in ("state", "contact", "clock", "step_summary", "episode_status",
+                              "command_refusals", "hip_torque", "touchdown"):
+                    for info in sim.mon.get_publishers_info_by_topic(f"{sim.ns}/{topic}"):
+                        if info.node_name in ("plant", "controller"):
+                            offered[(info.node_name, topic)] = \
+                                info.qos_profile.liveliness_lease_duration
+                return len(offered) == 8
+            assert sim.mon.wait_for(writers, 30), sorted(offered)
             infinite = sorted(k for k, lease in offered.items() if lease == Infinite)
             assert not infinite, f"writers with an infinite liveliness lease: {infinite}"
             final = sim.wait_final(120)
