@@ -256,6 +256,7 @@ class PlantNode(Node):
         cdr.check_endpoints(self, [self.pub_state, self.pub_clock, self.pub_contact,
                                   self.pub_summary, self.sub_hip, self.sub_td])
         self._hip_wire, self._td_wire = HipWire(), TouchdownWire()
+        self._hip_fields = self._hip_wire.fields      # (run_id, controller_id, tick, torque)
         self.audit_subs = []
         if self.filtered:
             for msg_type, topic in ((HipTorqueCommand, T.HIP_TORQUE),
@@ -382,6 +383,7 @@ class PlantNode(Node):
         # realtime: the rules (hold, touch-down during flight, counts, latency) and the clock
         self.rt = RealtimeRules(self.plant, self.rate, self.transport["transport.hold_timeout"])
         self.pacer: Optional[Pacer] = None
+        self._lockstep = False         # the lockstep tick's fast path (_on_hip), from tick 0
 
     def discovery_missing(self) -> List[str]:
         """What is not matched yet: subscribers of the listed topics, the command publishers."""
@@ -435,10 +437,27 @@ class PlantNode(Node):
     def start(self):
         """Tick 0: publish the initial state; the controller answers it."""
         self.started = True
+        # fixed from here on (_on_set_parameters): the lockstep tick's fast path (_on_hip)
+        self._lockstep = self.mode == "lockstep"
+        self._tau_max = self.plant.sim.tau_max
         self.t_start = time.monotonic()
         self.cpu_start = time.process_time()
         self._publish_status("running", "")
         self._publish_tick([])
+
+    def _publish_quiet_tick(self):
+        """_publish_tick of a lockstep tick without events: no recorder to wait for, and
+        nothing that could end the episode or the step (both change only with an event)."""
+        if self.recorder_gate is not None:
+            return self._publish_tick([])
+        p = self.plant
+        k = p.k
+        stamp = tick_time(k, self.rate)
+        self._put_clock(self._clock_wire.encode(k, stamp))
+        self._put_state(self._state_wire.encode(p.observation_values(), k, stamp))
+        self._tick_wall = time.monotonic()
+        self._wait_logged = False
+        self._foreign_at_wait = self.n_foreign
 
     def _publish_tick(self, events: List[Event]):
         p = self.plant
@@ -540,34 +559,51 @@ class PlantNode(Node):
         try:
             return wire.decode(data)
         except cdr.CodecError as e:
-            self.n_refused += 1
-            self.get_logger().error(f"a message on '{topic}' that does not decode: {e}",
-                                    throttle_duration_sec=1.0)
+            self._undecodable(e, topic)
             return None
+
+    def _undecodable(self, e: Exception, topic: str):
+        self.n_refused += 1
+        self.get_logger().error(f"a message on '{topic}' that does not decode: {e}",
+                                throttle_duration_sec=1.0)
 
     def _on_hip(self, data: bytes, info=None):
         if self.finished:
             return
-        msg = self._decode(self._hip_wire, data, T.HIP_TORQUE)
-        if msg is None:
+        try:
+            run_id, controller_id, tick, tau = self._hip_fields(data)
+        except cdr.CodecError as e:
+            self._undecodable(e, T.HIP_TORQUE)
             return
-        if msg.run_id != self.run_id or msg.controller_id != self.controller_id:
-            if self.controller_id == UNBOUND and msg.run_id == self.run_id and msg.controller_id:
+        if run_id != self.run_id or controller_id != self.controller_id:
+            if self.controller_id == UNBOUND and run_id == self.run_id and controller_id:
                 # this run's, before a touch-down command for tick 0 binds its sender: kept
                 # (bounded) in case it does
-                held = self._pending_hip.get(msg.controller_id)
+                held = self._pending_hip.get(controller_id)
                 if held is None and len(self._pending_hip) < PENDING_MAX:
-                    held = self._pending_hip[msg.controller_id] = []
+                    held = self._pending_hip[controller_id] = []
                 if held is not None and len(held) < PENDING_PER:
-                    held.append((msg.tick, msg.torque))
+                    held.append((tick, tau))
                     return
-            self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.STRANGER, msg.tick,
-                         self.plant.step, self._stranger_reason(msg.run_id, msg.controller_id),
-                         msg.controller_id)
+            self._refuse(CommandRefusal.HIP_TORQUE, CommandRefusal.STRANGER, tick,
+                         self.plant.step, self._stranger_reason(run_id, controller_id),
+                         controller_id)
+            return
+        p = self.plant
+        if tick == p.k and tick and self._lockstep and not self.hip and not self.td \
+                and abs(tau) <= self._tau_max and not p.awaiting_command:
+            # the lockstep tick: its bound controller's valid torque for this tick, nothing
+            # buffered, no touch-down command due (what _accept_hip and _try_advance would
+            # do, without their checks of the cases ruled out here; NaN fails the bound)
+            self.n_received += 1
+            events = p.tick(tau)
+            if events:
+                self._publish_tick(events)
+            else:
+                self._publish_quiet_tick()
             return
         # realtime: the latency from the time DDS received it (the loop takes it at the tick)
-        self._accept_hip(msg.tick, msg.torque,
-                         info["received_timestamp"] * 1e-9 if info else time.time())
+        self._accept_hip(tick, tau, info["received_timestamp"] * 1e-9 if info else time.time())
 
     def _accept_hip(self, tick: int, tau: float, wall: Optional[float] = None):
         if not tick:
