@@ -1,7 +1,7 @@
 """One tslip_vp simulation: plant and controller (and recorder and markers when recording).
 
     ros2 launch tslip_vp tslip_vp.launch.py [scenario:=FILE] [namespace:=sim2]
-        [transport:=lockstep|realtime] [record:=BAG] [markers:=true]
+        [transport:=lockstep|realtime] [record:=BAG] [markers:=true] [cpu:=N]
 
 The node list is tslip_vp.ros.launch.simulation_nodes(), the same function bringup
 (`./tslip-vp run`) starts its processes from; this file only turns it into launch_ros
@@ -28,6 +28,8 @@ ARGUMENTS = [
     ("transport", "lockstep", "the plant's transport.mode: lockstep | realtime"),
     ("record", "", "record the run into this bag folder (recorder and markers nodes)"),
     ("markers", "false", "also run the markers node (RViz / Foxglove) without recording"),
+    ("cpu", "-1", "run the plant and the controller both on this CPU (transport.cpu; -1: "
+     "wherever the scheduler puts them)"),
 ]
 
 
@@ -35,7 +37,8 @@ def _nodes(context):
     arg = lambda name: LaunchConfiguration(name).perform(context)  # noqa: E731
     specs = simulation_nodes(arg("scenario"), arg("namespace"), transport=arg("transport"),
                              record=arg("record") or None,
-                             markers=arg("markers").lower() in ("true", "1", "yes", "on"))
+                             markers=arg("markers").lower() in ("true", "1", "yes", "on"),
+                             cpu=int(arg("cpu")))
     # namespace '/' at the root: a fully specified node name, so launch_ros keys the
     # override dicts by the node's name and they win over every section of the file
     return [Node(package="tslip_vp", executable=s.executable, name=s.name,

@@ -1,6 +1,7 @@
 """Lockstep over real DDS (separate plant and controller processes) equals the in-process
 engine bit for bit: every float of every State, ContactEvent and StepSummary."""
 import os
+import re
 from pathlib import Path
 
 import pytest
@@ -39,17 +40,24 @@ def test_two_namespaced_simulations_do_not_interfere(tmp_path):
 
 def test_ros2_run_lookup_finds_and_runs_the_executables(tmp_path):
     # what `ros2 run tslip_vp plant` does: the ament index gives the package prefix,
-    # the executable is <prefix>/lib/tslip_vp/<name>
+    # the executable is <prefix>/lib/tslip_vp/<name>; both pinned to one CPU
+    # (transport.cpu, as `./tslip-vp run --cpu N`): the same run, bit for bit
     from ament_index_python.packages import get_package_prefix
     lib = Path(get_package_prefix("tslip_vp")) / "lib" / "tslip_vp"
     for exe in ("plant", "controller"):
         assert (lib / exe).is_file() and os.access(lib / exe, os.X_OK), lib / exe
     path = scenario(tmp_path, "lookup", n_steps=3, terrain=LEVEL)
     ref = reference(path)
-    with Sim(tmp_path, path, "lookup", exe=lambda name: [str(lib / name)]) as sim:
+    cpu = {"transport.cpu": sorted(os.sched_getaffinity(0))[-1]}
+    with Sim(tmp_path, path, "lookup", exe=lambda name: [str(lib / name)], plant_params=cpu,
+             controller_params=cpu) as sim:
         assert sim.plant.cmd[0] == str(lib / "plant")
         assert sim.controller.cmd[0] == str(lib / "controller")
         final = sim.wait_final()
         assert final.status == "completed"
         assert_bit_equal(sim, ref)
         assert sim.wait_exit(sim.plant) == 0
+        for name in ("plant", "controller"):
+            # DDS's threads (started with the participant) as well as the node's own
+            m = re.search(r"transport.cpu: (\d+) threads run on CPU (\d+)", sim.log(name))
+            assert m and int(m[1]) > 1 and int(m[2]) == cpu["transport.cpu"], sim.log(name)

@@ -66,6 +66,11 @@ def test_node_list_waits_for_every_subscriber_it_starts(tmp_path):
     assert by["controller"].remappings == (("/clock", "/sim2/clock"),)
     assert [n.name for n in simulation_nodes("s.yaml", markers=True)] == \
         ["markers", "plant", "controller"]
+    # --cpu / cpu:= pins both nodes to one CPU; < 0 (the launch file's default) none
+    pinned = simulation_nodes("s.yaml", cpu=1, plant={"n_steps": 2})
+    assert [n.parameters[1]["transport.cpu"] for n in pinned] == [1, 1]
+    assert all("transport.cpu" not in n.parameters[1]
+               for cpu in (None, -1) for n in simulation_nodes("s.yaml", cpu=cpu))
 
 
 def test_node_command_gives_the_overrides_the_last_word(tmp_path):
@@ -121,14 +126,15 @@ def test_launch_file_is_installed_and_starts_the_node_list(monkeypatch):
     exec(compile(src.read_text(), str(src), "exec"), ns)
     desc = ns["generate_launch_description"]()
     args = {a.name: a.default for a in desc if isinstance(a, Declare)}
-    assert set(args) == {"scenario", "namespace", "transport", "record", "markers"}
+    assert set(args) == {"scenario", "namespace", "transport", "record", "markers", "cpu"}
     assert Path(args["scenario"]).name == "default.yaml" and Path(args["scenario"]).is_file()
     opaque = [a for a in desc if isinstance(a, Opaque)][0]
-    context = dict(args, namespace="sim2", record="/tmp/bag")
+    context = dict(args, namespace="sim2", record="/tmp/bag", cpu="1")
     opaque.function(context)
     from tslip_vp.ros.common import PARENT_ENV
     from tslip_vp.ros.launch import simulation_nodes
-    specs = simulation_nodes(args["scenario"], "sim2", transport="lockstep", record="/tmp/bag")
+    specs = simulation_nodes(args["scenario"], "sim2", transport="lockstep", record="/tmp/bag",
+                             cpu=1)
     # each node dies with the launch process (this one here), however it dies
     assert made["nodes"] == [dict(package="tslip_vp", executable=s.executable, name=s.name,
                                   namespace="/sim2", parameters=list(s.parameters),
@@ -343,7 +349,7 @@ def _check_descriptors(clients):
             fixed = {"transport.discovery_timeout", "transport.history_depth",
                      "transport.expect_recorder", "transport.recorder_window",
                      "transport.recorder_timeout", "transport.dds_filters",
-                     "transport.cpu_latency_us"}
+                     "transport.cpu_latency_us", "transport.cpu"}
             assert d.read_only == ((role == "plant" and name in fixed)
                                    or (role == "controller" and name.startswith("transport."))), \
                 (role, name)

@@ -76,7 +76,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             steps: Optional[int] = None, domain_id: Optional[int] = None, every: int = 1,
             csv: Optional[str] = None, record: Optional[str] = None,
             timeout: Optional[float] = None, out=None, plant_params: Optional[dict] = None,
-            quiet: bool = False, gif: bool = False) -> int:
+            quiet: bool = False, gif: bool = False, cpu: Optional[int] = None) -> int:
     out = out or sys.stdout
     if record:
         # first (quick: before the scenario and numba load), before any node starts: a
@@ -173,7 +173,7 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             print("bringup: --record: the recorder node is not available", file=sys.stderr)
             return 2
         specs = simulation_nodes(scenario, ns, transport=transport_mode, record=record,
-                                 plant=pp, run_id=run_id, monitor=True)
+                                 plant=pp, run_id=run_id, monitor=True, cpu=cpu)
         for spec in specs:
             procs.append(NodeProcess(spec.name, node_command(spec, tmp.name), env=env,
                                      stdout=child_out, stderr=child_out, pass_fds=keep))
@@ -399,9 +399,13 @@ def add_arguments(p: argparse.ArgumentParser):
     p.add_argument("--gif", action="store_true", help="with --record: also the animation")
     p.add_argument("--timeout", type=float, help="stop after this many seconds of wall time")
     p.add_argument("--quiet", action="store_true", help="hide the nodes' log output")
+    p.add_argument("--cpu", type=int, help="run the plant and the controller both on this CPU "
+                   "(transport.cpu; CONTRACT.md, Performance: on the development VM a lockstep "
+                   "tick cost about half the CPU so)")
 
 
 def run_args(args) -> int:
     return bringup(args.scenario, namespace=args.namespace, transport_mode=args.transport,
                    steps=args.steps, domain_id=args.domain_id, every=args.every, csv=args.csv,
-                   record=args.record, timeout=args.timeout, quiet=args.quiet, gif=args.gif)
+                   record=args.record, timeout=args.timeout, quiet=args.quiet, gif=args.gif,
+                   cpu=args.cpu)

@@ -28,6 +28,7 @@ PLANT_TRANSPORT = {
     "transport.recorder_timeout": 2.0,
     "transport.dds_filters": False,
     "transport.cpu_latency_us": 0,
+    "transport.cpu": -1,
 }
 CONTROLLER_TRANSPORT = {
     # command topics that must have this many subscribers before the first answer is
@@ -38,6 +39,7 @@ CONTROLLER_TRANSPORT = {
     "transport.plant_timeout": 10.0,
     "transport.dds_filters": False,
     "transport.cpu_latency_us": 0,
+    "transport.cpu": -1,
 }
 
 DESCRIPTIONS = {
@@ -189,6 +191,14 @@ ROLE_DESCRIPTIONS = {
         "in a realtime run (its plant's status says so): hold a PM QoS CPU latency request "
         "of this many microseconds until exit (/dev/cpu_dma_latency; needs root; refused: "
         "logged) [us], integer, < 0: none; fixed at start",
+    ("plant", "transport.cpu"):
+        "run this process (every thread) on this CPU only (sched_setaffinity); the same CPU "
+        "for the plant and its controller makes a lockstep tick's wake-ups local (CONTRACT.md, "
+        "Performance) [1], integer, < 0: wherever the scheduler puts it; fixed at start",
+    ("controller", "transport.cpu"):
+        "run this process (every thread) on this CPU only (sched_setaffinity); the same CPU "
+        "for the plant and its controller makes a lockstep tick's wake-ups local (CONTRACT.md, "
+        "Performance) [1], integer, < 0: wherever the scheduler puts it; fixed at start",
     ("controller", "transport.plant_timeout"):
         "give up (exit 2) when its plant has been silent this long [s], > 0 (a plant that "
         "leaves the graph ends the controller sooner); fixed at start",
@@ -205,7 +215,7 @@ RANGES = {
 READ_ONLY = {("plant", n) for n in ("transport.discovery_timeout", "transport.history_depth",
                                     "transport.expect_recorder", "transport.recorder_window",
                                     "transport.recorder_timeout", "transport.dds_filters",
-                                    "transport.cpu_latency_us")} | {
+                                    "transport.cpu_latency_us", "transport.cpu")} | {
     ("controller", n) for n in CONTROLLER_TRANSPORT}
 
 # -- the recorder, player and markers nodes: {name: (default, description)} ------------------

@@ -191,6 +191,39 @@ def check_cpu_latency(t: Dict[str, Any]) -> None:
                              "number of microseconds (< 0: no PM QoS request)")
 
 
+def check_cpu(t: Dict[str, Any]) -> None:
+    """transport.cpu is an integer: < 0 none, else a CPU this process may run on."""
+    v = t["transport.cpu"]
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ParameterError(f"parameter 'transport.cpu' = {v!r} must be an integer (a CPU "
+                             "number; < 0: no pinning)")
+    if v >= 0 and v not in os.sched_getaffinity(0):
+        raise ParameterError(f"parameter 'transport.cpu' = {v} is not a CPU this process may "
+                             f"run on ({', '.join(map(str, sorted(os.sched_getaffinity(0))))})")
+
+
+def pin_to_cpu(cpu: int, logger=None) -> int:
+    """Run every thread of this process on `cpu` from now on (transport.cpu; < 0: nothing):
+    the threads there now (DDS's included, started with the participant) and, inherited,
+    every thread they start later. Returns how many threads were pinned (said to `logger`).
+
+    Why (CONTRACT.md, "Performance"): a lockstep tick is a strict ping-pong, and on this
+    machine's VM a wake-up of a thread on the other, idle vCPU costs both sides tens of
+    microseconds; on one CPU the pair's CPU per tick was about half."""
+    if cpu < 0:
+        return 0
+    n = 0
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            os.sched_setaffinity(int(tid), {cpu})
+            n += 1
+        except (ProcessLookupError, FileNotFoundError):
+            pass                  # a thread that ended meanwhile
+    if logger is not None:
+        logger.info(f"transport.cpu: {n} threads run on CPU {cpu}")
+    return n
+
+
 def check_flag(t: Dict[str, Any], name: str) -> None:
     if not isinstance(t[name], bool):
         raise ParameterError(f"parameter '{name}' = {t[name]!r} must be true or false")

@@ -71,8 +71,8 @@ from ..parameters import CONTROLLER_TRANSPORT
 from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, check_run_id,
-                     check_seconds,
+from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
+                     check_run_id, check_seconds, pin_to_cpu,
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
@@ -102,6 +102,7 @@ def check_transport(node) -> Dict[str, object]:
     check_seconds(t, ("transport.discovery_timeout", "transport.plant_timeout"))
     check_flag(t, "transport.dds_filters")
     check_cpu_latency(t)
+    check_cpu(t)
     return t
 
 
@@ -115,6 +116,7 @@ class ControllerNode(Node):
                     RCLPY_PARAMETERS)
         self.cp, self.d_hip, self.c_model = self._build()
         self.transport = check_transport(self)
+        pin_to_cpu(self.transport["transport.cpu"], self.get_logger())
 
         self._warm_up()
         self.pub_hip = self.create_publisher(HipTorqueCommand, T.HIP_TORQUE, T.COMMAND_QOS)

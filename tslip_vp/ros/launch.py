@@ -68,14 +68,16 @@ class NodeSpec:
 def simulation_nodes(scenario, namespace: str = "", transport: Optional[str] = None,
                      record: Optional[str] = None, markers: bool = False,
                      plant: Optional[dict] = None, controller: Optional[dict] = None,
-                     monitor: bool = False, run_id: int = 0) -> List[NodeSpec]:
+                     monitor: bool = False, run_id: int = 0,
+                     cpu: Optional[int] = None) -> List[NodeSpec]:
     """The nodes of one simulation: [recorder] [markers] plant controller.
 
     scenario: the parameter file every node but the recorder reads (the recorder stores it);
     record: a bag path (recorder and markers run); markers: run the markers node anyway;
     plant / controller: parameter overrides (dotted names), applied after the file;
     run_id: the run's transport.run_id for every node (0: the plant draws one, the others
-    follow the first State they see);
+    follow the first State they see); cpu: the plant's and the controller's transport.cpu
+    (both on that CPU; None or < 0: unpinned);
     monitor: the starting process subscribes step_summary itself (bringup).
     Each node's wait counts follow from who else is in the list (SUBSCRIBES)."""
     ns = normalize_namespace(namespace)
@@ -102,9 +104,11 @@ def simulation_nodes(scenario, namespace: str = "", transport: Optional[str] = N
         pp["transport.expect_recorder"] = True     # its flow control (RECORDING.md)
     if transport:
         pp["transport.mode"] = transport
+    pin = {"transport.cpu": int(cpu)} if cpu is not None and int(cpu) >= 0 else {}
+    pp.update(pin)
     pp.update(plant or {})
     nodes.append(NodeSpec("plant", ns, (scenario, pp)))
-    cp = {"transport.wait_for": wait_for("controller"), **ids}
+    cp = {"transport.wait_for": wait_for("controller"), **ids, **pin}
     cp.update(controller or {})
     # use_sim_time follows /clock: in a namespace, this simulation's own clock
     nodes.append(NodeSpec("controller", ns, (scenario, cp),

@@ -83,8 +83,8 @@ from . import topics as T
 from . import cdr
 from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, TickTrace, realtime_text
 from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
-from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu_latency, check_flag, check_run_id,
-                     check_seconds,
+from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
+                     check_run_id, check_seconds, pin_to_cpu,
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
@@ -149,6 +149,7 @@ def check_transport(t: Dict[str, object]) -> None:
     check_run_id(t, "a random one")
     check_flag(t, "transport.dds_filters")
     check_cpu_latency(t)
+    check_cpu(t)
     ma = t["transport.max_ahead"]
     if isinstance(ma, bool) or not isinstance(ma, int) or ma < 0:
         raise ParameterError(f"parameter 'transport.max_ahead' = {ma!r} must be an integer >= 0 "
@@ -213,6 +214,7 @@ class PlantNode(Node):
         # realtime: a per-tick record for diagnosis (TSLIP_VP_RT_TRACE; bench_realtime --trace)
         self.trace = TickTrace.from_env("plant", PLANT_TRACE) \
             if self.transport["transport.mode"] == "realtime" else None
+        pin_to_cpu(self.transport["transport.cpu"], self.get_logger())
 
         stream = T.stream_qos(self.transport["transport.history_depth"])
         self.pub_clock = self.create_publisher(Clock, T.CLOCK, stream)
