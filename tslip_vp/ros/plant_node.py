@@ -452,11 +452,13 @@ class PlantNode(Node):
         nothing that could end the episode or the step (both change only with an event)."""
         if self.recorder_gate is not None:
             return self._publish_tick([])
-        p = self.plant
-        k = p.k
+        self._send_state(self.plant.k)
+
+    def _send_state(self, k: int):
+        """The Clock and the State of tick k, the last of a tick's messages."""
         stamp = tick_time(k, self.rate)
         self._put_clock(self._clock_wire.encode(k, stamp))
-        self._put_state(self._state_wire.encode(p.observation_values(), k, stamp))
+        self._put_state(self._state_wire.encode(self.plant.observation_values(), k, stamp))
         self._tick_wall = time.monotonic()
         self._wait_logged = False
         self._foreign_at_wait = self.n_foreign
@@ -475,12 +477,7 @@ class PlantNode(Node):
         k = p.k
         if self.recorder_gate is not None:
             self.recorder_gate.wait(k)     # the run's recorder stays lossless
-        stamp = tick_time(k, self.rate)
-        self._put_clock(self._clock_wire.encode(k, stamp))
-        self._put_state(self._state_wire.encode(p.observation_values(), k, stamp))
-        self._tick_wall = time.monotonic()
-        self._wait_logged = False
-        self._foreign_at_wait = self.n_foreign
+        self._send_state(k)
         if self.mode == "realtime":
             self.rt.sent(p.k, time.time())
         if p.done:
