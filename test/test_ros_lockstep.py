@@ -21,6 +21,10 @@ def test_lockstep_equals_in_process_engine(tmp_path, name, terrain, steps):
         assert sim.wait_exit(sim.controller) == 0
         assert_bit_equal(sim, ref)
         assert final.commands_refused == 0 and final.hip_torques_missing == 0
+        # every tick's hip torque and every step's touch-down command counted once (the
+        # answers to the last state come after the end)
+        assert final.commands_received == final.ticks + steps, \
+            (final.commands_received, final.ticks, steps)
     if name == "step_down":
         grounds = {r.step: r.ground_height for r in ref.results}
         assert grounds[2] == 0.0 and grounds[3] == -0.2
