@@ -156,6 +156,10 @@ DESCRIPTIONS = {
                              "DDS (content filters), at a CPU cost per tick on both sides "
                              "(false: refused by the node's own checks) [true/false]; fixed at "
                              "start",
+    "transport.cpu": "run this process (every thread) on this CPU only (sched_setaffinity); "
+                     "the same CPU for the plant and its controller makes a lockstep tick's "
+                     "wake-ups local (CONTRACT.md, Performance) [1], integer, < 0: wherever "
+                     "the scheduler puts it; fixed at start",
     "use_sim_time": "rclpy's: follow /clock (the controller defaults to true)",
 }
 # the same name means different topics in the two nodes
@@ -191,14 +195,6 @@ ROLE_DESCRIPTIONS = {
         "in a realtime run (its plant's status says so): hold a PM QoS CPU latency request "
         "of this many microseconds until exit (/dev/cpu_dma_latency; needs root; refused: "
         "logged) [us], integer, < 0: none; fixed at start",
-    ("plant", "transport.cpu"):
-        "run this process (every thread) on this CPU only (sched_setaffinity); the same CPU "
-        "for the plant and its controller makes a lockstep tick's wake-ups local (CONTRACT.md, "
-        "Performance) [1], integer, < 0: wherever the scheduler puts it; fixed at start",
-    ("controller", "transport.cpu"):
-        "run this process (every thread) on this CPU only (sched_setaffinity); the same CPU "
-        "for the plant and its controller makes a lockstep tick's wake-ups local (CONTRACT.md, "
-        "Performance) [1], integer, < 0: wherever the scheduler puts it; fixed at start",
     ("controller", "transport.plant_timeout"):
         "give up (exit 2) when its plant has been silent this long [s], > 0 (a plant that "
         "leaves the graph ends the controller sooner); fixed at start",

@@ -207,9 +207,9 @@ def pin_to_cpu(cpu: int, logger=None) -> int:
     the threads there now (DDS's included, started with the participant) and, inherited,
     every thread they start later. Returns how many threads were pinned (said to `logger`).
 
-    Why (CONTRACT.md, "Performance"): a lockstep tick is a strict ping-pong, and on this
-    machine's VM a wake-up of a thread on the other, idle vCPU costs both sides tens of
-    microseconds; on one CPU the pair's CPU per tick was about half."""
+    Why (CONTRACT.md, "Performance"): a lockstep tick is a strict ping-pong, and on the
+    development machine (a VM) a wake-up of a thread on the other, idle vCPU costs both
+    sides tens of microseconds; on one CPU the pair's CPU per tick was about half."""
     if cpu < 0:
         return 0
     n = 0
