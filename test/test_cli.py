@@ -175,3 +175,11 @@ def test_robustness_at_a_speed_without_a_gait_is_refused_in_one_line(tmp_path, c
                      "--out", str(tmp_path / "r"), "--workers", "1", "--no-figures"]) == 2
     err = capsys.readouterr().err
     assert "no level vp_a gait at 9 m/s" in err and "Traceback" not in err
+
+
+def test_run_refuses_a_cpu_it_may_not_use_before_any_node_starts(capsys):
+    # the nodes would refuse it each in turn, and bringup could only say that they exited
+    # without a final status
+    assert cli.main(["run", "--cpu", "4096", "--steps", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--cpu" in err and "Traceback" not in err and len(err.strip().splitlines()) == 1

@@ -78,6 +78,16 @@ def bringup(scenario=None, namespace: str = "", transport_mode: Optional[str] = 
             timeout: Optional[float] = None, out=None, plant_params: Optional[dict] = None,
             quiet: bool = False, gif: bool = False, cpu: Optional[int] = None) -> int:
     out = out or sys.stdout
+    if cpu is not None:
+        # the nodes' own check, once and before any starts (else each node refuses it and
+        # bringup could only say that they exited without a final status)
+        from .core.params import ParameterError
+        from .ros.common import check_cpu
+        try:
+            check_cpu({"transport.cpu": cpu})
+        except ParameterError as e:
+            print(f"bringup: --cpu: {e}", file=sys.stderr)
+            return 2
     if record:
         # first (quick: before the scenario and numba load), before any node starts: a
         # target that cannot be a new bag is one line, status 2
