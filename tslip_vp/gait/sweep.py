@@ -27,7 +27,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from ..config import SAFE_LOADER, load_scenario
-from ..core.metrics import StepResult, StepResults
+from ..core.metrics import COL, StepResult, StepResults
 from .cases import I_SD, RECOVER_WITHIN, Case, all_cases, score, target_record
 from .library import GAITS_FILE, load_library
 from .parallel import Workers, progress_lines
@@ -92,7 +92,8 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
             from .comparison import case_details
             run["details"] = d = case_details(case.name, cases_dir, scenario=sc)
             run["steps"] = d["steps"]
-            _finish(run, case, sc, target, [StepResult(**r) for r in d["steps"]], d["status"])
+            _finish(run, case, sc, target, *([r[f] for r in d["steps"]] for f in _FINISH),
+                    d["status"])
             continue
         todo.append((run, case, sc, target))
     extra = [t for t in todo if compare and t[1].kind == "step_down"]
@@ -103,7 +104,7 @@ def run_cases(case_names: Sequence[str], cases_dir: str = str(CASES_DIR),
     batch = simulate([t[2] for t in todo] + (list(plain) if extra else []))
     for j, (run, case, sc, target) in enumerate(todo):
         rows = batch.rows[j, :batch.n_rows[j]]
-        _finish(run, case, sc, target, [StepResult.from_row(r) for r in rows],
+        _finish(run, case, sc, target, *rows[:, [COL[f] for f in _FINISH]].T.tolist(),
                 batch.summaries[j].status)
         run["rows"] = rows
     for i, (run, case, sc, _) in enumerate(extra):
@@ -138,17 +139,22 @@ def _free_runs(todo, scenarios) -> List[bool]:
     return out
 
 
-def _finish(run: dict, case: Case, sc, target: dict, results: List[StepResult], status: str):
-    """A case file's run: its outcome and final damping, from its steps."""
+# what _finish reads of a run's steps
+_FINISH = ("apex_x_dot", "mean_theta_step", "valid", "leg_damping")
+
+
+def _finish(run: dict, case: Case, sc, target: dict, x_dot: list, mean_theta: list,
+            valid: list, leg_damping: list, status: str):
+    """A case file's run: its outcome and final damping, from its steps' fields _FINISH
+    (lists, step 0 first; no StepResult objects made)."""
     from .cases import outcome
-    fell = bool(results) and not results[-1].valid
+    fell = bool(valid) and not valid[-1]
     run["status"] = status
-    ok = results[:-1] if fell else results
-    run["outcome"] = dataclasses.asdict(outcome(
-        case, [r.apex_x_dot for r in ok], [r.mean_theta_step for r in ok], fell,
-        run["status"], target))
+    ok = len(valid) - 1 if fell else len(valid)
+    run["outcome"] = dataclasses.asdict(outcome(case, x_dot[:ok], mean_theta[:ok], fell,
+                                                run["status"], target))
     # the damping the controller commanded for the last step (downhill: the gait's)
-    run["c_final"] = results[-1].leg_damping if results else sc.model.c
+    run["c_final"] = leg_damping[-1] if leg_damping else sc.model.c
 
 
 def run_schedule(case_names: Sequence[str], schedule: str = str(SCHEDULE_FILE),
