@@ -291,3 +291,18 @@ def test_a_bounds_stop_rule_stops_the_compiled_batch_where_the_python_loop_does(
     for j, s in enumerate(fast.summaries):
         if s.status == "stopped":
             assert fast.n_rows[j] - 1 >= rule.bounds(j).first
+
+
+def test_engine_run_in_one_kernel_call_equals_its_steps():
+    """Engine.run (nothing recorded: one kernel call, engine.run_compiled) against
+    Engine.steps (its Python loop), bit for bit, in two calls each (the command of the
+    apex between them given at the second); ~2 s."""
+    from tslip_vp.core.engine import compilable
+    for name, sc in list(SCENARIOS.items()) + list(law_variants().items()):
+        a, b = Engine(sc), Engine(sc)
+        assert compilable(a._m), name
+        ra = a.run(4) + a.run()
+        rb = list(b.steps(4)) + list(b.steps())
+        assert bits(rows_of(ra)) == bits(rows_of(rb)), name
+        assert dataclasses.asdict(a.summary) == dataclasses.asdict(b.summary), name
+        assert a.controller.command == b.controller.command, name

@@ -90,6 +90,13 @@ class ApexLaws:
             c.step, c.theta_td, c.r_vp, c.theta_vp)
         self.C[C_CMD_C] = math.nan if c.leg_damping is None else c.leg_damping
 
+    def sync(self):
+        """The command in force from C, after the batch kernel ran the laws there."""
+        c = self.C.tolist()
+        if int(c[C_CMD_STEP]) != self._command.step:
+            self._command = Command(int(c[C_CMD_STEP]), c[C_CMD_THTD], c[C_CMD_RVP],
+                                    c[C_CMD_THVP], self.cp.frame, c[C_CMD_C])
+
     def reference_ground(self, ground: float):
         """The ground of step 0, for a controller that learns it only at the first
         touch-down (ground_input 'touchdown'): the reference of the first perceived change."""

@@ -29,11 +29,9 @@ from typing import Callable, List, Optional, Sequence
 
 import numpy as np
 
-from . import kernel as K
 from . import layout as L
-from .apex import Command
-from .engine import (Block, CommandRefused, Controller, Engine, Member, Plant, RunSummary,
-                     Scenario, _NO_REC)
+from .engine import (Block, Controller, Engine, Member, Plant, RunSummary, Scenario, _NO_REC,
+                     compilable, run_compiled)
 from .metrics import COL, FIELDS, N_R, StepResult
 
 # stop(b, rows) -> True ends run b after its latest step (status 'stopped'); rows are
@@ -125,8 +123,8 @@ def simulate(scenarios: Sequence[Scenario], fields: Optional[Sequence[str]] = No
             ctrl = controller(b, sc, Plant.from_scenario(sc).observation())
         members.append(Member(sc, block, b, controller=ctrl))
     if controller is None and (stop is None or hasattr(stop, "bounds")) and all(
-            sc.controller.ground_input == "apex" and sc.sim.ground_sensing for sc in scenarios):
-        return _compiled(scenarios, members, block, cols, fields, stop)
+            compilable(m) for m in members):
+        return _compiled(scenarios, members, cols, fields, stop)
     n_steps = np.array([sc.n_steps for sc in scenarios])
     rows = np.full((n, int(n_steps.max()) + 1, len(fields)), np.nan)
     done = [0] * n                        # completed steps
@@ -163,52 +161,20 @@ def simulate(scenarios: Sequence[Scenario], fields: Optional[Sequence[str]] = No
     return BatchResult(fields, rows, np.array(n_rows, dtype=int), summaries)
 
 
-def _compiled(scenarios, members, block: Block, cols, fields, stop) -> BatchResult:
-    """simulate's runs in one kernel call (kernel.run_members): the same steps, bit for
+def _compiled(scenarios, members, cols, fields, stop) -> BatchResult:
+    """simulate's runs in one kernel call (engine.run_compiled): the same steps, bit for
     bit, as its loop (Member.after_call, command_next) gives."""
-    n = len(members)
     n_steps = [sc.n_steps for sc in scenarios]
-    width = max(len(m.controller.laws.C) for m in members)
-    C = np.zeros((n, width))
-    G = np.zeros((n, max(n_steps) + 2))
-    B = np.full((n, 5), -1.0)
-    for b, (sc, m) in enumerate(zip(scenarios, members)):
-        laws = m.controller.laws.C
-        C[b, :len(laws)] = laws
-        G[b, :n_steps[b] + 2] = [sc.terrain.ground(i) for i in range(n_steps[b] + 2)]
-        bounds = stop.bounds(b) if stop is not None else None
-        if bounds is not None:
-            B[b] = (bounds.first, bounds.speed, bounds.theta, bounds.speed_tol, bounds.pitch_tol)
-    ROWS = np.full((n, max(n_steps) + 1, N_R), np.nan)
-    OUT = np.zeros((n, 3), dtype=np.int64)
-    K.run_members(block.S, block.P, block.Q, block.E, block.W, block.A, block.I, block.R,
-                  _NO_REC, C, G, np.array(n_steps, dtype=np.int64), B, ROWS, OUT)
-    summaries = []
-    for b, m in enumerate(members):
-        p = m.plant
-        I = p._I.tolist()
-        n_rows, steps, end = OUT[b].tolist()
-        # what after_call and command_next do in Python after the kernel's last call
-        p._account(I[L.I_NEV], -1, I[L.I_TERMINAL])
-        if I[L.I_CODE] == L.RUN_TORQUE:
-            p._torque_refused()
-        if end & K.END_REFUSED:               # the laws' command, refused: the plant says why
-            c = C[b].tolist()
-            try:
-                p.apply_command(Command(int(c[L.C_CMD_STEP]), c[L.C_CMD_THTD], c[L.C_CMD_RVP],
-                                        c[L.C_CMD_THVP], int(c[L.C_FRAME]), c[L.C_CMD_C]))
-                raise AssertionError("the kernel refused a command the plant applies")
-            except CommandRefused as e:
-                p.status, p.reason = "error", str(e)
-        status = ("completed" if end & K.END_COMPLETED else "stopped" if end & K.END_STOPPED
-                  else None)
-        summaries.append(m.summary(steps, status))
-    rows = ROWS if cols.tolist() == list(range(N_R)) else ROWS[:, :, cols]
-    return BatchResult(fields, rows, OUT[:, 0].copy(), summaries)
+    bounds = None if stop is None else [stop.bounds(b) for b in range(len(members))]
+    rows, n_rows, steps, status = run_compiled(members, n_steps, bounds)
+    summaries = [m.summary(k, st) for m, k, st in zip(members, steps, status)]
+    rows = rows if cols.tolist() == list(range(N_R)) else rows[:, :, cols]
+    return BatchResult(fields, rows, n_rows, summaries)
 
 
 def warm_up():
     """Load the compiled kernel now (one-step runs: a batch's, and one through the Python
-    loop, as Engine and a batch with a controller factory run), not in the first real run."""
+    loop, as Engine.steps and a batch with a controller factory run), not in the first
+    real run."""
     simulate([Scenario(n_steps=1)])
-    Engine(Scenario(n_steps=1)).run()
+    list(Engine(Scenario(n_steps=1)).steps())

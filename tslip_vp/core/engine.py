@@ -459,8 +459,64 @@ class Member:
         return RunSummary(status, reason, steps, float(p.S[L.T]), p.k)
 
 
+def compilable(m: Member) -> bool:
+    """Whether kernel.run_members can run this member's steps: the scenario's own VP
+    controller on the APEX event's ground (what apex.apex_law computes)."""
+    c = m.controller
+    return (type(c) is Controller and type(c.laws) is ApexLaws and c.cp.ground_input == "apex"
+            and m.plant.sim.ground_sensing
+            and "on_apex" not in vars(c) and "on_apex" not in vars(c.laws))   # none replaced
+
+
+def run_compiled(members: List[Member], n_steps: List[int], bounds=None):
+    """Members (a Block's rows, in order; each compilable) each n_steps[b] steps further in
+    one kernel call (kernel.run_members: the apex laws, the command check and the terrain
+    in its loop), then what Member.after_call and command_next do in Python after the last
+    call; the laws' rows C are copied in and back. bounds: per member a batch.StopBounds or
+    None. Returns (rows [n, max(n_steps) + 1, N_R] NaN-padded, n_rows, steps, status: per
+    member 'completed', 'stopped' or None), as the Python loop of batch.simulate makes them."""
+    block, n = members[0].plant.block, len(members)
+    width = max(len(m.controller.laws.C) for m in members)
+    first = [m.plant.step for m in members]
+    C = np.zeros((n, width))
+    G = np.zeros((n, max(f + k for f, k in zip(first, n_steps)) + 2))
+    B = np.full((n, 5), -1.0)
+    for b, m in enumerate(members):
+        laws = m.controller.laws.C
+        C[b, :len(laws)] = laws
+        top = first[b] + n_steps[b] + 2
+        G[b, :top] = [m.plant.terrain.ground(i) for i in range(top)]
+        if bounds is not None and bounds[b] is not None:
+            s = bounds[b]
+            B[b] = (s.first, s.speed, s.theta, s.speed_tol, s.pitch_tol)
+    rows = np.full((n, max(n_steps) + 1, N_R), np.nan)
+    out = np.zeros((n, 3), dtype=np.int64)
+    K.run_members(block.S, block.P, block.Q, block.E, block.W, block.A, block.I, block.R,
+                  _NO_REC, C, G, np.array(n_steps, dtype=np.int64), B, rows, out)
+    status = []
+    for b, m in enumerate(members):
+        p, laws = m.plant, m.controller.laws
+        laws.C[:] = C[b, :len(laws.C)]
+        laws.sync()
+        I = p._I.tolist()
+        end = int(out[b, 2])
+        p._account(I[L.I_NEV], -1, I[L.I_TERMINAL])
+        if I[L.I_CODE] == L.RUN_TORQUE:
+            p._torque_refused()
+        if end & K.END_REFUSED:           # the laws' command, refused: the plant says why
+            try:
+                p.apply_command(laws.command)
+                raise AssertionError("the kernel refused a command the plant applies")
+            except CommandRefused as e:
+                p.status, p.reason = "error", str(e)
+        status.append("completed" if end & K.END_COMPLETED else
+                      "stopped" if end & K.END_STOPPED else None)
+    return rows, out[:, 0].copy(), out[:, 1].tolist(), status
+
+
 class Engine:
-    """Plant + controller in one process. `steps()` streams per-step results."""
+    """Plant + controller in one process. `steps()` streams per-step results; `run()`
+    without on_event/on_ticks runs its steps in one kernel call (run_compiled)."""
 
     def __init__(self, scenario: Scenario, on_event: Optional[Callable[[Event], None]] = None,
                  on_ticks: Optional[Callable[[np.ndarray], None]] = None, record_ticks: int = 4096):
@@ -532,4 +588,21 @@ class Engine:
         self.summary = m.summary(self._steps_done)
 
     def run(self, n_steps: Optional[int] = None) -> List[StepResult]:
-        return list(self.steps(n_steps))
+        """steps() to the end: the same results, bit for bit; with nothing to record and
+        the scenario's own controller (compilable) in one kernel call."""
+        m = self._m
+        if self.on_event is not None or self.on_ticks is not None or not compilable(m):
+            return list(self.steps(n_steps))
+        n_steps = self.scenario.n_steps if n_steps is None else n_steps
+        if self._pending:                            # continue a run that stopped at an apex
+            m.command_next()
+            self._pending = False
+        out = []
+        if n_steps > 0 and not self.plant.done:
+            rows, n_rows, steps, status = run_compiled([m], [n_steps])
+            self._steps_done += steps[0]
+            # as steps(): no command after the last step asked for
+            self._pending = status[0] == "completed"
+            out = [StepResult.from_row(r) for r in rows[0, :n_rows[0]]]
+        self.summary = m.summary(self._steps_done)
+        return out
