@@ -306,3 +306,29 @@ def test_engine_run_in_one_kernel_call_equals_its_steps():
         assert bits(rows_of(ra)) == bits(rows_of(rb)), name
         assert dataclasses.asdict(a.summary) == dataclasses.asdict(b.summary), name
         assert a.controller.command == b.controller.command, name
+
+
+@pytest.mark.parametrize("change, says", [
+    (dict(theta_td=math.nan), "theta_td = nan is not finite"),
+    (dict(r_vp=math.inf), "r_vp = inf is not finite"),
+    (dict(theta_vp=-math.inf), "theta_vp = -inf is not finite"),
+    (dict(theta_td=3.2), "theta_td = 3.2 is outside (0, pi)"),
+    (dict(r_vp=0.0), "r_vp = 0.0 puts the VP on the CoM"),
+    (dict(leg_damping=-1.0), "leg_damping = -1.0 is not a finite value >= 0"),
+    (dict(vp_frame=2), "vp_frame = 2 is unknown"),
+    (dict(step=1), "is for step 1, the plant is at step 0"),
+    (dict(step=0.5), "is for step 0.5, the plant is at step 0"),
+    (dict(theta_td="1.2x"), "has a field that is not a number"),
+    (dict(step=math.nan), "has a field that is not a number"),
+])
+def test_each_refused_command_says_why(change, says):
+    """The plant's command rule (kernel.command_fault, which the batch kernel applies to
+    the laws' commands) in words, one case per rule."""
+    sc = SCENARIOS["c_low"]
+    plant = Plant.from_scenario(sc)
+    good = Controller(sc.controller, sc.model.d_hip, plant.observation(), sc.model.c).command
+    plant.validate_command(good)
+    from tslip_vp.core.engine import CommandRefused
+    with pytest.raises(CommandRefused, match=None) as e:
+        plant.apply_command(dataclasses.replace(good, **change))
+    assert says in str(e.value) and plant.awaiting_command

@@ -175,9 +175,14 @@ class Plant:
     def validate_command(self, c: Command):
         """CommandRefused, saying why, for a command the plant does not apply (the batch
         kernel's rule: kernel.command_fault)."""
-        fault = K.command_fault(float(c.theta_td), float(c.r_vp), float(c.theta_vp),
-                                0.0 if c.leg_damping is None else float(c.leg_damping),
-                                float(c.vp_frame), int(c.step), self.step)
+        try:
+            values = (float(c.theta_td), float(c.r_vp), float(c.theta_vp),
+                      0.0 if c.leg_damping is None else float(c.leg_damping), float(c.vp_frame))
+            step = int(c.step) if c.step == int(c.step) else -1      # -1: no plant's step
+        except (TypeError, ValueError, OverflowError):
+            raise CommandRefused(f"touch-down command {c!r} has a field that is not a "
+                                 "number") from None
+        fault = K.command_fault(*values, step, self.step)
         if fault != K.CMD_OK:
             raise CommandRefused(_COMMAND_FAULTS[fault](c, self))
 
