@@ -14,6 +14,9 @@ from ros_harness import DOMAIN_ID, LEVEL, children_of, env, scenario, unique_ns
 
 WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled)
 SPAN = 25_000             # ticks between the readings
+MARGIN = 10_000           # ticks the run goes on after WARM_UP + SPAN: a reading taken late (a
+                          # loaded test process woke 2,218 ticks after the status it waited for)
+                          # still has a whole SPAN after it
 LIMIT_KB = 256            # 10.5 bytes per tick
 
 
@@ -34,7 +37,7 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
     eng = Engine(load_scenario(path))
     eng.run()
     per_step = eng.summary.ticks / eng.summary.steps
-    n_steps = int(math.ceil((WARM_UP + SPAN) / per_step)) + 5
+    n_steps = int(math.ceil((WARM_UP + SPAN + MARGIN) / per_step))
     path = scenario(tmp_path, "long", n_steps=n_steps, terrain=LEVEL)
     ns = unique_ns("rss")
     spin = BackgroundSpin(DOMAIN_ID)
@@ -46,7 +49,9 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
                          stderr=subprocess.PIPE, text=True)
     try:
         readings = []
-        for threshold in (WARM_UP, WARM_UP + SPAN):
+        for _ in range(2):
+            # the second reading SPAN ticks after the first one, however late that was taken
+            threshold = readings[0][0] + SPAN if readings else WARM_UP
             # the latched status comes once per step: read the memory as soon as it passes
             assert mon.wait_for(lambda: mon.statuses and mon.statuses[-1].ticks >= threshold
                                 or mon.final is not None, 900), "the run did not get there"
