@@ -26,7 +26,11 @@ def test_a_killed_viewer_does_not_slow_the_end(tmp_path):
             assert mon.wait_for(lambda: len(mon.states) > 200, 60), sim.log("plant")
             viewer.kill(signal.SIGKILL)
             dt = exit_after_final(sim, sim.plant)
-            assert sim.mon.final.status == "completed", sim.mon.final.reason
+            # once (ci6, 1 of 42 runs) "the controller ... left the graph" at the kill: say
+            # whether it had died, and what it said
+            assert sim.mon.final.status == "completed", \
+                (sim.mon.final.reason, f"controller exit {sim.controller.wait(5)}",
+                 sim.log("controller")[-3000:])
             assert sim.plant.returncode == 0
             assert dt <= EXIT_AFTER_END, f"the plant exited {dt:.2f} s after the end"
             assert_bit_equal(sim, ref)
