@@ -30,6 +30,7 @@ tool would: a killed one stays in the graph for Fast DDS's default 20 s lease.
 from __future__ import annotations
 
 import argparse
+import faulthandler
 import math
 import os
 import signal
@@ -38,6 +39,7 @@ import time
 
 
 def main() -> int:
+    faulthandler.enable()            # a crash says where (the harness prints this stderr)
     ap = argparse.ArgumentParser()
     ap.add_argument("mode", choices=["flood", "stranger", "viewer", "stuck", "churn"])
     ap.add_argument("--namespace", default="")

@@ -28,8 +28,10 @@ class Peer:
         self.pid = self.popen.pid
 
     def wait_ready(self, timeout: float = 60.0):
+        t0 = time.monotonic()
         assert wait_line(self.popen, "ready", timeout), \
-            f"peer not ready in {timeout} s: {self.err_path.read_text()}"
+            (f"peer not ready after {time.monotonic() - t0:.1f} s (exit code "
+             f"{self.popen.poll()}): {self.err_path.read_text()}")
         return self
 
     def kill(self, sig=9):

@@ -4,6 +4,7 @@ Every node exits within 2 s of the end of its episode whoever has died: the plan
 most 1 s for acknowledgements at the end (readers that died never give them), the suite's
 participants have a 2 s lease (a killed controller or plant leaves the graph that fast), and
 the controller gives up, saying why, when its plant is missing or gone."""
+import contextlib
 import signal
 import subprocess
 import sys
@@ -12,30 +13,40 @@ import time
 from identity_harness import EXIT_AFTER_END, Peer, exit_after_final
 from ros_harness import LEVEL, Sim, assert_bit_equal, env, reference, scenario, unique_ns
 
+
+@contextlib.contextmanager
+def _beside_a_peer(tmp_path, mode: str, n_steps: int, summaries: int):
+    """A level run of n_steps whose plant waits for the peer's readers (dds_peer.py MODE: 3
+    state and contact readers, `summaries` step_summary ones) besides the test's own, and
+    the reference run to compare it with: yields (sim, peer, ref)."""
+    path = scenario(tmp_path, mode, n_steps=n_steps, terrain=LEVEL)
+    ref = reference(path)
+    with Sim(tmp_path, path, mode,
+             plant_params={"transport.wait_for": ["state:3", "contact:3",
+                                                  f"step_summary:{summaries}"]}) as sim:
+        peer = Peer(mode, sim.ns, tmp=tmp_path).wait_ready()
+        try:
+            yield sim, peer, ref
+        finally:
+            peer.close()
+
+
 def test_a_killed_viewer_does_not_slow_the_end(tmp_path):
     """A user's viewer (Fast DDS's default 20 s lease) killed mid-run: its readers stay
     matched, never acknowledge; the run completes and the plant still exits at once."""
-    path = scenario(tmp_path, "viewer", n_steps=6, terrain=LEVEL)
-    ref = reference(path)
-    with Sim(tmp_path, path, "viewer",
-             plant_params={"transport.wait_for": ["state:3", "contact:3",
-                                                  "step_summary:1"]}) as sim:
-        viewer = Peer("viewer", sim.ns, tmp=tmp_path).wait_ready()
-        try:
-            mon = sim.mon
-            assert mon.wait_for(lambda: len(mon.states) > 200, 60), sim.log("plant")
-            viewer.kill(signal.SIGKILL)
-            dt = exit_after_final(sim, sim.plant)
-            # once (ci6, 1 of 42 runs) "the controller ... left the graph" at the kill: say
-            # whether it had died, and what it said
-            assert sim.mon.final.status == "completed", \
-                (sim.mon.final.reason, f"controller exit {sim.controller.wait(5)}",
-                 sim.log("controller")[-3000:])
-            assert sim.plant.returncode == 0
-            assert dt <= EXIT_AFTER_END, f"the plant exited {dt:.2f} s after the end"
-            assert_bit_equal(sim, ref)
-        finally:
-            viewer.close()
+    with _beside_a_peer(tmp_path, "viewer", 6, 1) as (sim, viewer, ref):
+        mon = sim.mon
+        assert mon.wait_for(lambda: len(mon.states) > 200, 60), sim.log("plant")
+        viewer.kill(signal.SIGKILL)
+        dt = exit_after_final(sim, sim.plant)
+        # once (ci6, 1 of 42 runs) "the controller ... left the graph" at the kill: say
+        # whether it had died, and what it said
+        assert sim.mon.final.status == "completed", \
+            (sim.mon.final.reason, f"controller exit {sim.controller.wait(5)}",
+             sim.log("controller")[-3000:])
+        assert sim.plant.returncode == 0
+        assert dt <= EXIT_AFTER_END, f"the plant exited {dt:.2f} s after the end"
+        assert_bit_equal(sim, ref)
 
 
 def test_a_strangers_filtered_readers_that_come_and_go_crash_no_node(tmp_path):
@@ -47,35 +58,27 @@ def test_a_strangers_filtered_readers_that_come_and_go_crash_no_node(tmp_path):
     the nodes offers a finite liveliness lease (fastdds_profile.xml), with which Fast DDS
     does no writer-side filtering: the run completes, bit-identical, and both nodes exit 0."""
     from rclpy.duration import Infinite
-    path = scenario(tmp_path, "churn", n_steps=8, terrain=LEVEL)
-    ref = reference(path)
-    with Sim(tmp_path, path, "churn",
-             plant_params={"transport.wait_for": ["state:3", "contact:3",
-                                                  "step_summary:2"]}) as sim:
-        churn = Peer("churn", sim.ns, tmp=tmp_path).wait_ready()
-        try:
-            # the cause, whatever the luck of one run: no writer of theirs filters (once the
-            # monitor's graph has all eight: discovery reaches each participant in its time)
-            offered = {}
+    with _beside_a_peer(tmp_path, "churn", 8, 2) as (sim, churn, ref):
+        # the cause, whatever the luck of one run: no writer of theirs filters (once the
+        # monitor's graph has all eight: discovery reaches each participant in its time)
+        offered = {}
 
-            def writers():
-                for topic in ("state", "contact", "clock", "step_summary", "episode_status",
-                              "command_refusals", "hip_torque", "touchdown"):
-                    for info in sim.mon.get_publishers_info_by_topic(f"{sim.ns}/{topic}"):
-                        if info.node_name in ("plant", "controller"):
-                            offered[(info.node_name, topic)] = \
-                                info.qos_profile.liveliness_lease_duration
-                return len(offered) == 8
-            assert sim.mon.wait_for(writers, 30), sorted(offered)
-            infinite = sorted(k for k, lease in offered.items() if lease == Infinite)
-            assert not infinite, f"writers with an infinite liveliness lease: {infinite}"
-            final = sim.wait_final(120)
-            assert (final.status, sim.wait_exit(sim.plant), sim.wait_exit(sim.controller)) \
-                == ("completed", 0, 0), (final.reason, sim.log("plant")[-3000:])
-            assert_bit_equal(sim, ref)
-            assert "churned" in churn.err_path.read_text(), "the readers did not come and go"
-        finally:
-            churn.close()
+        def writers():
+            for topic in ("state", "contact", "clock", "step_summary", "episode_status",
+                          "command_refusals", "hip_torque", "touchdown"):
+                for info in sim.mon.get_publishers_info_by_topic(f"{sim.ns}/{topic}"):
+                    if info.node_name in ("plant", "controller"):
+                        offered[(info.node_name, topic)] = \
+                            info.qos_profile.liveliness_lease_duration
+            return len(offered) == 8
+        assert sim.mon.wait_for(writers, 30), sorted(offered)
+        infinite = sorted(k for k, lease in offered.items() if lease == Infinite)
+        assert not infinite, f"writers with an infinite liveliness lease: {infinite}"
+        final = sim.wait_final(120)
+        assert (final.status, sim.wait_exit(sim.plant), sim.wait_exit(sim.controller)) \
+            == ("completed", 0, 0), (final.reason, sim.log("plant")[-3000:])
+        assert_bit_equal(sim, ref)
+        assert "churned" in churn.err_path.read_text(), "the readers did not come and go"
 
 
 def test_a_killed_controller_ends_the_episode_as_controller_lost(tmp_path):
