@@ -202,6 +202,15 @@ def check_cpu(t: Dict[str, Any]) -> None:
                              f"run on ({', '.join(map(str, sorted(os.sched_getaffinity(0))))})")
 
 
+def graph_view(node, topic: str) -> str:
+    """One line of what `node`'s graph holds now: the writers of `topic` (node and the
+    gid's last bytes) and the nodes it knows (for a "left the graph" decision's log)."""
+    writers = [f"{i.node_namespace.rstrip('/')}/{i.node_name}:{bytes(i.endpoint_gid)[-4:].hex()}"
+               for i in node.get_publishers_info_by_topic(topic)]
+    nodes = sorted(f"{ns.rstrip('/')}/{n}" for n, ns in node.get_node_names_and_namespaces())
+    return f"the graph now: writers of {topic}: {writers or 'none'}; nodes: {nodes}"
+
+
 def pin_to_cpu(cpu: int, logger=None) -> int:
     """Run every thread of this process on `cpu` from now on (transport.cpu; < 0: nothing):
     the threads there now (DDS's included, started with the participant) and, inherited,

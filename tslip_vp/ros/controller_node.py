@@ -72,7 +72,7 @@ from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
-                     check_run_id, check_seconds, pin_to_cpu,
+                     check_run_id, check_seconds, graph_view, pin_to_cpu,
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
@@ -469,6 +469,9 @@ class ControllerNode(Node):
             return
         self._next_peer_check = now + PEER_CHECK
         if self._plant_gids and not (self._plant_gids & self._state_writers()):
+            # what the graph held at the decision (a live plant was once taken for gone
+            # while it waited for a killed recorder: RACES.md, 2026-12-15 13:36)
+            self.get_logger().warning(f"plant lost: {graph_view(self, self.sub_state.topic_name)}")
             self.failure = (f"plant lost: the plant of run {self.run_id} left the graph "
                             f"{silent:.1f} s after its last state (tick {self.last_tick}) "
                             "without a final status (its process ended or was killed)")

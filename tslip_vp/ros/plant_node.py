@@ -84,7 +84,7 @@ from . import cdr
 from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, TickTrace, realtime_text
 from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
-                     check_run_id, check_seconds, pin_to_cpu,
+                     check_run_id, check_seconds, graph_view, pin_to_cpu,
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
@@ -798,6 +798,8 @@ class PlantNode(Node):
         self._next_peer_check = now + PEER_CHECK
         if not self.controller_left():
             return False
+        self.get_logger().warning(f"controller lost: "
+                                  f"{graph_view(self, self.resolve_topic_name(T.HIP_TORQUE))}")
         self.finish("error", f"the controller (controller_id {self.controller_id}) left the graph "
                              f"at tick {self.plant.k}, {silent:.1f} s after its last command "
                              "(its process ended or was killed)",
