@@ -1,5 +1,6 @@
 """Faults over real DDS: a dead controller, refused commands, invalid parameters."""
 import math
+import re
 import signal
 import subprocess
 import sys
@@ -40,14 +41,20 @@ def test_controller_killed_plant_reports_timeout_and_stops_integrating(tmp_path)
         assert mon.wait_for(lambda: any(s.status == "waiting" for s in mon.statuses), 10)
         final = sim.wait_final(20)
         assert final.status == "error" and final.code == 6
-        assert "no valid command" in final.reason and "hip torque command" in final.reason
+        assert "no valid command" in final.reason and "waited for " in final.reason
         assert sim.wait_exit(sim.plant) == 2
         waiting = [s for s in mon.statuses if s.status == "waiting"][-1]
         with mon.cond:
             last_tick = mon.states[-1].tick
         # no tick integrated while it waited: the last state is the tick it waited on
         assert waiting.ticks == final.ticks == last_tick
-        assert f"waiting for the hip torque command for tick {last_tick}" in sim.log("plant")
+        # the command of that tick: its hip torque, or, when the kill fell between an apex
+        # tick's hip torque (answered at once) and its touch-down command (sent once the
+        # APEX event is in), that step's touch-down command (once in the queue, 14:08)
+        what = final.reason.split("waited for ", 1)[1]
+        assert (what == f"the hip torque command for tick {last_tick}"
+                or re.fullmatch(rf"the touch-down command for step \d+ \(tick {last_tick}\)", what)), what
+        assert f"waiting for {what}" in sim.log("plant")
 
 
 def test_sigterm_ends_the_episode_with_a_final_status(tmp_path):
