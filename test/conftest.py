@@ -1,7 +1,17 @@
 """Shared: a per-test timeout for the tests that run nodes over DDS (pytest-timeout), the
 kernel compiled before the first of them, and a local Dask cluster for the tests that
-compare Dask with the process pool."""
+compare Dask with the process pool; and the suite's Fast DDS profile for this process.
+"""
 import pytest
+
+from tslip_vp.ros.common import use_dds_profile
+
+# Every participant of this process (a test's publishers, fake plants and controllers) and
+# of the processes it starts gets the settings the product ships (ros/fastdds_profile.xml:
+# 2 s lease announced every 0.5 s, 100 ms heartbeat), whichever test runs first: Fast DDS
+# reads the profiles once per process, at its first participant, so a variable set later,
+# or only while one harness's Context initialises, depended on the order of the tests
+use_dds_profile()
 
 # A DDS test that waits for something that never comes fails after this long instead of
 # holding CI (every other test: pytest.ini's timeout). Its own waits have shorter deadlines.

@@ -36,8 +36,7 @@ DEFAULT = REPO / "config" / "default.yaml"
 # lease, 100 ms writer heartbeat; Fast DDS's defaults are 20 s and 3 s, and every wait for
 # acknowledgements would take up to 3 s) for every process of these tests: the nodes, and
 # this process's own participants (test publishers), so the recordings are made with the
-# settings the product ships. Only our own processes get it: the variable is passed to the
-# nodes we start and set just while our Context initialises.
+# settings the product ships (this process's: conftest.py; the nodes we start: dds_env).
 from tslip_vp.ros.common import DDS_PROFILE  # noqa: E402
 
 
@@ -141,16 +140,8 @@ class Publishers:
         from tslip_vp.ros.engine_bag import QOS
         from tslip_vp.ros.recorder_node import KNOWN_TYPES, import_type
         self.context = Context()
-        old = os.environ.get("FASTRTPS_DEFAULT_PROFILES_FILE")
-        os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(DDS_PROFILE)
-        try:   # Fast DDS reads the profiles once per process, at its first participant
-            rclpy.init(context=self.context)
-            self.node = rclpy.create_node(name, namespace=namespace, context=self.context)
-        finally:
-            if old is None:
-                del os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"]
-            else:
-                os.environ["FASTRTPS_DEFAULT_PROFILES_FILE"] = old
+        rclpy.init(context=self.context)      # the suite's profile: conftest.py
+        self.node = rclpy.create_node(name, namespace=namespace, context=self.context)
         self.pubs = {}
         for t in topics:
             q = QOS[t]

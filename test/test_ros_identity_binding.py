@@ -172,11 +172,11 @@ def test_a_controller_waits_for_its_plant_while_the_plant_warms_up(tmp_path):
     plant's next status."""
     from tslip_vp.ros.topics import WARMING_UP
     from tslip_vp_msgs.msg import EpisodeStatus as S
-    # longer than discovery itself, which the timeout counts (from the controller's start): this
-    # process's participant (Fast DDS's defaults) announces itself every 3 s, and the controller
-    # saw the fake's status writer in its graph only 1.9 s after its start (its latched status
-    # came 0.04 s later; 0.001-2.9 s in 9 runs): at 1 s, 4 of 5 runs failed on main (load 5.5).
-    # A real plant announces itself every 0.5 s (fastdds_profile.xml)
+    # longer than discovery itself, which the timeout counts (from the controller's start): with
+    # Fast DDS's defaults this process's participant announced itself every 3 s, and the
+    # controller saw the fake's status writer only 1.9 s after its start (0.001-2.9 s in 9
+    # runs): at 1 s, 4 of 5 runs failed (load 5.5). It now has the suite's profile, as a real
+    # plant (conftest.py: announced every 0.5 s); 5 s leaves room for a loaded machine
     timeout = 5.0
     with _FakePlant(tmp_path, "warming", **{"transport.discovery_timeout": timeout}) as fake:
         fake.publish_status(S.STARTING, WARMING_UP)
