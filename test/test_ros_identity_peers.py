@@ -5,6 +5,7 @@ most 1 s for acknowledgements at the end (readers that died never give them), th
 participants have a 2 s lease (a killed controller or plant leaves the graph that fast), and
 the controller gives up, saying why, when its plant is missing or gone."""
 import contextlib
+import re
 import signal
 import subprocess
 import sys
@@ -113,6 +114,10 @@ def test_a_killed_plant_ends_the_controller_with_plant_lost(tmp_path):
         assert "plant lost" in sim.log("controller"), sim.log("controller")
         # the plant's participant lease (2 s) and one look at the graph
         assert waited < 2.0 + EXIT_AFTER_END, waited
+        # the log says when DDS received the last state: a lease (2 s) before the decision
+        # at least, as the lease counts from the plant's last message
+        ago = re.search(r"its last state was received (\d+\.\d+) s ago", sim.log("controller"))
+        assert ago and float(ago.group(1)) >= 2.0 - 0.01, sim.log("controller")
 
 
 def test_a_controller_without_a_plant_times_out_saying_so(tmp_path):

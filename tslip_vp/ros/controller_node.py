@@ -146,6 +146,7 @@ class ControllerNode(Node):
         self._td_wire.set_ids(self.run_id, self.controller_id)
         self.last_tick, self.n_foreign = -1, 0   # the last state of its run; others' ignored
         self._plant_gids = set()                 # the plant's state writers in the graph
+        self._last_state_info = None             # rmw's message info of its run's last State
         self.t_created = time.monotonic()
         self._heard, self._heard_tick = self.t_created, -1
         self._plant_warming = False              # its plant said it loads its kernel
@@ -285,6 +286,7 @@ class ControllerNode(Node):
                 return
             self._bind(run_id)
         self.last_tick = tick
+        self._last_state_info = info        # its reception time, for a "plant lost" log
         if taken and info:
             if len(self._traced) > 1000:
                 self._traced.clear()
@@ -471,7 +473,13 @@ class ControllerNode(Node):
         if self._plant_gids and not (self._plant_gids & self._state_writers()):
             # what the graph held at the decision (a live plant was once taken for gone
             # while it waited for a killed recorder: RACES.md, 2026-12-15 13:36)
-            self.get_logger().warning(f"plant lost: {graph_view(self, self.sub_state.topic_name)}")
+            # and when DDS received its last state: `silent` is this loop's, which notices
+            # late when the loop itself was held (the two differed in race7's failures)
+            info = self._last_state_info or {}
+            rx = info.get("received_timestamp")
+            rx = f"; its last state was received {time.time() - rx * 1e-9:.2f} s ago" if rx else ""
+            self.get_logger().warning(f"plant lost: {graph_view(self, self.sub_state.topic_name)}"
+                                      f"{rx}")
             self.failure = (f"plant lost: the plant of run {self.run_id} left the graph "
                             f"{silent:.1f} s after its last state (tick {self.last_tick}) "
                             "without a final status (its process ended or was killed)")
