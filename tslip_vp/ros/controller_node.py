@@ -471,8 +471,8 @@ class ControllerNode(Node):
             return
         self._next_peer_check = now + PEER_CHECK
         if self._plant_gids and not (self._plant_gids & self._state_writers()):
-            # what the graph held at the decision (a live plant was once taken for gone
-            # while it waited for a killed recorder: RACES.md, 2026-12-15 13:36)
+            # what the graph held at the decision (a live plant can be taken for gone after
+            # a peer was SIGKILLed: CONTRACT.md, "Known limitation")
             # and when DDS received its last state: `silent` is this loop's, which notices
             # late when the loop itself was held (the two differed in race7's failures)
             info = self._last_state_info or {}

@@ -20,7 +20,7 @@
          a writer's table of its readers' filters is changed by discovery without a lock
          while the writer evaluates it (eProsima/Fast-DDS#4878), so any node whose
          content-filtered reader of our topics came or went could crash the plant or the
-         controller in publish (RACES.md, ci6). A filtered reader then evaluates its filter
+         controller in publish (ci6, 2026-12-15). A filtered reader then evaluates its filter
          itself, in its own process. Long (1 h, AUTOMATIC: the participant asserts it every
          30 min, and every sample does): readers requesting the default infinite lease match
          and never track it, as before; one requesting a lease shorter than 1 h matches no

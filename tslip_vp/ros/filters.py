@@ -20,9 +20,8 @@ reader that exists: rmw_fastrtps makes a reader's first filter by destroying its
 and creating another one (a new GUID). A writer in another process that matched the first
 reader and published at once sent to it only, and on a volatile topic the new reader never
 gets those samples (seen: a plant that counted a controller's first state reader as its
-subscriber published State 0 into it; 8 of 15 cross-process trials lost the first samples,
-RACES.md). Later `set_filter` calls only change the expression's parameters: the reader
-stays.
+subscriber published State 0 into it; 8 of 15 cross-process trials lost the first samples).
+Later `set_filter` calls only change the expression's parameters: the reader stays.
 """
 from __future__ import annotations
 
