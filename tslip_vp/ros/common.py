@@ -202,6 +202,13 @@ def check_cpu(t: Dict[str, Any]) -> None:
                              f"run on ({', '.join(map(str, sorted(os.sched_getaffinity(0))))})")
 
 
+def writer_gids(node, topic: str) -> set:
+    """The gids of the writers of `topic` (a resolved name) in `node`'s graph: a peer has left
+    when none of those it had at binding is there (the plant's controller, the controller's
+    plant)."""
+    return {bytes(i.endpoint_gid) for i in node.get_publishers_info_by_topic(topic)}
+
+
 def graph_view(node, topic: str) -> str:
     """One line of what `node`'s graph holds now: the writers of `topic` (node and the
     gid's last bytes) and the nodes it knows (for a "left the graph" decision's log)."""

@@ -72,7 +72,7 @@ from . import topics as T
 from . import cdr
 from .takeloop import TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
-                     check_run_id, check_seconds, graph_view, pin_to_cpu,
+                     check_run_id, check_seconds, graph_view, pin_to_cpu, writer_gids,
                      check_sections_apply, controller_defaults,
                      declare_all, describe_error, exit_now, init_rclpy, overridden_names,
                      param_values, shared_defaults, shutdown_rclpy, start_error)
@@ -321,10 +321,6 @@ class ControllerNode(Node):
         self.get_logger().info(f"answering the plant run {run_id} (controller_id "
                                f"{self.controller_id})")
 
-    def _state_writers(self) -> set:
-        name = self.sub_state.topic_name
-        return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
-
     def _on_contact(self, data: bytes, info=None):
         if self.trace is None or not info:
             self._contact(data)
@@ -365,7 +361,7 @@ class ControllerNode(Node):
                     self.get_logger().warning(f"first state is tick {tick}, not 0: the run will "
                                               "not match the in-process engine")
                 self.ctrl = Controller(self.cp, self.d_hip, obs, self.c_model)
-                self._plant_gids = self._state_writers()
+                self._plant_gids = writer_gids(self, self.sub_state.topic_name)
                 self.last_step = step
                 self._first, self._first_tick = [(self.pub_td, self._touchdown(
                     self.ctrl.command, tick, stamp))], tick
@@ -470,7 +466,8 @@ class ControllerNode(Node):
         if silent < PEER_CHECK or now < self._next_peer_check:
             return
         self._next_peer_check = now + PEER_CHECK
-        if self._plant_gids and not (self._plant_gids & self._state_writers()):
+        topic = self.sub_state.topic_name
+        if self._plant_gids and not (self._plant_gids & writer_gids(self, topic)):
             # what the graph held at the decision (a live plant can be taken for gone after
             # a peer was SIGKILLed: CONTRACT.md, "Known limitation")
             # and when DDS received its last state: `silent` is this loop's, which notices
@@ -478,7 +475,7 @@ class ControllerNode(Node):
             info = self._last_state_info or {}
             rx = info.get("received_timestamp")
             rx = f"; its last state was received {time.time() - rx * 1e-9:.2f} s ago" if rx else ""
-            self.get_logger().warning(f"plant lost: {graph_view(self, self.sub_state.topic_name)}"
+            self.get_logger().warning(f"plant lost: {graph_view(self, topic)}"
                                       f"{rx}")
             self.failure = (f"plant lost: the plant of run {self.run_id} left the graph "
                             f"{silent:.1f} s after its last state (tick {self.last_tick}) "

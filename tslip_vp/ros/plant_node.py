@@ -84,7 +84,7 @@ from . import cdr
 from .realtime import CpuLatency, Pacer, RealtimeRules, SlackGC, TickTrace, realtime_text
 from .takeloop import RecorderGate, TakeLoop, bytes_publisher, publish_waiting, wait_all_acked
 from .common import (RCLPY_PARAMETERS, StopFlag, check_cpu, check_cpu_latency, check_flag,
-                     check_run_id, check_seconds, graph_view, pin_to_cpu,
+                     check_run_id, check_seconds, graph_view, pin_to_cpu, writer_gids,
                      check_sections_apply, declare_all,
                      describe_error, exit_now, init_rclpy, param_values, plant_defaults,
                      shared_defaults, shutdown_rclpy, start_error)
@@ -768,7 +768,7 @@ class PlantNode(Node):
     def _bind(self, controller_id: int):
         """Bind the run to this controller: from now on only its commands count."""
         self.controller_id = controller_id
-        self._controller_gids = self._writer_gids(T.HIP_TORQUE)
+        self._controller_gids = writer_gids(self, self.resolve_topic_name(T.HIP_TORQUE))
         held = self._pending_hip.pop(controller_id, [])
         others, self._pending_hip = self._pending_hip, {}
         self.get_logger().info(f"bound to the controller {controller_id} (run {self.run_id})")
@@ -780,16 +780,12 @@ class PlantNode(Node):
         for tick, tau in held:
             self._accept_hip(tick, tau)
 
-    def _writer_gids(self, topic: str) -> set:
-        name = self.resolve_topic_name(topic)
-        return {bytes(i.endpoint_gid) for i in self.get_publishers_info_by_topic(name)}
-
     def controller_left(self) -> bool:
         """Every hip_torque writer there was when the controller was bound has left the graph
         (a killed controller leaves it after its participant lease: 2 s with the suite's DDS
         profile, ros/fastdds_profile.xml)."""
-        return bool(self._controller_gids) and not (self._controller_gids
-                                                    & self._writer_gids(T.HIP_TORQUE))
+        present = writer_gids(self, self.resolve_topic_name(T.HIP_TORQUE))
+        return bool(self._controller_gids) and not (self._controller_gids & present)
 
     def check_controller(self, now: float, silent: float) -> bool:
         """Called while the controller is silent: end the episode if it has left."""
