@@ -354,6 +354,11 @@ SEGMENTS = (("plant", "the plant: deadline of tick k-1 -> state k written (its w
             ("hip dds", "DDS: hip torque k written -> received in the plant"))
 
 
+# the plant segment split: its deadline -> woken, the commands taken, its tick until the
+# state was written (physics, encode, writes), the write's source stamp after that (< 0)
+PLANT_PARTS = ("woken", "takes", "tick", "stamp")
+
+
 def decompose(directory) -> str:
     """Why the product's hip torques were late, from its nodes' traces (TickTrace,
     TSLIP_VP_RT_TRACE): each late one's path split into SEGMENTS, the cause the segment
@@ -385,6 +390,7 @@ def decompose(directory) -> str:
     med = np.median(np.array(list(seg.values())), axis=0) if seg else np.zeros(5)
     p99 = np.percentile(np.array(list(seg.values())), 99, axis=0) if seg else np.zeros(5)
     causes, near = {}, {"apex": 0, "collection": 0, "status": 0, "overrun": 0, "run3": 0}
+    plant_parts = []          # the plant segment of those it made late, in PLANT_PARTS
     run_len, r = {}, 0
     for k in ks:
         r = r + 1 if tick[k][5] > 0 else 0
@@ -401,6 +407,10 @@ def decompose(directory) -> str:
         excess = np.array(seg[k]) - med
         name = SEGMENTS[int(np.argmax(excess))][0]
         causes[name] = causes.get(name, 0) + 1
+        if name == "plant":
+            _, deadline, wake, taken, sent = tick[k - 1][:5]
+            plant_parts.append((wake - deadline, taken - wake, sent - taken,
+                                ans[k][1] - (sent + off)))
         lo, hi = ans[k][1], hip_rx[k]
         near["apex"] += k in apex_ticks
         near["collection"] += any(a < ans[k][4] and b > ans[k][3] for a, b in gcs)
@@ -423,6 +433,10 @@ def decompose(directory) -> str:
                  (near["status"], "with the step's status written on their path"),
                  (near["overrun"], "within 5 ticks of a plant overrun"),
                  (near["run3"], "in runs of 3+"))),
+             "  the plant segment of the late ones it made (median / max ms): "
+             + ("; ".join(f"{name} {1e3 * m:.3f} / {1e3 * x:.3f}" for name, m, x in zip(
+                 PLANT_PARTS, np.median(plant_parts, axis=0), np.max(plant_parts, axis=0)))
+                if plant_parts else "none"),
              f"  collections in the controller: {len(gcs)}, longest "
              f"{1e3 * max((b - a for a, b in gcs), default=0.0):.3f} ms; status writes: "
              f"{len(status)}, median {1e3 * float(np.median([b - a for a, b in status] or [0])):.3f}"
