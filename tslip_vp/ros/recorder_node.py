@@ -583,6 +583,16 @@ class Recorder:
 
 
 def main(args=None) -> int:
+    """As the plant and the controller: once the bag is closed and the node shut down, the
+    process ends without the interpreter's teardown (common.exit_now). With sys.exit a
+    recorder that had printed its last line ("recorded N messages ... (stopped: end of
+    episode)") was still alive 16 s later and bringup killed it, once in a suite on a loaded
+    machine (rt7, 2026-12-15): the run's result said the recording was cut short."""
+    from .common import exit_now
+    exit_now(_main(args))
+
+
+def _main(args=None) -> int:
     import rclpy
     from .. import provenance as prov
     from ..bag import BagError
