@@ -10,8 +10,10 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 import types
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -86,6 +88,34 @@ def test_node_command_gives_the_overrides_the_last_word(tmp_path):
     got = rcl_overrides(ros, "plant")
     assert got["n_steps"] == 4 and got["model.k"] == 20000.0 and got["sim.h_max"] == 0.001
     assert got["transport.wait_for"] == ["clock", "state", "contact"]
+
+
+STUBBORN = ("import faulthandler, signal, sys, time\n"
+            "for s in (signal.SIGINT, signal.SIGTERM): signal.signal(s, signal.SIG_IGN)\n"
+            "if sys.argv[1] == 'dump': faulthandler.register(signal.SIGUSR1, all_threads=True)\n"
+            "print('ready', flush=True)\n"
+            "def hung_in_teardown(): time.sleep(120)\n"
+            "hung_in_teardown()\n")
+
+
+@pytest.mark.parametrize("dumps", [True, False])
+def test_a_node_that_ignores_sigint_and_sigterm_dumps_its_tracebacks_then_is_killed(tmp_path,
+                                                                                     dumps):
+    """NodeProcess.stop escalates to SIGKILL; before it, a process that catches SIGUSR1 (a
+    node, common.init_rclpy) writes where it hangs into its log. One that does not catch it
+    is not sent it (it would die of SIGUSR1, not be killed)."""
+    from tslip_vp.ros.launch import NodeProcess
+    log = tmp_path / "node.log"
+    with open(log, "w") as f:
+        p = NodeProcess("stubborn", [sys.executable, "-c", STUBBORN, "dump" if dumps else "-"],
+                        stdout=f, stderr=f)
+        deadline = time.monotonic() + 60
+        while "ready" not in log.read_text():
+            assert p.poll() is None and time.monotonic() < deadline, log.read_text()
+            p.wait(0.05)
+        assert p.stop(grace=0.2) == -signal.SIGKILL
+    text = log.read_text()
+    assert ("hung_in_teardown" in text) == dumps, text
 
 
 def test_launch_file_is_installed_and_starts_the_node_list(monkeypatch):

@@ -254,7 +254,8 @@ class NodeProcess:
             return None
 
     def stop(self, grace: float = 5.0, sig=signal.SIGINT) -> int:
-        """sig, then SIGTERM, then SIGKILL, each after `grace` seconds."""
+        """sig, then SIGTERM, each after `grace` seconds, then a traceback dump (SIGUSR1) and
+        SIGKILL."""
         for s in (sig, signal.SIGTERM):
             if self.popen.poll() is not None:
                 break
@@ -262,9 +263,28 @@ class NodeProcess:
             if self.wait(grace) is not None:
                 break
         if self.popen.poll() is None:
-            self.send_signal(signal.SIGKILL)
-            self.popen.wait()
+            # where it hangs, into its log before it is killed: a node dumps its threads'
+            # tracebacks on SIGUSR1 once it has started rclpy (common.init_rclpy; faulthandler
+            # works inside C code); one that does not catch it yet would die of it
+            if _catches(self.pid, signal.SIGUSR1):
+                self.send_signal(signal.SIGUSR1)
+                self.wait(0.5)
+            if self.popen.poll() is None:
+                self.send_signal(signal.SIGKILL)
+                self.popen.wait()
         return self.popen.returncode
+
+
+def _catches(pid: int, sig: int) -> bool:
+    """Process `pid` has a handler for `sig` (SigCgt of /proc/PID/status)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("SigCgt:"):
+                    return bool(int(line.split()[1], 16) >> (sig - 1) & 1)
+    except OSError:
+        pass
+    return False
 
 
 def stop_all(procs: Iterable[NodeProcess], grace: float = 5.0, sig=signal.SIGINT):
