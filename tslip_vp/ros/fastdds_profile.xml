@@ -5,6 +5,14 @@
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="tslip_vp_participant" is_default_profile="true">
     <rtps>
+      <!-- user traffic over UDPv4 on localhost only: the shared-memory transport that
+           rmw_fastrtps adds under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST stays registered,
+           but no endpoint of ours announces a shared-memory locator, so no process sends to
+           one of ours over shared memory (a SIGKILLed peer's port held each survivor's send
+           ~1 s: CONTRACT.md, "Peers that die"). Port 0: Fast DDS's per-participant port -->
+      <defaultUnicastLocatorList>
+        <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+      </defaultUnicastLocatorList>
       <builtin>
         <discovery_config>
           <!-- a participant that stops announcing itself (killed) leaves the graph after 2 s
