@@ -41,9 +41,9 @@ the plant's reception split into segments (the plant's tick, the state's DDS del
 controller's wake-up and work, the hip torque's delivery), the segment most over its median,
 and what was near (a new step's first state, a collection, the step's status write, an
 overrun, a run of 3+ late ticks); the floor row prints its runs of late ticks beside it.
-Fast DDS's transports follow the environment (FASTDDS_BUILTIN_TRANSPORTS=UDPv4 has no effect
-under the ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST of bench_dds.bench_environment: rmw_fastrtps
-adds shared memory there whatever it says).
+Every row's DDS traffic is UDPv4 on localhost (the profile's defaultUnicastLocatorList; under the
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST of bench_dds.bench_environment rmw_fastrtps registers
+shared memory too, and FASTDDS_BUILTIN_TRANSPORTS has no effect: CONTRACT.md, "Shared memory").
 --cpu-latency: "on" (default, as the nodes do in realtime) holds a PM QoS CPU latency request
 of 0 us (tslip_vp.ros.realtime.CpuLatency) for each row: the bench holds it for the timer,
 pipe and floor rows, the product's nodes hold their own (transport.cpu_latency_us 0); "off"
