@@ -37,7 +37,8 @@ node.create_subscription(State, sys.argv[1] + "/state", got.append,
                          QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
 while len(got) < 100:
     rclpy.spin_once(node, timeout_sec=0.1)
-print("read", len(got), "ticks", got[0].tick, got[-1].tick, flush=True)
+ticks = [m.tick for m in got]
+print("read", len(got), "in order", ticks == sorted(set(ticks)), flush=True)
 shm = [l.split(None, 5)[5].strip() for l in open("/proc/self/maps") if "/dev/shm/fastrtps_port" in l]
 print("shm", len(shm), flush=True)
 """
@@ -52,13 +53,17 @@ def test_the_nodes_use_no_shared_memory_and_a_default_reader_reads_them(tmp_path
         for proc in (sim.plant, sim.controller):
             assert proc.poll() is None, sim.log(proc.name)
             assert shm_ports(proc.pid) == set(), proc.name
-        reader_env = {k: v for k, v in env().items() if k not in PROFILE_ENVS}
+    # a third party: the plant waits for it (a third reader of its states) before tick 0
+    reader_env = {k: v for k, v in env().items() if k not in PROFILE_ENVS}
+    with Sim(tmp_path, path, "shm_reader", plant_params={
+            "transport.wait_for": ["state:3", "contact:2", "step_summary:1"]}) as sim:
         out = subprocess.run([sys.executable, "-c", READER, sim.ns], env=reader_env,
-                             capture_output=True, text=True, timeout=60)
+                             capture_output=True, text=True, timeout=120)
         assert out.returncode == 0, out.stderr
         lines = dict(line.split(" ", 1) for line in out.stdout.splitlines())
-        first, last = (int(x) for x in lines["read"].split()[2:4])
-        assert last - first == 99, out.stdout            # 100 consecutive ticks, none lost
+        # 100 states in order (not necessarily consecutive: a KEEP_LAST reader that falls
+        # behind loses the oldest, CONTRACT.md "Topics")
+        assert lines["read"] == "100 in order True", out.stdout
         # it was a defaults participant: it listens on a shared-memory port
         assert int(lines["shm"]) > 0, out.stdout
-        assert sim.plant.poll() is None, sim.log("plant")
+        assert sim.wait_final().status == "completed", sim.log("plant")
