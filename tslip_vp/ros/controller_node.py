@@ -469,14 +469,13 @@ class ControllerNode(Node):
         topic = self.sub_state.topic_name
         if self._plant_gids and not (self._plant_gids & writer_gids(self, topic)):
             # what the graph held at the decision (a live plant can be taken for gone after
-            # a peer was SIGKILLed: CONTRACT.md, "Known limitation")
+            # a peer was SIGKILLed: CONTRACT.md, "Shared memory, and a SIGKILLed peer")
             # and when DDS received its last state: `silent` is this loop's, which notices
             # late when the loop itself was held (the two differed in race7's failures)
             info = self._last_state_info or {}
             rx = info.get("received_timestamp")
             rx = f"; its last state was received {time.time() - rx * 1e-9:.2f} s ago" if rx else ""
-            self.get_logger().warning(f"plant lost: {graph_view(self, topic)}"
-                                      f"{rx}")
+            self.get_logger().warning(f"plant lost: {graph_view(self, topic)}{rx}")
             self.failure = (f"plant lost: the plant of run {self.run_id} left the graph "
                             f"{silent:.1f} s after its last state (tick {self.last_tick}) "
                             "without a final status (its process ended or was killed)")
