@@ -5,13 +5,16 @@
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <participant profile_name="tslip_vp_participant" is_default_profile="true">
     <rtps>
-      <!-- user traffic over UDPv4 on localhost only: the shared-memory transport that
-           rmw_fastrtps adds under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST stays registered,
-           but no endpoint of ours announces a shared-memory locator, so no process sends to
-           one of ours over shared memory (a SIGKILLed peer's port held each survivor's send
-           ~1 s: CONTRACT.md, "Peers that die"). Port 0: Fast DDS's per-participant port -->
+      <!-- user traffic over UDPv4 only: the shared-memory transport that rmw_fastrtps adds
+           under ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST stays registered, but no endpoint of
+           ours announces a shared-memory locator, so no process sends to one of ours over
+           shared memory (a SIGKILLed peer's port held each survivor's send ~1 s: CONTRACT.md,
+           "Shared memory, and a SIGKILLed peer"). No address: every interface, as Fast DDS's
+           default locators, so a peer on another host reaches our readers (127.0.0.1 sent
+           its data to its own loopback: test_ros_hosts). Port 0: Fast DDS's per-participant
+           port -->
       <defaultUnicastLocatorList>
-        <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+        <locator><udpv4/></locator>
       </defaultUnicastLocatorList>
       <builtin>
         <discovery_config>
