@@ -171,9 +171,11 @@ class Publishers:
     def publish_run(self, messages, stop_before=None, burst=50):
         """Publish (name, msg, stamp) items; stop_before: a name, e.g. 'episode_status'.
 
-        A breath every `burst` messages: an unpaced burst overflows Fast DDS's shared-memory
-        port queue, and a sample dropped there on a sparse topic is resent only at the next
-        periodic heartbeat (3 s), which would make wait_acked slow (nothing is lost either way).
+        A breath every `burst` messages: an unpaced burst can overflow the reader's receive
+        queue (Fast DDS's shared-memory port queue when this was measured; our readers are on
+        UDP since, a socket buffer), and a sample dropped there on a sparse topic is resent
+        only at the next periodic heartbeat (3 s), which would make wait_acked slow (nothing
+        is lost either way).
         """
         n = 0
         for name, msg, _ in messages:
