@@ -1,17 +1,21 @@
 """Memory stays flat over a long run: the resident memory of bringup, the plant and the
-controller grows by at most 10 bytes per tick each (256 kB over 25,000 ticks, after a
-warm-up), with bringup writing its per-step table as it goes. Anything kept per tick (a
-message, a float in a list: >= 32 bytes) exceeds it; the readings of a sound run grow by
-0-48 kB over that span, or 140-200 kB in the controller (4-5 bytes per tick, in a malloc
-arena of a Fast DDS thread: /proc/PID/smaps, 2026-12-15).
+controller grows by at most 12 bytes per tick each, as the median of ten spans of 5,000
+ticks (after a warm-up), with bringup writing its per-step table as it goes. Anything kept
+per tick (a message, a float in a list: >= 32 bytes) shows in every span and exceeds it (a
+float appended per answered state in the controller: median 46.5 bytes per tick, spans
+33-76); a sound run's medians are 1-2.5 bytes per tick (mem8, 2026-12-15).
 
-Growth that is kept per tick shows in every span; a one-off allocation does not: the
-controller once grew by 456 kB between two readings 5,000 ticks apart, at tick 38-43k
-with a busy core and at tick 51-61k idle, and not at all in a third run. So the run is
-read over two consecutive spans, and a process fails if it grew by more than the limit in
-both (one such span failed 4 of 9 runs with a busy core)."""
+A one-off allocation shows in one span, which the median leaves out: the plant's brk heap
+grew by 0.2-1.8 MB at once between two readings (7 of 10 runs of 100k ticks, at tick 20-80k), the
+controller's likewise (1 of 10). The two consecutive 25,000-tick spans this test read
+before failed when a span that held such a jump followed one that grew faster under load
+(controller 284 / 532 kB). That steady growth, 4-5.5 bytes per tick over the first ~100k
+ticks, was CPython 3.11 keeping the 20-item tuples each decoded ContactEvent freed (up to
+2000, 0.4 MB; wire.ContactState): test_contact_decoding_keeps_no_memory checks the decode in
+a fresh interpreter, where that free list is not yet full and hides nothing."""
 import dataclasses
 import math
+import statistics
 import subprocess
 import sys
 import time
@@ -19,12 +23,14 @@ import time
 from identity_harness import rss_kib
 from ros_harness import DOMAIN_ID, LEVEL, children_of, env, scenario, unique_ns
 
-WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled)
-SPAN = 25_000             # ticks between the readings
-MARGIN = 10_000           # ticks the run goes on after WARM_UP + 2 SPAN: a reading taken late (a
-                          # loaded test process woke 2,218 ticks after the status it waited for)
-                          # still has a whole SPAN after it
-LIMIT_KB = 256            # 10.5 bytes per tick
+WARM_UP = 10_000          # ticks before the first reading (pools, caches, JIT filled; the
+                          # stream writers' histories, 5000 samples, full)
+SPAN = 5_000              # ticks between the readings
+N_SPANS = 10
+MARGIN = 10_000           # ticks the run goes on after WARM_UP + N_SPANS SPAN: a reading taken
+                          # late (a loaded test process woke 2,218 ticks after the status it
+                          # waited for) still has a whole SPAN after it
+LIMIT = 12.0              # [bytes per tick] the median span's growth may reach
 
 
 def _role(pid: int) -> str:
@@ -44,7 +50,7 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
     eng = Engine(load_scenario(path))
     eng.run()
     per_step = eng.summary.ticks / eng.summary.steps
-    n_steps = int(math.ceil((WARM_UP + 2 * SPAN + MARGIN) / per_step))
+    n_steps = int(math.ceil((WARM_UP + N_SPANS * SPAN + MARGIN) / per_step))
     path = scenario(tmp_path, "long", n_steps=n_steps, terrain=LEVEL)
     ns = unique_ns("rss")
     spin = BackgroundSpin(DOMAIN_ID)
@@ -56,7 +62,7 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
                          stderr=subprocess.PIPE, text=True)
     try:
         readings = []
-        for _ in range(3):
+        for _ in range(N_SPANS + 1):
             # each reading SPAN ticks after the one before, however late that was taken
             threshold = readings[-1][0] + SPAN if readings else WARM_UP
             # the latched status comes once per step: read the memory as soon as it passes
@@ -79,13 +85,39 @@ def test_rss_of_bringup_plant_and_controller_is_flat_over_a_long_run(tmp_path):
     # the table, written row by row, has every step
     rows = table.read_text().splitlines()
     assert [int(r.split(",")[0]) for r in rows[1:]] == list(range(n_steps))
-    spans = []
+    rates = {n: [] for n in readings[0][1]}      # bytes per tick of each span
     for (t0, a), (t1, b) in zip(readings, readings[1:]):
         print(f"RSS from tick {t0} to {t1}: " + ", ".join(
             f"{n} {a[n] / 1024:.1f} -> {b[n] / 1024:.1f} MB ({b[n] - a[n]:+d} kB)" for n in a))
         assert t1 - t0 >= SPAN - 2 * per_step
-        spans.append({n: b[n] - a[n] for n in a})
-    for n in spans[0]:
-        grown = [g[n] for g in spans]
-        assert min(grown) <= LIMIT_KB, (f"{n}: resident memory grew by {grown} kB over two "
-                                        f"consecutive spans of {SPAN} ticks")
+        for n in a:
+            rates[n].append((b[n] - a[n]) * 1024 / (t1 - t0))
+    for n, r in rates.items():
+        assert statistics.median(r) <= LIMIT, (
+            f"{n}: resident memory grew by {statistics.median(r):.1f} bytes per tick (median "
+            f"of {len(r)} spans of {SPAN} ticks; each: {[round(x, 1) for x in r]})")
+
+
+def test_contact_decoding_keeps_no_memory():
+    """The controller's decode of a ContactEvent (wire.ContactWire) leaves nothing allocated:
+    one that froze a 20-item tuple per event (CPython 3.11's free list of them is only
+    filled, up to 2000; python/cpython#121439) holds ~2000 more blocks after 3000 events.
+    A fresh interpreter: in this one that free list may be full already."""
+    code = """if True:
+        import sys
+        import numpy as np
+        from tslip_vp.core import layout as L
+        from tslip_vp.core.engine import Event
+        from tslip_vp.ros.wire import ContactWire
+        w = ContactWire(run_id=7)
+        data = w.encode(Event(1, 0, 5, np.arange(L.N_O, dtype=float)))
+        for _ in range(100):
+            w.decode(data)
+        before = sys.getallocatedblocks()
+        for _ in range(3000):
+            w.decode(data)
+        print(sys.getallocatedblocks() - before)"""
+    p = subprocess.run([sys.executable, "-c", code], env=env(), capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert int(p.stdout.split()[-1]) < 200, f"{p.stdout.split()[-1]} blocks after 3000 decodes"
