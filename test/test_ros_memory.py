@@ -5,14 +5,19 @@ per tick (a message, a float in a list: >= 32 bytes) shows in every span and exc
 float appended per answered state in the controller: median 46.5 bytes per tick, spans
 33-76); a sound run's medians are 1-2.5 bytes per tick (mem8, 2026-12-15).
 
-A one-off allocation shows in one span, which the median leaves out: the plant's brk heap
-grew by 0.2-1.8 MB at once between two readings (7 of 10 runs of 100k ticks, at tick 20-80k), the
-controller's likewise (1 of 10). The two consecutive 25,000-tick spans this test read
-before failed when a span that held such a jump followed one that grew faster under load
-(controller 284 / 532 kB). That steady growth, 4-5.5 bytes per tick over the first ~100k
-ticks, was CPython 3.11 keeping the 20-item tuples each decoded ContactEvent freed (up to
-2000, 0.4 MB; wire.ContactState): test_contact_decoding_keeps_no_memory checks the decode in
-a fresh interpreter, where that free list is not yet full and hides nothing."""
+A one-off allocation shows in one span, which the median leaves out. The plant's brk heap
+grew by 0.2-1.8 MB at once between two readings in 7 of 10 runs of 100k ticks (tick
+20-80k), the controller's in 1 of 10, often both in the same span. Each of the 21 heap
+extensions perf recorded in three runs (plant and controller, after tick 10k) was a Fast
+DDS writer's list of the samples a reader has not acknowledged yet growing
+(ReaderProxy::add_change, a std::vector reserve in DataWriter write): it keeps the capacity
+it reached once acknowledgements fell behind, at most the history depth (5000) per matched
+reliable reader. The two consecutive 25,000-tick spans this test
+read before failed when such a span followed one that grew faster under load (controller
+284 / 532 kB). That steady growth, 4-5.5 bytes per tick over the first ~100k ticks, was
+CPython 3.11 keeping the 20-item tuples each decoded ContactEvent freed (up to 2000, 0.4
+MB; wire.ContactState): test_contact_decoding_keeps_no_memory checks the decode in a fresh
+interpreter, where that free list is not yet full and hides nothing."""
 import dataclasses
 import math
 import statistics
