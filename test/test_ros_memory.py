@@ -1,5 +1,5 @@
 """Memory stays flat over a long run: the resident memory of bringup, the plant and the
-controller grows by at most 12 bytes per tick each, as the median of ten spans of 5,000
+controller grows by at most 10 bytes per tick each, as the median of ten spans of 5,000
 ticks (after a warm-up), with bringup writing its per-step table as it goes. Anything kept
 per tick (a message, a float in a list: >= 32 bytes) shows in every span and exceeds it (a
 float appended per answered state in the controller: median 46.5 bytes per tick, spans
@@ -35,7 +35,8 @@ N_SPANS = 10
 MARGIN = 10_000           # ticks the run goes on after WARM_UP + N_SPANS SPAN: a reading taken
                           # late (a loaded test process woke 2,218 ticks after the status it
                           # waited for) still has a whole SPAN after it
-LIMIT = 12.0              # [bytes per tick] the median span's growth may reach
+LIMIT = 10.0              # [bytes per tick] the median span's growth may reach (issue 11: 1 MB per
+                          # 100k ticks)
 
 
 def _role(pid: int) -> str:
