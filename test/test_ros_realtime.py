@@ -222,3 +222,50 @@ def test_takeloop_serve_answers_parameter_services_and_feeds_the_sim_clock():
     finally:
         spin.close()
         rclpy.shutdown(context=ctx)
+
+
+def test_takeloop_unwaited_subscription_is_taken_by_serve_not_by_the_wait():
+    """subscribe(wait=False) keeps a reader out of the wait set (the nodes' statuses: a
+    reader waited on costs every tick): its messages are taken by serve() and take_all(),
+    never by the wait that takes a waited reader's copy of the same message."""
+    import time
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from tslip_vp_msgs.msg import EpisodeStatus
+    from ros_harness import DOMAIN_ID, unique_ns
+    from tslip_vp.ros import topics as T
+    from tslip_vp.ros.takeloop import TakeLoop
+    ns = unique_ns("unwaited")
+    ctx = Context()
+    rclpy.init(context=ctx, domain_id=DOMAIN_ID)
+    try:
+        node = Node("loop", namespace=ns, context=ctx)
+        loop = TakeLoop(node, service_period=3600.0)
+        waited, unwaited = [], []
+        loop.subscribe(EpisodeStatus, "status", T.STATUS_QOS,
+                       lambda m, info: waited.append(m.ticks), raw=False)
+        loop.subscribe(EpisodeStatus, "status", T.STATUS_QOS,
+                       lambda m, info: unwaited.append(m.ticks), raw=False, wait=False)
+        pub = node.create_publisher(EpisodeStatus, "status", T.STATUS_QOS)
+        loop.spin_once(0.0)              # serves once now, then not for an hour
+        assert len(loop._handles) == 1, "the unwaited reader is in the wait set"
+        deadline = time.monotonic() + 30
+        for k in (1, 2):
+            pub.publish(EpisodeStatus(ticks=k))
+            while len(waited) < k and time.monotonic() < deadline:
+                loop.spin_once(0.1)
+        assert waited == [1, 2], waited
+        assert unwaited == [], "the wait took the unwaited reader's messages"
+        while len(unwaited) < 2 and time.monotonic() < deadline:
+            loop._next_service = 0.0     # serve() is due
+            loop.serve()
+        assert unwaited == [1, 2], unwaited
+        pub.publish(EpisodeStatus(ticks=3))
+        while len(unwaited) < 3 and time.monotonic() < deadline:
+            loop.take_all()
+        assert unwaited == [1, 2, 3] and waited[-1] in (2, 3)
+        loop.destroy()
+        node.destroy_node()
+    finally:
+        rclpy.shutdown(context=ctx)

@@ -85,6 +85,7 @@ from .wire import ContactWire, HipWire, StateWire, TouchdownWire
 TRANSPORT_DEFAULTS = CONTROLLER_TRANSPORT
 PER_SUB = 64            # messages taken from one subscription before the next one's turn
 PEER_CHECK = 0.25       # [s] a silent plant: look in the graph this often whether it left
+CHECK_PERIOD = 0.01     # [s] a missing, silent or gone plant checked this often
 
 
 # the realtime trace's tables (TickTrace; time.time() throughout): per hip torque sent (the
@@ -133,8 +134,10 @@ class ControllerNode(Node):
                                          True, dds)
         self.sub_contact = self._subscribe(ContactEvent, T.CONTACT, T.STREAM_QOS,
                                            self._on_contact, True, dds)
+        # the statuses: taken every 0.1 s (TakeLoop.serve), not waited on: none needs an
+        # answer within a tick, and each reader waited on costs every tick
         self.sub_status = self._subscribe(EpisodeStatus, T.EPISODE_STATUS, T.STATUS_QOS,
-                                          self._on_status, False, True)
+                                          self._on_status, False, True, wait=False)
         # the codec follows the installed .msg files and must match the type support in use
         cdr.check_endpoints(self, [self.pub_hip, self.pub_td, self.sub_state, self.sub_contact])
         self._state_wire, self._hip_wire, self._td_wire = StateWire(), HipWire(), TouchdownWire()
@@ -298,7 +301,8 @@ class ControllerNode(Node):
         self.queue.append((tick, obs, stamp))
         self._drain()
 
-    def _subscribe(self, msg_type, topic: str, qos, handler, raw: bool, filtered: bool):
+    def _subscribe(self, msg_type, topic: str, qos, handler, raw: bool, filtered: bool,
+                   wait: bool = True):
         """A reader of the loop; if `filtered` and the run is given, one that passes only
         that run's messages, from its creation on (filters.subscribe_filtered; where the RMW
         has no content filtering, an ordinary one: the checks here remain). A run found at
@@ -309,9 +313,10 @@ class ControllerNode(Node):
         per tick; ContactEvent: ~0.3 ms measured, before the State of its tick, in a
         realtime period of 1 ms), and the run_id check here is an integer compare."""
         if not (filtered and self.run_id):
-            return self.loop.subscribe(msg_type, topic, qos, handler, raw=raw)
+            return self.loop.subscribe(msg_type, topic, qos, handler, raw=raw, wait=wait)
         return subscribe_filtered(
-            self, lambda t, name, q: self.loop.subscribe(t, name, q, handler, raw=raw),
+            self, lambda t, name, q: self.loop.subscribe(t, name, q, handler, raw=raw,
+                                                         wait=wait),
             msg_type, topic, qos, RUN, (self.run_id, self.run_id))[0]
 
     def _bind(self, run_id: int):
@@ -508,12 +513,17 @@ def _main(args=None) -> int:
         # what start-up made is never garbage: out of the collector's way for the run
         gc.collect()
         gc.freeze()
+        check = 0.0
         while not node.finished and not stop and not node.failure:
             loop.spin_once(0.05)
             if node.outbox:
                 node.flush_outbox()
-            node.repeat_first()
-            node.check_plant(time.monotonic())
+            if node._first:
+                node.repeat_first()
+            now = time.monotonic()
+            if now >= check:      # not after every tick: its timeouts are seconds
+                check = now + CHECK_PERIOD
+                node.check_plant(now)
         if node.failure:
             node.get_logger().error(node.failure)
             return 2

@@ -270,9 +270,12 @@ class PlantNode(Node):
                     continue
                 self.audit_subs.append(sub)
         self._next_audit = 0.0
-        # other plants of this namespace announce themselves on the latched status
+        # other plants of this namespace announce themselves on the latched status (taken
+        # every 0.1 s, not waited on: its own statuses come back on it, and a rival has no
+        # tick to wait for)
         self.sub_status = self.loop.subscribe(EpisodeStatus, T.EPISODE_STATUS,
-                                              T.STATUS_QOS, self._on_status, raw=False)
+                                              T.STATUS_QOS, self._on_status, raw=False,
+                                              wait=False)
         self.start_time = time.time()
         self.rivals: Dict[tuple, EpisodeStatus] = {}     # (run_id, start_time) -> latest status
         self.conflict: Optional[EpisodeStatus] = None    # the plant this one gives way to

@@ -9,7 +9,8 @@ every message it holds before waiting again: over 30,000 messages per second.
 Handlers get (data, info): data is the message (bytes for raw subscriptions),
 info rmw's message info dict (source_timestamp, received_timestamp, ...).
 The node's services (parameters, type description) are served between waits, at
-most every `service_period` seconds (serve()).
+most every `service_period` seconds (serve()), and so are the loop's unwaited
+subscriptions (subscribe(wait=False)).
 """
 from __future__ import annotations
 
@@ -30,6 +31,7 @@ class TakeLoop:
         # Subscription -> what a wait and a take need, looked up once (not per message):
         # (handle, handle pointer, take_message, msg_type, raw, handler(data, info))
         self._subs: Dict[object, tuple] = {}
+        self._unwaited: Dict[object, tuple] = {}    # subscribe(wait=False): taken by serve()
         self._waitset = None
         self._entries: list = []
         self._handles: list = []           # the wait set's subscriptions, in entry order
@@ -39,16 +41,25 @@ class TakeLoop:
         self._service_period = service_period
         self._next_service = 0.0
 
-    def subscribe(self, msg_type, topic: str, qos, handler: Callable, raw: bool = True):
-        """A subscription whose every message goes to handler(data, info)."""
+    def subscribe(self, msg_type, topic: str, qos, handler: Callable, raw: bool = True,
+                  wait: bool = True):
+        """A subscription whose every message goes to handler(data, info).
+
+        wait False: not in the wait set, its messages taken by serve() (every
+        service_period) and by take()/take_all(): for rare messages that need no answer
+        within the tick (statuses). Each subscription in the wait set costs every wait: about
+        1 us of a lockstep tick, in each node (rcl_wait attaches and detaches it)."""
         sub = self.node.create_subscription(msg_type, topic, handler, qos, raw=raw)
         h = sub.handle
         self._subs[sub] = (h, h.pointer, h.take_message, sub.msg_type, sub.raw, handler)
+        if not wait:
+            self._unwaited[sub] = self._subs[sub]
         self._waitset = None
         return sub
 
     def unsubscribe(self, sub):
         self._subs.pop(sub, None)
+        self._unwaited.pop(sub, None)
         self.node.destroy_subscription(sub)
         self._waitset = None
 
@@ -65,7 +76,8 @@ class TakeLoop:
         return n
 
     def serve(self):
-        """Serve the node's services and parameters if service_period has passed.
+        """Serve the node's services and parameters, and take what the loop's unwaited
+        subscriptions hold, if service_period has passed.
 
         Each service's waiting requests are taken and answered here, and a subscription
         outside this loop (rclpy's TimeSource on /clock, with use_sim_time) gets what it
@@ -78,6 +90,8 @@ class TakeLoop:
         if now < self._next_service:
             return
         self._next_service = now + self._service_period
+        for entry in list(self._unwaited.values()):
+            self._take(entry, self._per_sub)
         node = self.node
         if any(True for _ in node.timers) or any(True for _ in node.clients) or \
                 any(True for _ in node.guards):
@@ -103,7 +117,7 @@ class TakeLoop:
             self.serve()
         ws = self._waitset
         if ws is None:
-            if not self._subs:
+            if len(self._subs) == len(self._unwaited):
                 time.sleep(timeout_s)
                 return 0
             ws = self._build_waitset()
@@ -137,10 +151,10 @@ class TakeLoop:
         return n
 
     def _build_waitset(self):
-        self._entries = list(self._subs.values())
+        self._entries = [e for sub, e in self._subs.items() if sub not in self._unwaited]
         self._handles = [e[0] for e in self._entries]
         self._by_pointer = {e[1]: e for e in self._entries}
-        self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
+        self._waitset = _rclpy.WaitSet(len(self._entries), 0, 0, 0, 0, 0,
                                        self.node.context.handle)
         return self._waitset
 
