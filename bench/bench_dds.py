@@ -17,9 +17,13 @@
    object ping-pong: message objects, received by rclpy's --executor (what a
    plain rclpy node does);
    bytes ping-pong: the plant side publishes the same messages as CDR bytes
-   encoded before the run, the controller side takes raw bytes, decodes the
-   State with tslip_vp.ros.cdr and answers with encoded bytes; both receive
-   through tslip_vp.ros.takeloop (what the nodes do).
+   encoded before the run (the Clocks too), the controller side takes raw bytes,
+   reads the State through its fixed layout (cdr.Fixed) and answers with bytes
+   packed the same way; as the nodes do, both publish the per-tick messages
+   through takeloop.bytes_publisher, receive through tslip_vp.ros.takeloop,
+   decode a HipTorqueCommand with wire.HipWire and freeze the garbage collector
+   before the run. CPU is counted from the first State to the last one, with no
+   clock read per tick (the nodes read theirs at the start and at the end).
 
 All three run in the same invocation, alternating, --repeat times. Targets
 (issue 11): lockstep >= 1.2x the object ping-pong (stretch 1.5x) and >= 0.9x
@@ -41,6 +45,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import gc
 import json
 import os
 import statistics
@@ -132,13 +137,15 @@ def role_ping(args):
     ticks, rate = _messages(args.scenario)
     raw = args.bytes
     if raw:     # the same messages as CDR bytes, encoded before the run (publish_raw)
+        from tslip_vp.ros.wire import ClockWire, HipWire
         enc = lambda m: cdr.codec(type(m)).encode(m)
+        clock_wire = ClockWire(rate)
         ticks = [([enc(c) for c in cs], [enc(s) for s in ss], enc(st), apex)
                  for cs, ss, st, apex in ticks]
-        clock_codec = cdr.codec(Clock)
-        hip_tick = cdr.codec(HipTorqueCommand).index("tick")
+        clocks = [clock_wire.encode(k) for k in range(len(ticks))]
+        hip_fields = HipWire().fields           # the plant's decoder: (run, controller, tick, tau)
         td_tick = cdr.codec(TouchdownCommand).index("tick")
-        unpack_hip, unpack_td = cdr.codec(HipTorqueCommand).unpack, cdr.codec(TouchdownCommand).unpack
+        unpack_td = cdr.codec(TouchdownCommand).unpack
     from tslip_vp.ros.common import use_dds_profile
     use_dds_profile()       # the nodes' Fast DDS profile (as init_rclpy): a fair comparison
     rclpy.init()
@@ -148,6 +155,9 @@ def role_ping(args):
     pub_state = node.create_publisher(State, T.STATE, T.STREAM_QOS)
     pub_contact = node.create_publisher(ContactEvent, T.CONTACT, T.STREAM_QOS)
     pub_summary = node.create_publisher(StepSummary, T.STEP_SUMMARY, T.SUMMARY_QOS)
+    if raw:     # the plant's per-tick writers (its contacts and summaries go through publish())
+        from tslip_vp.ros.takeloop import bytes_publisher
+        put_clock, put_state = bytes_publisher(pub_clock), bytes_publisher(pub_state)
     got = {"hip": -1, "td": -1}
     st = {"k": 0, "done": False}
     clock = Clock()
@@ -158,9 +168,12 @@ def role_ping(args):
             pub_contact.publish(c)
         for s in summaries:
             pub_summary.publish(s)
+        if raw:
+            put_clock(clocks[k])
+            put_state(state)
+            return
         tick_stamp(clock.clock, k, rate)
-        pub_clock.publish(clock_codec.pack((clock.clock.sec, clock.clock.nanosec)) if raw
-                          else clock)
+        pub_clock.publish(clock)
         pub_state.publish(state)
 
     def maybe_next():
@@ -175,7 +188,7 @@ def role_ping(args):
 
     # max: an answer to a State 0 sent again (below) may come after later ones
     def on_hip(m):
-        got["hip"] = max(got["hip"], unpack_hip(m)[hip_tick] if raw else m.tick)
+        got["hip"] = max(got["hip"], hip_fields(m)[2] if raw else m.tick)
         maybe_next()
 
     def on_td(m):
@@ -187,6 +200,9 @@ def role_ping(args):
     while (pub_state.get_subscription_count() < 1 or pub_contact.get_subscription_count() < 1
            or sub_hip.get_publisher_count() < 1 or sub_td.get_publisher_count() < 1):
         ex.spin_once(timeout_sec=0.05)
+    if raw:     # as the nodes: what start-up made is out of the collector's way
+        gc.collect()
+        gc.freeze()
     t0, c0 = time.monotonic(), time.process_time()
     send(0)
     resent = 0
@@ -227,16 +243,31 @@ def role_pong(args):
     hip, td = HipTorqueCommand(), TouchdownCommand()
     td.theta_td, td.r_vp, td.vp_frame = 1.17, -0.3, 1
     st = {"last": time.monotonic(), "started": False, "c0": 0.0, "c1": 0.0}
+    last_tick = len(_messages(args.scenario)[0]) - 1     # its CPU is counted up to this State
 
     raw = args.bytes
     if raw:     # take CDR bytes, decode them, answer with encoded bytes (publish_raw)
         from tslip_vp.ros import cdr
+        from tslip_vp.ros.convert import FRAME_ID
+        from tslip_vp.ros.takeloop import bytes_publisher
         cs, cc = cdr.codec(State), cdr.codec(ContactEvent)
         ch, ct = cdr.codec(HipTorqueCommand), cdr.codec(TouchdownCommand)
         i_tick, i_tau, i_ctype = cs.index("tick"), cs.index("hip_torque"), cc.index("type")
         i_ctick, i_cstep = cc.index("tick"), cc.index("step")
         i_csec, i_cnsec = cc.index("header.stamp.sec"), cc.index("header.stamp.nanosec")
         tdv = list(ct.from_msg(td))
+        # the per-tick State and HipTorqueCommand through their fixed layouts (as the nodes'
+        # wire codecs): the plant's frame_id, the answer's empty one
+        s0 = State()
+        s0.header.frame_id = FRAME_ID
+        sfx, hfx = cs.fixed(cs.from_msg(s0)), ch.fixed(ch.from_msg(hip))
+        p_sec, p_nsec, p_tick, p_tau = (sfx.pos[0], sfx.pos[1], sfx.pos[i_tick],
+                                        sfx.pos[i_tau])
+        ha, hpack = hfx.args(), hfx.struct.pack
+        h_sec, h_nsec = (hfx.pos[ch.index("header.stamp.sec")],
+                         hfx.pos[ch.index("header.stamp.nanosec")])
+        h_tick, h_tau = hfx.pos[ch.index("tick")], hfx.pos[ch.index("torque")]
+        puts = {pub_hip: bytes_publisher(pub_hip), pub_td: bytes_publisher(pub_td)}
 
     # answers held until both writers are matched with the ping side (as the controller
     # node's outbox does): the ping side starts once it sees these writers, but a writer
@@ -246,7 +277,10 @@ def role_pong(args):
 
     def publish(pub, m):
         if matched[0]:
-            pub.publish(m)
+            if raw:
+                puts[pub](m)
+            else:
+                pub.publish(m)
         else:
             outbox.append((pub, m))
             flush()
@@ -273,11 +307,12 @@ def role_pong(args):
         if not st["started"]:
             st["c0"] = time.process_time()
         if raw:
-            v = cs.unpack(m)
-            tick = v[i_tick]
+            v = sfx.unpack(m)
+            tick = v[p_tick]
             if tick == 0:      # tick 0 gets the step-0 touch-down command too
-                send_td(v[0], v[1], 0, 0)
-            publish(pub_hip, ch.pack((v[0], v[1], "", 0, 0, tick, v[i_tau])))
+                send_td(v[p_sec], v[p_nsec], 0, 0)
+            ha[h_sec], ha[h_nsec], ha[h_tick], ha[h_tau] = v[p_sec], v[p_nsec], tick, v[p_tau]
+            publish(pub_hip, hpack(*ha))
         else:
             hip.header.stamp = m.header.stamp
             hip.tick = m.tick
@@ -285,7 +320,10 @@ def role_pong(args):
             if m.tick == 0:
                 send_td(m.header.stamp.sec, m.header.stamp.nanosec, 0, 0)
             publish(pub_hip, hip if matched[0] else copy.deepcopy(hip))
-        st["last"], st["started"], st["c1"] = time.monotonic(), True, time.process_time()
+            tick = m.tick
+        st["last"], st["started"] = time.monotonic(), True
+        if tick == last_tick:
+            st["c1"] = time.process_time()
 
     def on_contact(m):
         if raw:
@@ -297,6 +335,9 @@ def role_pong(args):
 
     ex.subscribe(State, T.STATE, on_state, T.STREAM_QOS, raw)
     ex.subscribe(ContactEvent, T.CONTACT, on_contact, T.STREAM_QOS, raw)
+    if raw:     # as the nodes: what start-up made is out of the collector's way
+        gc.collect()
+        gc.freeze()
     t0 = time.monotonic()
     while True:
         ex.spin_once(timeout_sec=0.1 if matched[0] else 0.01)
