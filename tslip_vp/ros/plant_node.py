@@ -450,13 +450,6 @@ class PlantNode(Node):
         self._publish_status("running", "")
         self._publish_tick([])
 
-    def _publish_quiet_tick(self):
-        """_publish_tick of a lockstep tick without events: no recorder to wait for, and
-        nothing that could end the episode or the step (both change only with an event)."""
-        if self.recorder_gate is not None:
-            return self._publish_tick([])
-        self._send_state(self.plant.k)
-
     def _send_state(self, k: int):
         """The Clock and the State of tick k, the last of a tick's messages."""
         stamp = tick_time(k, self.rate)
@@ -599,10 +592,10 @@ class PlantNode(Node):
             # do, without their checks of the cases ruled out here; NaN fails the bound)
             self.n_received += 1
             events = p.tick(tau)
-            if events:
+            if events or self.recorder_gate is not None:
                 self._publish_tick(events)
-            else:
-                self._publish_quiet_tick()
+            else:    # _publish_tick without a recorder or an event: nothing else can end the
+                self._send_state(tick + 1)      # episode or the step; the State of k + 1
             return
         # realtime: the latency from the time DDS received it (the loop takes it at the tick)
         self._accept_hip(tick, tau, info["received_timestamp"] * 1e-9 if info else time.time())
