@@ -11,14 +11,19 @@ import pytest
 from ros_harness import DOMAIN_ID, LEVEL, Sim, env, scenario
 
 
-# a participant that stays in the graph for 60 s after it stopped announcing itself
-LONG_LEASE_XML = """<?xml version="1.0" encoding="UTF-8" ?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <participant profile_name="long_lease" is_default_profile="true"><rtps><builtin>
-    <discovery_config><leaseDuration><sec>60</sec><nanosec>0</nanosec></leaseDuration>
-    </discovery_config></builtin></rtps></participant>
-</profiles>
-"""
+def long_lease_profile(path):
+    """The suite's Fast DDS profile with a 60 s participant lease (a participant that stays in
+    the graph for 60 s after it stopped announcing itself): its other settings (user
+    traffic off shared memory, the writers' liveliness) as every node has them. A profile
+    with only the lease let the SIGKILLed controller announce a shared-memory port, which
+    could hold each of the plant's sends to it ~1 s (CONTRACT.md, "Shared memory, and a
+    SIGKILLed peer") for the whole minute."""
+    from tslip_vp.ros.common import DDS_PROFILE
+    xml = DDS_PROFILE.read_text()
+    lease = "<leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>"
+    assert xml.count(lease) == 1, "the suite profile's participant lease moved"
+    path.write_text(xml.replace(lease, lease.replace("<sec>2</sec>", "<sec>60</sec>")))
+    return path
 
 
 def test_controller_killed_plant_reports_timeout_and_stops_integrating(tmp_path):
@@ -28,8 +33,7 @@ def test_controller_killed_plant_reports_timeout_and_stops_integrating(tmp_path)
     leave first on a loaded machine and end with 'controller lost',
     test_ros_identity_peers.py)."""
     path = scenario(tmp_path, "kill", n_steps=50, terrain=LEVEL)
-    profile = tmp_path / "long_lease.xml"
-    profile.write_text(LONG_LEASE_XML)
+    profile = long_lease_profile(tmp_path / "long_lease.xml")
     with Sim(tmp_path, path, "kill", plant_params={"transport.command_timeout": 1.5,
                                                    "transport.wait_log": 0.3},
              controller_env={"FASTRTPS_DEFAULT_PROFILES_FILE": str(profile)}) as sim:
