@@ -169,7 +169,6 @@ class ControllerNode(Node):
         self.finished = False
         self.final = None
         self.trace = None                        # realtime, TSLIP_VP_RT_TRACE: start_trace
-        self._lean = None                        # _answer's per-tick path, once it is plain
         self.add_on_set_parameters_callback(self._on_set_parameters)
 
     def _parse_wait_for(self, items):
@@ -262,7 +261,6 @@ class ControllerNode(Node):
     def start_trace(self):
         """A realtime run with TSLIP_VP_RT_TRACE set: record every answer (TickTrace)."""
         self.trace = TickTrace.from_env("controller", CONTROLLER_TRACE)
-        self._lean = None                        # every answer traced from here on
         if self.trace is None:
             return
         self._traced: Dict[int, tuple] = {}      # tick -> (source, received, taken) of its State
@@ -298,10 +296,7 @@ class ControllerNode(Node):
             self._traced[tick] = (info["source_timestamp"] * 1e-9,
                                   info["received_timestamp"] * 1e-9, taken)
         if not self.queue and self.ctrl is not None and obs.item(L.O_STEP) == self.last_step:
-            if self._lean is not None:       # a state of the current step, none waiting
-                self._lean(tick, stamp, obs)
-            else:
-                self._answer(tick, obs, stamp)
+            self._answer(tick, obs, stamp)   # a state of the current step, none waiting
             return
         self.queue.append((tick, obs, stamp))
         self._drain()
@@ -403,13 +398,6 @@ class ControllerNode(Node):
         """The hip torque for State `tick`."""
         hip = self._hip_wire.encode(tick, stamp, self.ctrl.hip_torque(obs))
         self._send(self.pub_hip, hip)
-        if self._lean is None and self.matched and self.trace is None and \
-                tick > self._first_tick:
-            # from here on nothing else to do for an answer (no outbox, no trace, the first
-            # answers kept): the per-tick path in one call, without _send's checks
-            put, encode, law = self._put[self.pub_hip], self._hip_wire.encode, \
-                self.ctrl.hip_torque
-            self._lean = lambda tick, stamp, obs: put(encode(tick, stamp, law(obs)))
         if self.trace is not None:
             src, rx, taken = self._traced.pop(tick, (0.0, 0.0, 0.0))
             self.trace.add("hip", tick, src, rx, taken, time.time(), float(obs[L.O_STEP]))

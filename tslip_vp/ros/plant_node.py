@@ -595,7 +595,7 @@ class PlantNode(Node):
             if events or self.recorder_gate is not None:
                 self._publish_tick(events)
             else:    # _publish_tick without a recorder or an event: nothing else can end the
-                self._send_state(tick + 1)      # episode or the step; the State of k + 1
+                self._send_state(p.k)           # episode or the step
             return
         # realtime: the latency from the time DDS received it (the loop takes it at the tick)
         self._accept_hip(tick, tau, info["received_timestamp"] * 1e-9 if info else time.time())
