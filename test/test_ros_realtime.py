@@ -6,6 +6,7 @@ every state, step summary and refusal); the test's own monitor takes only the st
 step summaries, so no slow Python reader sits on the 1 kHz streams.
 """
 import math
+import os
 import re
 
 from ros_harness import LEVEL, Sim, scenario
@@ -46,10 +47,16 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     trace = tmp_path / "trace"          # both nodes' per-tick records (TickTrace), checked below
     monkeypatch.setenv(TickTrace.ENV, str(trace))
     path = scenario(tmp_path, "rt", n_steps=6, terrain=LEVEL, sim={"control_rate": RATE})
-    plant = {"transport.mode": "realtime", "transport.hold_timeout": HOLD,
+    # both nodes on one CPU (transport.cpu), as CONTRACT.md's "One CPU for both" runs them: a
+    # stall of this VM (~100 ms, dozens a minute) then holds the plant with its controller;
+    # unpinned, a controller stalled alone left the plant's stance without hip torque after
+    # the 5 ms hold, and it fell (pitch, trip) in 4 of 15 runs on an idle machine
+    cpu = max(os.sched_getaffinity(0))
+    plant = {"transport.mode": "realtime", "transport.hold_timeout": HOLD, "transport.cpu": cpu,
              # the controller, the recorder and this test's monitor
              "transport.wait_for": ["state:2", "contact:2", "step_summary:2", "clock:2"]}
-    ctrl = {"transport.wait_for": ["hip_torque:2", "touchdown:2"]}      # the plant, the recorder
+    ctrl = {"transport.wait_for": ["hip_torque:2", "touchdown:2"],      # the plant, the recorder
+            "transport.cpu": cpu}
     with Sim(tmp_path, path, "rt", plant_params=plant, controller_params=ctrl,
              streams=False) as sim:
         bag, rec = _record(tmp_path, sim)
@@ -83,7 +90,6 @@ def test_realtime_at_1khz_completes_and_its_counts_are_those_of_the_recording(tm
     # transport.cpu_latency_us (default 0): both nodes hold a PM QoS request for the realtime
     # run where the device may be written (root), else they say why not; the plant's summary
     # line says which
-    import os
     from tslip_vp.ros.realtime import CpuLatency
     said = ("CPU latency: PM QoS request of 0 us held" if os.access(CpuLatency.DEVICE, os.W_OK)
             else "CPU latency: no PM QoS request of 0 us (cannot open")
